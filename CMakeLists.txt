@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.25)
+project(magcone VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MAGCONE_BUILD_CLI "Build magcone-cli" ON)
+option(MAGCONE_BUILD_TESTS "Build the tests" ON)
+option(MAGCONE_BUILD_BENCH "Build magcone-bench (Google Benchmark)" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # Eigen's fixed-size SVD trips a known false positive in GCC 12.
+  add_compile_options(-Wno-maybe-uninitialized)
+endif()
+
+set(MAGCONE_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
+
+add_subdirectory(core)
+add_subdirectory(app)
+
+if(MAGCONE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
