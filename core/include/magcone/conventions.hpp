@@ -1,0 +1,112 @@
+// Conventions used everywhere in magcone (stated once, here):
+//   navigation frame "nav" = NED (x north, y east, z down);
+//   body frame "body"      = FRD (x forward/nose, y right wing, z down);
+//   attitude C_nav_body rotates body vectors into nav: v_nav = C_nav_body * v_body;
+//   Euler angles ZYX: C_nav_body = Rz(yaw) * Ry(pitch) * Rx(roll), yaw = heading from north
+//   towards east, pitch positive nose up, roll positive right wing down.
+//   Units: magnetic field in microtesla (uT), angles in radians unless a name ends in _deg,
+//   rates in rad/s, time in seconds, specific force and gravity in m/s^2.
+//   Gravity in body axes G_body = C_nav_body^T * (0, 0, g); an accelerometer measures the
+//   specific force f_body = -G_body at rest.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <cmath>
+
+namespace magcone {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDegPerRad = 180.0 / kPi;
+constexpr double kRadPerDeg = kPi / 180.0;
+constexpr double kStandardGravity_m_s2 = 9.80665;
+
+inline double deg(double rad) { return rad * kDegPerRad; }
+inline double rad(double deg_value) { return deg_value * kRadPerDeg; }
+
+// Wraps an angle to (-pi, pi].
+inline double wrap_pi(double angle_rad) {
+  double a = std::remainder(angle_rad, 2.0 * kPi);
+  return a <= -kPi ? a + 2.0 * kPi : a;
+}
+
+// Euler angles, ZYX order, radians.
+struct EulerZYX {
+  double yaw_rad = 0.0;
+  double pitch_rad = 0.0;
+  double roll_rad = 0.0;
+};
+
+// [v x]: the matrix with skew(v) * u == v.cross(u).
+inline Mat3 skew(const Vec3& v) {
+  Mat3 m;
+  m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return m;
+}
+
+// Rotation by angle |rotvec| about rotvec (Rodrigues), exact for any angle.
+inline Mat3 rotation_from_rotvec(const Vec3& rotvec) {
+  const double angle = rotvec.norm();
+  const Mat3 K = skew(rotvec);
+  double a, b;  // sin(angle)/angle, (1 - cos(angle))/angle^2, with series near zero
+  if (angle < 1e-4) {
+    const double a2 = angle * angle;
+    a = 1.0 - a2 / 6.0;
+    b = 0.5 - a2 / 24.0;
+  } else {
+    a = std::sin(angle) / angle;
+    b = (1.0 - std::cos(angle)) / (angle * angle);
+  }
+  return Mat3::Identity() + a * K + b * K * K;
+}
+
+// Inverse of rotation_from_rotvec for a proper rotation matrix (angle in [0, pi]).
+inline Vec3 rotvec_from_rotation(const Mat3& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+
+inline Mat3 C_nav_body_from_euler(const EulerZYX& e) {
+  const double cy = std::cos(e.yaw_rad), sy = std::sin(e.yaw_rad);
+  const double cp = std::cos(e.pitch_rad), sp = std::sin(e.pitch_rad);
+  const double cr = std::cos(e.roll_rad), sr = std::sin(e.roll_rad);
+  Mat3 C;
+  C << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
+       sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
+       -sp, cp * sr, cp * cr;
+  return C;
+}
+
+inline EulerZYX euler_from_C_nav_body(const Mat3& C) {
+  EulerZYX e;
+  e.pitch_rad = std::asin(std::max(-1.0, std::min(1.0, -C(2, 0))));
+  e.roll_rad = std::atan2(C(2, 1), C(2, 2));
+  e.yaw_rad = std::atan2(C(1, 0), C(0, 0));
+  return e;
+}
+
+// Field vector in nav (NED) from magnitude, inclination (dip, positive down) and declination
+// (positive east of true north).
+inline Vec3 field_nav_from_angles(double magnitude_uT, double inclination_rad, double declination_rad) {
+  const double h = magnitude_uT * std::cos(inclination_rad);
+  return Vec3(h * std::cos(declination_rad), h * std::sin(declination_rad),
+              magnitude_uT * std::sin(inclination_rad));
+}
+
+// Rotation angle about the nav down axis contained in C_err (its "twist" about z_nav in a
+// swing-twist split), in (-pi, pi]. For C_err = C_est * C_true^T this is the heading error.
+inline double twist_about_nav_down(const Mat3& C_err) {
+  const Eigen::Quaterniond q(C_err);
+  return wrap_pi(2.0 * std::atan2(q.z(), q.w()));
+}
+
+// Angle between two non-zero vectors, in [0, pi].
+inline double angle_between(const Vec3& a, const Vec3& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+}  // namespace magcone

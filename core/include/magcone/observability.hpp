@@ -1,0 +1,86 @@
+// Observability of x = [T; dT] over a sliding window of the last N magnetometer instants k,
+// seen from the current state x_e:  O = [H Phi(k, e)]_k,  H Phi(k, e) = [R_k, E],
+// R_k = Pi_k Pi_e^T, where Pi_k is the product of the exact gyro rotations up to instant k.
+// Because every R_k is a rotation, the Gramian is
+//   O^T O / N = [[E, Sbar^T], [Sbar, E]],   Sbar = (1/N) sum_k R_k = U diag(c_i) V^T,
+// with eigenvalues 1 + c_i and 1 - c_i (eigenvectors [v_i; +-u_i] / sqrt 2). The singular
+// values of O / sqrt(N) are therefore sqrt(1 +- c_i): three are always >= 1 (the sum T + dT
+// is always seen); the other three measure how far the body turned:
+//   spread_i = acos(c_i)  (0 = no turning about directions perpendicular to v_i; 90 deg = a
+//   full turn), and direction [v_i; -u_i] is unobservable when spread_i <= threshold,
+//   threshold = max(min_spread, noise_factor * (sigma_w dt sqrt(M) + b_res * window)),
+// i.e. the rotation must exceed what gyro noise (sigma_w per sample over M gyro steps) and
+// an uncalibrated bias b_res could fake within the window. rank = 3 + observable count.
+// With the |T| = B aid every instant also measures t^T T (t = T/|T|, constant along the
+// window since R_k is a rotation), weighted by w = sigma_M / sigma_B relative to the
+// magnetometer rows:  O_aid^T O_aid / N = O^T O / N + w^2 [[t t^T, 0], [0, 0]].
+// Its singular values are compared with sqrt(1 - cos(threshold)), the same criterion.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "magcone/conventions.hpp"
+#include "magcone/mag_filter.hpp"
+#include "magcone/settings.hpp"
+
+namespace magcone {
+
+enum class ObservabilityCase { kNoRotation, kSingleAxis, kChangingAxis };
+
+const char* case_name(ObservabilityCase c);         // "no_rotation", "single_axis", "changing_axis"
+const char* case_description(ObservabilityCase c);  // a sentence for people
+ObservabilityCase case_from_rank(int rank);
+
+struct ObservabilityResult {
+  bool valid = false;   // at least two instants in the window
+  int window_samples = 0;
+  double threshold_deg = 0.0;
+  // Without the aid.
+  int rank = 3;
+  ObservabilityCase observability_case = ObservabilityCase::kNoRotation;
+  std::array<double, 6> singular_values{};  // of O / sqrt(N), descending
+  std::array<double, 3> spread_deg{};       // of the three weak directions, descending
+  std::vector<StateVec> unobservable_directions;  // unit [T part; dT part] in current body axes
+  // With the |T| = B aid.
+  int rank_aided = 3;  // the motion's case stays as above; the aid only adds rank
+  std::array<double, 6> singular_values_aided{};
+  std::vector<StateVec> unobservable_directions_aided;
+};
+
+class ObservabilityMonitor {
+ public:
+  // gyro_dt_s: gyro step; mag_rate_hz: measurement rate (sets N = window_s * mag_rate_hz);
+  // gyro_noise_rad_s: per-sample gyro noise (for the threshold's floor);
+  // aid_weight = sigma_M / sigma_B (0 without an aid).
+  ObservabilityMonitor(const ObservabilitySettings& settings, double gyro_dt_s, double mag_rate_hz,
+                       double gyro_noise_rad_s, double aid_weight);
+
+  void reset();
+  // One gyro step. The exact rotation is used whatever the filter's propagation form, so
+  // that the first-order form's growth of |T| does not pose as rotation.
+  void push_gyro(const Vec3& gyro_body_rad_s, double dt_s);
+  // A magnetometer instant: the current attitude joins the window.
+  void push_measurement();
+  // True when eval_interval_s has passed since the last evaluate().
+  bool due(double t_s) const { return t_s + 1e-9 >= next_eval_s_; }
+  ObservabilityResult evaluate(double t_s, const Vec3& field_body_estimate_uT);
+
+  double threshold_deg() const { return threshold_deg_; }
+  int capacity() const { return capacity_; }
+
+ private:
+  ObservabilitySettings settings_;
+  double aid_weight_;
+  double threshold_deg_;
+  int capacity_;
+  std::vector<Mat3> ring_;
+  int head_ = 0;
+  int count_ = 0;
+  Mat3 sum_ = Mat3::Zero();
+  Mat3 Pi_ = Mat3::Identity();
+  double next_eval_s_ = 0.0;
+};
+
+}  // namespace magcone

@@ -1,0 +1,346 @@
+// Settings of every component, with documented defaults, and one describe() per struct that
+// lists its fields (name, unit, range, meaning) for any visitor: the JSON reader and writer
+// (core/io), the README settings table and the GUI all walk the same list, so the scenario
+// JSON mirrors these structs exactly.
+//
+// A visitor V provides:
+//   v.field(name, T& value, const Meta&)            T = double, int, std::uint64_t, bool,
+//                                                   std::string, Vec3, Mat3
+//   v.choice(name, E& value, const Choices<E>&, const Meta&)   enumerations, as strings
+//   v.object(name, S& sub, const Meta&)             nested struct (calls describe(v, sub))
+//   v.list(name, std::vector<S>& items, const Meta&)
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "magcone/conventions.hpp"
+
+namespace magcone {
+
+// What a visitor learns about one field. min/max bound every component of vectors and
+// matrices; for text and flags they are unused.
+struct Meta {
+  const char* unit;
+  double min;
+  double max;
+  const char* doc;
+};
+
+template <class E>
+struct Choices {
+  std::vector<std::pair<E, const char*>> items;
+  const char* name_of(E e) const {
+    for (const auto& [value, name] : items)
+      if (value == e) return name;
+    return "?";
+  }
+};
+
+constexpr double kBig = 1e9;
+
+// ---------------------------------------------------------------------------------------
+// Earth's magnetic field at the vehicle, from its three angles (a geomagnetic model comes
+// later). T_nav = field_nav_from_angles(magnitude, inclination, declination).
+struct EarthFieldSettings {
+  double magnitude_uT = 50.0;     // total intensity B
+  double inclination_deg = 66.0;  // dip below the horizontal, positive down (north hemisphere)
+  double declination_deg = 0.0;   // magnetic north east of true north
+};
+
+template <class V>
+void describe(V& v, EarthFieldSettings& s) {
+  v.field("magnitude_uT", s.magnitude_uT, Meta{"uT", 1.0, 1000.0, "total intensity B of the Earth's field"});
+  v.field("inclination_deg", s.inclination_deg, Meta{"deg", -90.0, 90.0, "dip angle, positive when the field points down"});
+  v.field("declination_deg", s.declination_deg, Meta{"deg", -180.0, 180.0, "magnetic north east of true north"});
+}
+
+// ---------------------------------------------------------------------------------------
+// Motion: the true attitude C_nav_body(t) and body rate w_body(t) come from a sequence of
+// segments started at the initial attitude; each segment continues from where the previous
+// one ended, and the last one runs on to the end of the scenario.
+enum class SegmentType { kStatic, kSpin, kTumble, kHarmonic };
+
+inline const Choices<SegmentType>& segment_type_choices() {
+  static const Choices<SegmentType> c{{{SegmentType::kStatic, "static"},
+                                       {SegmentType::kSpin, "spin"},
+                                       {SegmentType::kTumble, "tumble"},
+                                       {SegmentType::kHarmonic, "harmonic"}}};
+  return c;
+}
+
+// One Euler angle of a harmonic segment: angle(tau) = start + rate*tau + amplitude*(sin(2 pi f tau + phase) - sin(phase)).
+struct HarmonicAngle {
+  double amplitude_deg = 0.0;
+  double frequency_hz = 0.0;
+  double phase_deg = 0.0;
+  double rate_deg_s = 0.0;
+};
+
+template <class V>
+void describe(V& v, HarmonicAngle& s) {
+  v.field("amplitude_deg", s.amplitude_deg, Meta{"deg", -180.0, 180.0, "amplitude of the sine"});
+  v.field("frequency_hz", s.frequency_hz, Meta{"Hz", 0.0, 50.0, "frequency of the sine"});
+  v.field("phase_deg", s.phase_deg, Meta{"deg", -360.0, 360.0, "phase of the sine at the segment start"});
+  v.field("rate_deg_s", s.rate_deg_s, Meta{"deg/s", -3600.0, 3600.0, "steady rate added to the angle"});
+}
+
+struct MotionSegment {
+  SegmentType type = SegmentType::kSpin;
+  double duration_s = 60.0;
+  // spin: w_body = rate * axis (fixed body axis). tumble: the body spins about axis_body at
+  // rate_deg_s while that spin is itself carried round axis2_body at rate2_deg_s, so the
+  // rotation axis keeps changing: C(tau) = C0 * exp([a1 x] w1 tau) * exp([a2 x] w2 tau).
+  Vec3 axis_body = Vec3::UnitX();
+  double rate_deg_s = 30.0;
+  Vec3 axis2_body = Vec3::UnitZ();
+  double rate2_deg_s = 20.0;
+  HarmonicAngle yaw, pitch, roll;  // harmonic: Euler angles (ZYX) as functions of time
+};
+
+template <class V>
+void describe(V& v, MotionSegment& s) {
+  v.choice("type", s.type, segment_type_choices(), Meta{"", 0, 0, "static, spin (one fixed body axis), tumble (axis keeps changing) or harmonic (Euler-angle sines)"});
+  v.field("duration_s", s.duration_s, Meta{"s", 0.0, 1e7, "length of the segment; the last segment runs on to the end"});
+  switch (s.type) {
+    case SegmentType::kStatic:
+      break;
+    case SegmentType::kSpin:
+      v.field("axis_body", s.axis_body, Meta{"", -1e3, 1e3, "spin axis in body axes (normalised)"});
+      v.field("rate_deg_s", s.rate_deg_s, Meta{"deg/s", -3600.0, 3600.0, "spin rate about the axis"});
+      break;
+    case SegmentType::kTumble:
+      v.field("axis_body", s.axis_body, Meta{"", -1e3, 1e3, "primary spin axis in body axes (normalised)"});
+      v.field("rate_deg_s", s.rate_deg_s, Meta{"deg/s", -3600.0, 3600.0, "primary spin rate"});
+      v.field("axis2_body", s.axis2_body, Meta{"", -1e3, 1e3, "secondary axis in body axes that carries the primary spin round (normalised)"});
+      v.field("rate2_deg_s", s.rate2_deg_s, Meta{"deg/s", -3600.0, 3600.0, "secondary rate"});
+      break;
+    case SegmentType::kHarmonic:
+      v.object("yaw", s.yaw, Meta{"", 0, 0, "yaw (heading) angle law"});
+      v.object("pitch", s.pitch, Meta{"", 0, 0, "pitch angle law"});
+      v.object("roll", s.roll, Meta{"", 0, 0, "roll angle law"});
+      break;
+  }
+}
+
+struct MotionSettings {
+  Vec3 initial_euler_deg = Vec3(30.0, 10.0, -5.0);  // yaw, pitch, roll (ZYX) at t = 0
+  std::vector<MotionSegment> segments{MotionSegment{}};
+};
+
+template <class V>
+void describe(V& v, MotionSettings& s) {
+  v.field("initial_euler_deg", s.initial_euler_deg, Meta{"deg", -360.0, 360.0, "[yaw, pitch, roll] at t = 0 (ZYX)"});
+  v.list("segments", s.segments, Meta{"", 0, 0, "motion segments, in order"});
+}
+
+// ---------------------------------------------------------------------------------------
+// Sensors. Each reading is taken at the gyro's sample instants; slower sensors take the
+// samples nearest their own rate.
+// gyro_body_rad_s = (E + diag(scale_factor_error)) * w_mean + bias(t) + n,  n ~ N(0, noise^2),
+// with w_mean the exact mean rate over the sample interval; bias(t) random-walks.
+struct GyroSettings {
+  double rate_hz = 100.0;
+  Vec3 bias_deg_s = Vec3::Zero();
+  double noise_deg_s = 0.05;             // white noise, standard deviation per sample
+  double bias_walk_deg_s_sqrt_s = 0.0;   // bias random walk: sigma growth per sqrt(second)
+  Vec3 scale_factor_error = Vec3::Zero();  // fraction: 0.01 reads 1 % high
+  double range_deg_s = 2000.0;           // output clipped to +-range per axis
+};
+
+template <class V>
+void describe(V& v, GyroSettings& s) {
+  v.field("rate_hz", s.rate_hz, Meta{"Hz", 1.0, 10000.0, "sample rate; sets the filter step dt_s = 1/rate_hz"});
+  v.field("bias_deg_s", s.bias_deg_s, Meta{"deg/s", -100.0, 100.0, "constant bias per axis"});
+  v.field("noise_deg_s", s.noise_deg_s, Meta{"deg/s", 0.0, 100.0, "white noise, standard deviation per sample"});
+  v.field("bias_walk_deg_s_sqrt_s", s.bias_walk_deg_s_sqrt_s, Meta{"deg/s/sqrt(s)", 0.0, 10.0, "bias random walk intensity"});
+  v.field("scale_factor_error", s.scale_factor_error, Meta{"1", -0.5, 0.5, "scale-factor error per axis (0.01 = 1 % high)"});
+  v.field("range_deg_s", s.range_deg_s, Meta{"deg/s", 1.0, 1e5, "measurement range; readings clip at +-range"});
+}
+
+// accel_body_m_s2 = -G_body + bias + n  (specific force of a vehicle that only rotates).
+struct AccelerometerSettings {
+  double rate_hz = 100.0;
+  Vec3 bias_m_s2 = Vec3::Zero();
+  double noise_m_s2 = 0.02;
+  double range_m_s2 = 16.0 * kStandardGravity_m_s2;
+};
+
+template <class V>
+void describe(V& v, AccelerometerSettings& s) {
+  v.field("rate_hz", s.rate_hz, Meta{"Hz", 0.01, 10000.0, "sample rate (at most the gyro's)"});
+  v.field("bias_m_s2", s.bias_m_s2, Meta{"m/s^2", -50.0, 50.0, "constant bias per axis"});
+  v.field("noise_m_s2", s.noise_m_s2, Meta{"m/s^2", 0.0, 50.0, "white noise, standard deviation per sample"});
+  v.field("range_m_s2", s.range_m_s2, Meta{"m/s^2", 1.0, 2000.0, "measurement range; readings clip at +-range"});
+}
+
+// mag_body_uT = clip(W_soft * T_body + hard_iron_body_uT + n),  n ~ N(0, noise^2 E).
+struct MagnetometerSettings {
+  double rate_hz = 100.0;
+  Vec3 hard_iron_uT = Vec3(15.0, -10.0, 25.0);
+  Mat3 soft_iron = Mat3::Identity();
+  double noise_uT = 0.3;
+  double range_uT = 800.0;
+};
+
+template <class V>
+void describe(V& v, MagnetometerSettings& s) {
+  v.field("rate_hz", s.rate_hz, Meta{"Hz", 0.01, 10000.0, "sample rate (at most the gyro's)"});
+  v.field("hard_iron_uT", s.hard_iron_uT, Meta{"uT", -1000.0, 1000.0, "vehicle's own constant field dT in body axes"});
+  v.field("soft_iron", s.soft_iron, Meta{"1", -10.0, 10.0, "soft-iron matrix W_soft (rows), identity = none"});
+  v.field("noise_uT", s.noise_uT, Meta{"uT", 0.0, 100.0, "white noise sigma per axis"});
+  v.field("range_uT", s.range_uT, Meta{"uT", 1.0, 1e5, "measurement range; readings clip at +-range"});
+}
+
+// ---------------------------------------------------------------------------------------
+// The paper's magnetometer filter, x = [T; dT] (see state_layout.hpp and mag_filter.hpp).
+enum class Propagation { kExact, kFirstOrder };
+
+inline const Choices<Propagation>& propagation_choices() {
+  static const Choices<Propagation> c{{{Propagation::kExact, "exact"}, {Propagation::kFirstOrder, "first_order"}}};
+  return c;
+}
+
+// The "magnetic map" aid: the pseudo-measurement |T| = B with B the field magnitude at the
+// vehicle's location (from the scenario's Earth field here, from a model later).
+struct FieldAidSettings {
+  bool enabled = false;
+  double sigma_uT = 0.5;       // trust in the map's B, per magnetometer sample
+  double map_error_uT = 0.0;   // the map's B minus the true B (to show what a wrong map does)
+  double gate_uT = 1.0;        // start once T is known to this (1 sigma) in all but one direction
+};
+
+template <class V>
+void describe(V& v, FieldAidSettings& s) {
+  v.field("enabled", s.enabled, Meta{"", 0, 0, "use |T| = B as an extra measurement"});
+  v.field("sigma_uT", s.sigma_uT, Meta{"uT", 1e-3, 100.0, "standard deviation given to the |T| = B measurement"});
+  v.field("map_error_uT", s.map_error_uT, Meta{"uT", -100.0, 100.0, "error of the map's B (map minus truth)"});
+  v.field("gate_uT", s.gate_uT, Meta{"uT", 1e-3, 1e4, "the aid starts once T is known to this 1-sigma in all but its weakest direction"});
+}
+
+struct MagFilterSettings {
+  Propagation propagation = Propagation::kExact;  // T_{i+1} = exp(-[w x] dt) T_i, or (E - [w x] dt) T_i
+  double q_uT2 = 2e-5;        // D_pred: variance of the one-step prediction error of T
+  double r_uT = 0.3;          // sigma_M: magnetometer noise, R = r^2 E
+  double p0_range_uT = 800.0; // P0 = range^2 on every state (x0 = 0)
+  FieldAidSettings field_aid;
+};
+
+template <class V>
+void describe(V& v, MagFilterSettings& s) {
+  v.choice("propagation", s.propagation, propagation_choices(), Meta{"", 0, 0, "exact (Rodrigues) or first_order (E - [w x] dt, the paper's form)"});
+  v.field("q_uT2", s.q_uT2, Meta{"uT^2", 0.0, 1e4, "Q = q E on the T block: variance of the one-step prediction error (tune-q)"});
+  v.field("r_uT", s.r_uT, Meta{"uT", 1e-4, 1e3, "R = r^2 E: magnetometer noise sigma (tune-r)"});
+  v.field("p0_range_uT", s.p0_range_uT, Meta{"uT", 1e-3, 1e5, "P0 = range^2 E (x0 = 0): we know almost nothing"});
+  v.object("field_aid", s.field_aid, Meta{"", 0, 0, "|T| = B magnetic-map aid"});
+}
+
+// Gravity channel: G_body propagated by the same transition as T and corrected by the
+// accelerometer (G_meas = -accel).
+struct GravityFilterSettings {
+  double q_m_s2_sq = 1e-6;     // variance of the one-step prediction error of G
+  double r_m_s2 = 0.5;         // accelerometer sigma as the filter sees it (noise + manoeuvres)
+  double p0_range_m_s2 = 16.0 * kStandardGravity_m_s2;
+};
+
+template <class V>
+void describe(V& v, GravityFilterSettings& s) {
+  v.field("q_m_s2_sq", s.q_m_s2_sq, Meta{"(m/s^2)^2", 0.0, 1e4, "Q = q E: variance of the one-step prediction error of G"});
+  v.field("r_m_s2", s.r_m_s2, Meta{"m/s^2", 1e-4, 1e3, "R = r^2 E: accelerometer sigma including manoeuvre accelerations"});
+  v.field("p0_range_m_s2", s.p0_range_m_s2, Meta{"m/s^2", 1e-3, 1e5, "P0 = range^2 E (x0 = 0)"});
+}
+
+// ---------------------------------------------------------------------------------------
+// Observability over a sliding window of the gyro-driven transitions (observability.hpp).
+struct ObservabilitySettings {
+  double window_s = 2.0;
+  double min_spread_deg = 2.0;      // rotation a direction needs to count as observable
+  double noise_factor = 3.0;        // threshold >= noise_factor * (gyro-faked rotation)
+  double residual_bias_deg_s = 0.1; // gyro bias left after calibration, for that floor
+  double eval_interval_s = 0.1;
+};
+
+template <class V>
+void describe(V& v, ObservabilitySettings& s) {
+  v.field("window_s", s.window_s, Meta{"s", 0.05, 600.0, "length of the sliding window of gyro-driven Phi"});
+  v.field("min_spread_deg", s.min_spread_deg, Meta{"deg", 0.01, 90.0, "attitude spread a direction needs in the window to count as observable"});
+  v.field("noise_factor", s.noise_factor, Meta{"1", 0.0, 100.0, "threshold is at least this many times the rotation gyro errors fake in the window"});
+  v.field("residual_bias_deg_s", s.residual_bias_deg_s, Meta{"deg/s", 0.0, 100.0, "uncalibrated gyro bias assumed in that floor"});
+  v.field("eval_interval_s", s.eval_interval_s, Meta{"s", 0.0, 60.0, "how often the window is analysed (0: every sample)"});
+}
+
+struct MetricsSettings {
+  double convergence_threshold_deg = 1.0;
+  double final_window_s = 10.0;
+};
+
+template <class V>
+void describe(V& v, MetricsSettings& s) {
+  v.field("convergence_threshold_deg", s.convergence_threshold_deg, Meta{"deg", 1e-3, 180.0, "heading error that counts as converged (stays below from then on)"});
+  v.field("final_window_s", s.final_window_s, Meta{"s", 0.01, 1e7, "final RMS figures are taken over the last this many seconds"});
+}
+
+// Q by the paper's Fig. 3 procedure (tuning.hpp): random harmonic Euler trajectories, ideal
+// gyro from the ZYX kinematics, gyro errors added, one-step prediction error of T.
+struct QTuningSettings {
+  int trajectories = 40;
+  double duration_s = 20.0;
+  Vec3 max_amplitude_deg = Vec3(180.0, 45.0, 60.0);  // yaw, pitch, roll amplitude bounds
+  double max_frequency_hz = 0.3;
+  std::uint64_t seed = 7;
+};
+
+template <class V>
+void describe(V& v, QTuningSettings& s) {
+  v.field("trajectories", s.trajectories, Meta{"", 1, 100000, "number of random trajectories"});
+  v.field("duration_s", s.duration_s, Meta{"s", 0.1, 1e5, "length of each trajectory"});
+  v.field("max_amplitude_deg", s.max_amplitude_deg, Meta{"deg", 0.0, 180.0, "[yaw, pitch, roll] amplitude bounds (uniform draws)"});
+  v.field("max_frequency_hz", s.max_frequency_hz, Meta{"Hz", 0.0, 50.0, "frequency bound of the Euler-angle sines (uniform draws)"});
+  v.field("seed", s.seed, Meta{"", 0, 9007199254740992.0, "random seed of the Monte Carlo"});
+}
+
+// ---------------------------------------------------------------------------------------
+struct Scenario {
+  std::string name = "custom";
+  std::string description;
+  std::string lesson;
+  double duration_s = 60.0;
+  std::uint64_t seed = 1;
+  EarthFieldSettings earth_field;
+  MotionSettings motion;
+  GyroSettings gyro;
+  AccelerometerSettings accelerometer;
+  MagnetometerSettings magnetometer;
+  MagFilterSettings filter;
+  GravityFilterSettings gravity_filter;
+  ObservabilitySettings observability;
+  MetricsSettings metrics;
+  QTuningSettings tuning;
+};
+
+template <class V>
+void describe(V& v, Scenario& s) {
+  v.field("name", s.name, Meta{"", 0, 0, "short name"});
+  v.field("description", s.description, Meta{"", 0, 0, "one-line description"});
+  v.field("lesson", s.lesson, Meta{"", 0, 0, "what to do and what to watch"});
+  v.field("duration_s", s.duration_s, Meta{"s", 0.0, 1e7, "length of the run"});
+  v.field("seed", s.seed, Meta{"", 0, 9007199254740992.0, "random seed of the sensor noise"});
+  v.object("earth_field", s.earth_field, Meta{"", 0, 0, "Earth's field at the vehicle"});
+  v.object("motion", s.motion, Meta{"", 0, 0, "true motion"});
+  v.object("gyro", s.gyro, Meta{"", 0, 0, "gyro model"});
+  v.object("accelerometer", s.accelerometer, Meta{"", 0, 0, "accelerometer model"});
+  v.object("magnetometer", s.magnetometer, Meta{"", 0, 0, "magnetometer model"});
+  v.object("filter", s.filter, Meta{"", 0, 0, "magnetometer Kalman filter [T; dT]"});
+  v.object("gravity_filter", s.gravity_filter, Meta{"", 0, 0, "gravity channel"});
+  v.object("observability", s.observability, Meta{"", 0, 0, "windowed observability analysis"});
+  v.object("metrics", s.metrics, Meta{"", 0, 0, "error metrics"});
+  v.object("tuning", s.tuning, Meta{"", 0, 0, "Q Monte Carlo (tune-q)"});
+}
+
+// Cross-field checks that a per-field range cannot express. Returns one message per
+// problem, each naming the key path; empty when the scenario is usable.
+std::vector<std::string> validate(const Scenario& s);
+
+}  // namespace magcone

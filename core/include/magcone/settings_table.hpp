@@ -1,0 +1,22 @@
+// The settings reference: one row per scenario key (path, unit, default, range, meaning),
+// generated from the same describe() lists the JSON uses, so the README table cannot drift
+// from the code (a test compares them).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace magcone {
+
+struct SettingRow {
+  std::string path;
+  std::string unit;
+  std::string default_value;
+  std::string range;
+  std::string doc;
+};
+
+std::vector<SettingRow> settings_rows();
+std::string settings_markdown();
+
+}  // namespace magcone

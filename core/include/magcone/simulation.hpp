@@ -1,0 +1,118 @@
+// The stepping API that the CLI and the GUI drive (scenario -> simulation -> step ->
+// snapshot). One step is one gyro sample at t_k = k / gyro.rate_hz, k = 0..N:
+//   truth:   C_k = motion.at(t_k),  T_true = C_k^T T_nav,  G_true = C_k^T (0, 0, g);
+//   sensors: SensorSimulator.sample(t_k, dt, C_{k-1}, C_k)  (k = 0: no gyro step, dt = 0);
+//   filter:  Estimator.step(sample)  (both channels, attitude);
+//   monitor: ObservabilityMonitor, evaluated every eval_interval_s and at the last sample;
+//   metrics: errors against truth, online RMS over the final window and convergence time.
+// No globals: everything lives in the Simulation, and reset() replays the same run.
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include "magcone/estimator.hpp"
+#include "magcone/metrics.hpp"
+#include "magcone/motion.hpp"
+#include "magcone/observability.hpp"
+#include "magcone/rng.hpp"
+#include "magcone/sensors.hpp"
+#include "magcone/settings.hpp"
+
+namespace magcone {
+
+struct Snapshot {
+  std::size_t index = 0;
+  double t_s = 0.0;
+  int segment = 0;
+  // Truth.
+  Mat3 C_nav_body_true = Mat3::Identity();
+  EulerZYX euler_true;
+  Vec3 rate_body_true_rad_s = Vec3::Zero();
+  Vec3 field_body_true_uT = Vec3::Zero();      // W_soft * C^T T_nav: what the filter's T can reach
+  Vec3 hard_iron_body_true_uT = Vec3::Zero();
+  Vec3 gravity_body_true_m_s2 = Vec3::Zero();
+  // Sensors (this step's sample; mag_body_uT holds the latest reading).
+  SensorSample sensors;
+  Vec3 mag_body_uT = Vec3::Zero();
+  // Estimate.
+  EulerZYX euler_est;
+  double heading_raw_rad = 0.0;
+  Vec3 field_body_est_uT = Vec3::Zero();
+  Vec3 hard_iron_body_est_uT = Vec3::Zero();
+  Vec3 field_3sigma_uT = Vec3::Zero();
+  Vec3 hard_iron_3sigma_uT = Vec3::Zero();
+  Vec3 gravity_body_est_m_s2 = Vec3::Zero();
+  Vec3 innovation_uT = Vec3::Zero();
+  double P_trace_uT2 = 0.0;
+  // Errors.
+  AttitudeErrors errors;
+  double hard_iron_err_uT = 0.0;
+  double nees = 0.0;
+  bool observability_updated = false;
+};
+
+struct Summary {
+  double final_window_s = 0.0;
+  double heading_err_final_rms_deg = 0.0;
+  double heading_err_raw_final_rms_deg = 0.0;
+  double pitch_err_final_rms_deg = 0.0;
+  double roll_err_final_rms_deg = 0.0;
+  double tilt_err_final_rms_deg = 0.0;
+  double nees_final_mean = 0.0;
+  Vec3 hard_iron_true_uT = Vec3::Zero();
+  Vec3 hard_iron_est_uT = Vec3::Zero();
+  Vec3 hard_iron_3sigma_uT = Vec3::Zero();
+  double hard_iron_err_uT = 0.0;
+  bool converged = false;
+  double convergence_time_s = 0.0;  // meaningful when converged
+  double convergence_threshold_deg = 0.0;
+  ObservabilityResult observability;
+  std::size_t samples = 0;
+};
+
+class Simulation {
+ public:
+  // Throws std::invalid_argument naming every problem validate() finds.
+  explicit Simulation(const Scenario& scenario);
+
+  void reset();
+  bool step();       // one sample; false (and nothing done) once the run is complete
+  void run();        // step to the end
+  bool done() const { return samples_ >= total_samples_; }
+
+  double time_s() const { return snapshot_.t_s; }
+  double dt_s() const { return dt_s_; }
+  std::size_t samples() const { return samples_; }
+  std::size_t total_samples() const { return total_samples_; }
+
+  const Scenario& scenario() const { return scenario_; }
+  const Snapshot& snapshot() const { return snapshot_; }
+  const Estimator& estimator() const { return estimator_; }
+  const ObservabilityResult& observability() const { return observability_; }
+  const MotionProfile& motion() const { return motion_; }
+  const Vec3& field_nav_uT() const { return field_nav_uT_; }
+  Summary summary() const;
+
+ private:
+  Scenario scenario_;
+  double dt_s_;
+  std::size_t total_samples_;
+  Vec3 field_nav_uT_;
+  MotionProfile motion_;
+  SensorSimulator sensors_;
+  Estimator estimator_;
+  ObservabilityMonitor monitor_;
+  Rng rng_;
+  std::size_t samples_ = 0;
+  Mat3 C_prev_ = Mat3::Identity();
+  Snapshot snapshot_;
+  ObservabilityResult observability_;
+  // Online metrics.
+  double final_from_s_ = 0.0;
+  RunningRms heading_rms_, heading_raw_rms_, pitch_rms_, roll_rms_, tilt_rms_;
+  RunningMean nees_mean_;
+  ConvergenceTracker convergence_;
+};
+
+}  // namespace magcone

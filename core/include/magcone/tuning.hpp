@@ -1,0 +1,45 @@
+// Tuning helpers, as the paper sets R and Q.
+// R (three-sigma rule): from a static record m_k, per axis
+//   sigma = max_k |m_k - mean(m)| / 3,   r_uT = the largest of the three (R = r^2 E).
+// Q (paper's Fig. 3): for each of n random trajectories of harmonic Euler angles
+//   angle(t) = angle0 + A sin(2 pi f t + phase),  A ~ U(0, A_max), f ~ U(0, f_max), phase ~ U(0, 2 pi),
+// the ideal gyro w_i comes from the ZYX kinematics at t_i, the gyro's errors are added
+//   w~_i = (E + diag(s)) w_i + b_i + n_i,
+// T is predicted one step, T^_{i+1} = A(w~_i, dt) T_i with T_i = C_i^T T_nav the truth, and
+// e_i = T^_{i+1} - T_{i+1}. Per trajectory D = mean over steps and axes of e^2 (the zero-mean
+// error power Q stands for); q_uT2 = the mean of D over trajectories, spread = their std.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "magcone/conventions.hpp"
+#include "magcone/settings.hpp"
+
+namespace magcone {
+
+struct RTuneResult {
+  std::size_t samples = 0;
+  Vec3 mean_uT = Vec3::Zero();
+  Vec3 max_deviation_uT = Vec3::Zero();
+  Vec3 sigma_three_sigma_uT = Vec3::Zero();  // max deviation / 3
+  Vec3 sample_std_uT = Vec3::Zero();         // for comparison
+  double r_uT = 0.0;                         // largest three-sigma sigma
+};
+
+// Throws std::invalid_argument with fewer than 2 samples or non-finite values.
+RTuneResult tune_r_three_sigma(const std::vector<Vec3>& static_mag_uT);
+
+struct QTuneResult {
+  double q_uT2 = 0.0;          // mean over trajectories of D
+  double spread_uT2 = 0.0;     // standard deviation of D over trajectories
+  double min_uT2 = 0.0, max_uT2 = 0.0;
+  Vec3 mean_error_uT = Vec3::Zero();
+  std::vector<double> per_trajectory_uT2;
+  std::size_t steps = 0;
+};
+
+QTuneResult tune_q_monte_carlo(const QTuningSettings& settings, const GyroSettings& gyro,
+                               const EarthFieldSettings& field, Propagation propagation);
+
+}  // namespace magcone

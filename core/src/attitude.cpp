@@ -1,0 +1,40 @@
+// Tilt-compensated heading and pitch/roll from gravity (attitude.hpp).
+#include "magcone/attitude.hpp"
+
+namespace magcone {
+
+Tilt tilt_from_gravity(const Vec3& G) {
+  Tilt t;
+  const double yz = std::sqrt(G.y() * G.y() + G.z() * G.z());
+  const double n = std::sqrt(yz * yz + G.x() * G.x());
+  t.pitch_rad = std::atan2(-G.x(), yz);
+  t.roll_rad = std::atan2(G.y(), G.z());
+  if (n > 0.0) {
+    t.sin_pitch = -G.x() / n;
+    t.cos_pitch = yz / n;
+  }
+  if (yz > 0.0) {
+    t.sin_roll = G.y() / yz;
+    t.cos_roll = G.z() / yz;
+  }
+  return t;
+}
+
+double magnetic_heading(const Vec3& T, const Tilt& t) {
+  const double X_h = T.x() * t.cos_pitch + T.y() * t.sin_roll * t.sin_pitch + T.z() * t.cos_roll * t.sin_pitch;
+  const double Y_h = T.y() * t.cos_roll - T.z() * t.sin_roll;
+  return std::atan2(-Y_h, X_h);
+}
+
+AttitudeEstimate attitude_from_vectors(const Vec3& gravity_body, const Vec3& field_body,
+                                       const Vec3& raw_mag_body, double declination_rad) {
+  const Tilt t = tilt_from_gravity(gravity_body);
+  AttitudeEstimate a;
+  a.euler.pitch_rad = t.pitch_rad;
+  a.euler.roll_rad = t.roll_rad;
+  a.euler.yaw_rad = wrap_pi(magnetic_heading(field_body, t) + declination_rad);
+  a.heading_raw_rad = wrap_pi(magnetic_heading(raw_mag_body, t) + declination_rad);
+  return a;
+}
+
+}  // namespace magcone

@@ -1,0 +1,132 @@
+// Windowed observability of [T; dT] (observability.hpp).
+#include "magcone/observability.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+
+#include <algorithm>
+
+namespace magcone {
+
+const char* case_name(ObservabilityCase c) {
+  switch (c) {
+    case ObservabilityCase::kNoRotation: return "no_rotation";
+    case ObservabilityCase::kSingleAxis: return "single_axis";
+    case ObservabilityCase::kChangingAxis: return "changing_axis";
+  }
+  return "?";
+}
+
+const char* case_description(ObservabilityCase c) {
+  switch (c) {
+    case ObservabilityCase::kNoRotation:
+      return "no rotation: only the sum T + dT is seen; the filter cannot tell the Earth's field from the hard iron";
+    case ObservabilityCase::kSingleAxis:
+      return "rotation about one axis: along that axis only T + dT is seen; the other components separate";
+    case ObservabilityCase::kChangingAxis:
+      return "rotation about a changing axis: T and dT are both observable";
+  }
+  return "?";
+}
+
+ObservabilityCase case_from_rank(int rank) {
+  if (rank >= 6) return ObservabilityCase::kChangingAxis;
+  if (rank >= 4) return ObservabilityCase::kSingleAxis;
+  return ObservabilityCase::kNoRotation;
+}
+
+ObservabilityMonitor::ObservabilityMonitor(const ObservabilitySettings& settings, double gyro_dt_s,
+                                           double mag_rate_hz, double gyro_noise_rad_s, double aid_weight)
+    : settings_(settings), aid_weight_(aid_weight) {
+  capacity_ = std::max(2, static_cast<int>(std::lround(settings.window_s * mag_rate_hz)));
+  const double gyro_steps = settings.window_s / gyro_dt_s;
+  const double faked_rad = gyro_noise_rad_s * gyro_dt_s * std::sqrt(gyro_steps) +
+                           rad(settings.residual_bias_deg_s) * settings.window_s;
+  threshold_deg_ = std::max(settings.min_spread_deg, deg(settings.noise_factor * faked_rad));
+  ring_.resize(capacity_);
+  reset();
+}
+
+void ObservabilityMonitor::reset() {
+  head_ = 0;
+  count_ = 0;
+  sum_.setZero();
+  Pi_.setIdentity();
+  next_eval_s_ = 0.0;
+}
+
+void ObservabilityMonitor::push_gyro(const Vec3& gyro_body_rad_s, double dt_s) {
+  Pi_ = (rotation_from_rotvec(-gyro_body_rad_s * dt_s) * Pi_).eval();
+}
+
+void ObservabilityMonitor::push_measurement() {
+  if (count_ == capacity_) sum_ -= ring_[head_];
+  ring_[head_] = Pi_;
+  sum_ += Pi_;
+  count_ = std::min(count_ + 1, capacity_);
+  if (++head_ == capacity_) {
+    head_ = 0;
+    // Once per window: re-orthonormalise Pi and rebuild the running sum from scratch, so
+    // neither drifts however long the run.
+    Pi_ = Eigen::Quaterniond(Pi_).normalized().toRotationMatrix();
+    sum_.setZero();
+    for (int k = 0; k < count_; ++k) sum_ += ring_[k];
+  }
+}
+
+ObservabilityResult ObservabilityMonitor::evaluate(double t_s, const Vec3& field_body_estimate_uT) {
+  next_eval_s_ = t_s + settings_.eval_interval_s;
+  ObservabilityResult r;
+  r.threshold_deg = threshold_deg_;
+  r.window_samples = count_;
+  r.valid = count_ >= 2;
+  if (!r.valid) {
+    r.singular_values = {1, 1, 1, 0, 0, 0};
+    r.singular_values_aided = r.singular_values;
+    return r;
+  }
+  // Sbar = (1/N) sum_k Pi_k Pi_e^T: attitude changes seen from the current body axes.
+  const Mat3 Sbar = (sum_ / count_) * Pi_.transpose();
+  const Eigen::JacobiSVD<Mat3> svd(Sbar, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Vec3 c = svd.singularValues().cwiseMin(1.0);  // descending
+  const double cos_threshold = std::cos(rad(threshold_deg_));
+  r.rank = 3;
+  for (int i = 0; i < 3; ++i) {
+    r.singular_values[i] = std::sqrt(1.0 + c[2 - i]);
+    r.singular_values[3 + i] = std::sqrt(std::max(0.0, 1.0 - c[i]));
+    r.spread_deg[i] = deg(std::acos(c[2 - i]));
+    if (c[i] < cos_threshold) {
+      ++r.rank;
+    } else {
+      StateVec d;
+      d << svd.matrixV().col(i), -svd.matrixU().col(i);
+      r.unobservable_directions.push_back(d / std::sqrt(2.0));
+    }
+  }
+  r.observability_case = case_from_rank(r.rank);
+
+  // With the aid: add w^2 t t^T to the T block of the normalised Gramian.
+  StateMat W = StateMat::Identity();
+  W.block<3, 3>(state::kHardIron, state::kEarthField) = Sbar;
+  W.block<3, 3>(state::kEarthField, state::kHardIron) = Sbar.transpose();
+  const double field_norm = field_body_estimate_uT.norm();
+  if (aid_weight_ > 0.0 && field_norm > 0.0) {
+    const Vec3 t = field_body_estimate_uT / field_norm;
+    W.block<3, 3>(state::kEarthField, state::kEarthField) += aid_weight_ * aid_weight_ * t * t.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<StateMat> eig(W);  // ascending eigenvalues
+  const double s_threshold = std::sqrt(1.0 - cos_threshold);
+  r.rank_aided = 0;
+  for (int i = 0; i < 6; ++i) {
+    const double s = std::sqrt(std::max(0.0, eig.eigenvalues()[i]));
+    r.singular_values_aided[5 - i] = s;
+    if (s > s_threshold) {
+      ++r.rank_aided;
+    } else {
+      r.unobservable_directions_aided.push_back(eig.eigenvectors().col(i).normalized());
+    }
+  }
+  return r;
+}
+
+}  // namespace magcone

@@ -1,0 +1,148 @@
+// Scenario -> simulation -> step -> snapshot (simulation.hpp).
+#include "magcone/simulation.hpp"
+
+#include <stdexcept>
+
+namespace magcone {
+
+namespace {
+
+const Scenario& checked(const Scenario& s) {
+  const auto problems = validate(s);
+  if (!problems.empty()) {
+    std::string msg = "invalid scenario:";
+    for (const auto& p : problems) msg += "\n  " + p;
+    throw std::invalid_argument(msg);
+  }
+  return s;
+}
+
+Vec3 field_nav(const EarthFieldSettings& f) {
+  return field_nav_from_angles(f.magnitude_uT, rad(f.inclination_deg), rad(f.declination_deg));
+}
+
+double aid_weight(const Scenario& s) {
+  return s.filter.field_aid.enabled ? s.filter.r_uT / s.filter.field_aid.sigma_uT : 0.0;
+}
+
+}  // namespace
+
+Simulation::Simulation(const Scenario& scenario)
+    : scenario_(checked(scenario)),
+      dt_s_(1.0 / scenario.gyro.rate_hz),
+      total_samples_(static_cast<std::size_t>(std::floor(scenario.duration_s * scenario.gyro.rate_hz + 1e-9)) + 1),
+      field_nav_uT_(field_nav(scenario.earth_field)),
+      motion_(scenario.motion),
+      sensors_(scenario.gyro, scenario.accelerometer, scenario.magnetometer, field_nav_uT_),
+      estimator_(scenario.filter, scenario.gravity_filter, rad(scenario.earth_field.declination_deg),
+                 scenario.earth_field.magnitude_uT + scenario.filter.field_aid.map_error_uT,
+                 rad(scenario.earth_field.inclination_deg)),
+      monitor_(scenario.observability, 1.0 / scenario.gyro.rate_hz, scenario.magnetometer.rate_hz,
+               rad(scenario.gyro.noise_deg_s), aid_weight(scenario)),
+      convergence_(rad(scenario.metrics.convergence_threshold_deg)) {
+  reset();
+}
+
+void Simulation::reset() {
+  rng_.reseed(scenario_.seed);
+  sensors_.reset();
+  estimator_.reset();
+  monitor_.reset();
+  samples_ = 0;
+  C_prev_ = motion_.at(0.0).C_nav_body;
+  snapshot_ = Snapshot{};
+  observability_ = ObservabilityResult{};
+  final_from_s_ = scenario_.duration_s - scenario_.metrics.final_window_s;
+  heading_rms_ = heading_raw_rms_ = pitch_rms_ = roll_rms_ = tilt_rms_ = RunningRms{};
+  nees_mean_ = RunningMean{};
+  convergence_ = ConvergenceTracker(rad(scenario_.metrics.convergence_threshold_deg));
+}
+
+bool Simulation::step() {
+  if (done()) return false;
+  const std::size_t k = samples_;
+  const double t = static_cast<double>(k) * dt_s_;
+  const double dt = k == 0 ? 0.0 : dt_s_;
+  const MotionState truth = motion_.at(t);
+  const SensorSample sample = sensors_.sample(t, dt, C_prev_, truth.C_nav_body, rng_);
+  estimator_.step(sample);
+
+  if (dt > 0.0) monitor_.push_gyro(sample.gyro_body_rad_s, dt);
+  if (sample.has_mag) monitor_.push_measurement();
+  const MagFilter& mag = estimator_.mag();
+  const bool last = k + 1 == total_samples_;
+  Snapshot& s = snapshot_;
+  s.observability_updated = false;
+  if (monitor_.due(t) || last) {
+    observability_ = monitor_.evaluate(t, mag.earth_field_body_uT());
+    s.observability_updated = true;
+  }
+
+  s.index = k;
+  s.t_s = t;
+  s.segment = motion_.segment_index(t);
+  s.C_nav_body_true = truth.C_nav_body;
+  s.euler_true = euler_from_C_nav_body(truth.C_nav_body);
+  s.rate_body_true_rad_s = truth.rate_body_rad_s;
+  s.field_body_true_uT = scenario_.magnetometer.soft_iron * (truth.C_nav_body.transpose() * field_nav_uT_);
+  s.hard_iron_body_true_uT = scenario_.magnetometer.hard_iron_uT;
+  s.gravity_body_true_m_s2 = truth.C_nav_body.transpose() * Vec3(0.0, 0.0, kStandardGravity_m_s2);
+  s.sensors = sample;
+  s.mag_body_uT = estimator_.last_mag_body_uT();
+  s.euler_est = estimator_.attitude().euler;
+  s.heading_raw_rad = estimator_.attitude().heading_raw_rad;
+  s.field_body_est_uT = mag.earth_field_body_uT();
+  s.hard_iron_body_est_uT = mag.hard_iron_body_uT();
+  s.field_3sigma_uT = mag.earth_field_3sigma_uT();
+  s.hard_iron_3sigma_uT = mag.hard_iron_3sigma_uT();
+  s.gravity_body_est_m_s2 = estimator_.gravity().gravity_body_m_s2();
+  s.innovation_uT = mag.innovation_uT();
+  s.P_trace_uT2 = mag.P().trace();
+  s.errors = attitude_errors(s.euler_est, s.heading_raw_rad, s.gravity_body_est_m_s2, truth.C_nav_body);
+  s.hard_iron_err_uT = (s.hard_iron_body_est_uT - s.hard_iron_body_true_uT).norm();
+  StateVec x_true;
+  x_true << s.field_body_true_uT, s.hard_iron_body_true_uT;
+  s.nees = nees(mag.x() - x_true, mag.P());
+
+  convergence_.add(t, std::abs(s.errors.heading_rad));
+  if (t + 1e-9 >= final_from_s_) {
+    heading_rms_.add(s.errors.heading_rad);
+    heading_raw_rms_.add(s.errors.heading_raw_rad);
+    pitch_rms_.add(s.errors.pitch_rad);
+    roll_rms_.add(s.errors.roll_rad);
+    tilt_rms_.add(s.errors.tilt_rad);
+    nees_mean_.add(s.nees);
+  }
+
+  C_prev_ = truth.C_nav_body;
+  ++samples_;
+  return true;
+}
+
+void Simulation::run() {
+  while (step()) {
+  }
+}
+
+Summary Simulation::summary() const {
+  Summary m;
+  m.final_window_s = scenario_.metrics.final_window_s;
+  m.heading_err_final_rms_deg = deg(heading_rms_.rms());
+  m.heading_err_raw_final_rms_deg = deg(heading_raw_rms_.rms());
+  m.pitch_err_final_rms_deg = deg(pitch_rms_.rms());
+  m.roll_err_final_rms_deg = deg(roll_rms_.rms());
+  m.tilt_err_final_rms_deg = deg(tilt_rms_.rms());
+  m.nees_final_mean = nees_mean_.mean();
+  m.hard_iron_true_uT = scenario_.magnetometer.hard_iron_uT;
+  m.hard_iron_est_uT = estimator_.mag().hard_iron_body_uT();
+  m.hard_iron_3sigma_uT = estimator_.mag().hard_iron_3sigma_uT();
+  m.hard_iron_err_uT = (m.hard_iron_est_uT - m.hard_iron_true_uT).norm();
+  m.converged = convergence_.converged();
+  m.convergence_time_s = convergence_.time_s();
+  m.convergence_threshold_deg = scenario_.metrics.convergence_threshold_deg;
+  m.observability = observability_;
+  m.samples = samples_;
+  return m;
+}
+
+}  // namespace magcone
