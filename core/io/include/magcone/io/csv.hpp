@@ -1,0 +1,31 @@
+// Small strict CSV reader for numeric tables with a header row: every problem (missing
+// file, empty file, ragged row, unparseable or non-finite number) is a CsvError naming the
+// file, the line and the column.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace magcone::io {
+
+class CsvError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct CsvTable {
+  std::string source;
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  std::vector<std::size_t> line_of_row;  // 1-based line numbers, for messages
+
+  // Index of the column named exactly name, or -1.
+  int column(const std::string& name) const;
+};
+
+// allow_nan: accept "nan"/"NaN" and empty cells as NaN (for recordings with gaps).
+CsvTable read_csv(const std::string& path, bool allow_nan = false);
+CsvTable parse_csv(const std::string& text, const std::string& source, bool allow_nan = false);
+
+}  // namespace magcone::io

@@ -1,0 +1,30 @@
+// Scenario files and run reports: parse and validate a scenario (text or file), write it
+// back, and turn a run's Summary and Snapshots into JSON and CSV.
+#pragma once
+
+#include <iosfwd>
+#include <string>
+
+#include "magcone/io/json_settings.hpp"
+#include "magcone/simulation.hpp"
+
+namespace magcone::io {
+
+// Parses JSON text into a Scenario and runs validate(); throws SettingsError whose message
+// starts with source (a file name or "<string>") and names the key path.
+Scenario parse_scenario(const std::string& text, const std::string& source);
+Scenario load_scenario(const std::string& path);
+std::string scenario_to_string(const Scenario& s);  // pretty JSON, 2-space indent
+void save_scenario(const Scenario& s, const std::string& path);
+
+// Applies "key.path=value" overrides (value as JSON; a bare word is taken as a string).
+Scenario apply_override(const Scenario& s, const std::string& assignment);
+
+Json observability_to_json(const ObservabilityResult& r);
+Json summary_to_json(const Summary& s);
+
+// CSV time series: one header, one row per snapshot.
+void write_csv_header(std::ostream& os);
+void write_csv_row(std::ostream& os, const Snapshot& s, const ObservabilityResult& obs);
+
+}  // namespace magcone::io

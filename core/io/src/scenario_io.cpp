@@ -1,0 +1,249 @@
+// Scenario files, overrides, summary JSON and CSV (scenario_io.hpp).
+#include "magcone/io/scenario_io.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <ostream>
+#include <sstream>
+
+namespace magcone::io {
+
+Scenario parse_scenario(const std::string& text, const std::string& source) {
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    throw SettingsError(source + ": malformed JSON (byte " + std::to_string(e.byte) + "): " + e.what());
+  }
+  Scenario s;
+  try {
+    s = from_json<Scenario>(j);
+  } catch (const SettingsError& e) {
+    throw SettingsError(source + ": " + e.what());
+  }
+  const auto problems = validate(s);
+  if (!problems.empty()) {
+    std::string msg = source + ": " + problems.front();
+    for (std::size_t i = 1; i < problems.size(); ++i) msg += "\n" + source + ": " + problems[i];
+    throw SettingsError(msg);
+  }
+  return s;
+}
+
+Scenario load_scenario(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SettingsError(path + ": cannot open scenario file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw SettingsError(path + ": read error");
+  return parse_scenario(ss.str(), path);
+}
+
+std::string scenario_to_string(const Scenario& s) { return to_json(s).dump(2) + "\n"; }
+
+void save_scenario(const Scenario& s, const std::string& path) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw SettingsError(path + ": cannot write scenario file");
+  out << scenario_to_string(s);
+  if (!out) throw SettingsError(path + ": write error");
+}
+
+namespace {
+
+// Splits "a.b[2].c" into tokens: keys and array indices.
+struct PathToken {
+  std::string key;
+  long index = -1;
+};
+
+std::vector<PathToken> split_path(const std::string& path) {
+  std::vector<PathToken> out;
+  std::size_t i = 0;
+  while (i < path.size()) {
+    if (path[i] == '.') {
+      ++i;
+      continue;
+    }
+    if (path[i] == '[') {
+      const std::size_t close = path.find(']', i);
+      if (close == std::string::npos) throw SettingsError("--set " + path + ": missing ']'");
+      const std::string digits = path.substr(i + 1, close - i - 1);
+      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos)
+        throw SettingsError("--set " + path + ": bad index [" + digits + "]");
+      out.push_back({"", std::stol(digits)});
+      i = close + 1;
+      continue;
+    }
+    const std::size_t end = path.find_first_of(".[", i);
+    out.push_back({path.substr(i, end == std::string::npos ? std::string::npos : end - i), -1});
+    i = end == std::string::npos ? path.size() : end;
+  }
+  return out;
+}
+
+}  // namespace
+
+Scenario apply_override(const Scenario& s, const std::string& assignment) {
+  const std::size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) throw SettingsError("--set " + assignment + ": expected key.path=value");
+  const std::string path = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  Json value;
+  try {
+    value = Json::parse(text);
+  } catch (const Json::parse_error&) {
+    value = text;  // a bare word such as first_order
+  }
+  Json root = to_json(s);
+  Json* node = &root;
+  std::string walked;
+  const auto tokens = split_path(path);
+  if (tokens.empty()) throw SettingsError("--set " + assignment + ": empty key");
+  for (std::size_t t = 0; t < tokens.size(); ++t) {
+    const PathToken& tok = tokens[t];
+    const bool last = t + 1 == tokens.size();
+    if (tok.index >= 0) {
+      walked += "[" + std::to_string(tok.index) + "]";
+      if (!node->is_array()) throw SettingsError("--set " + path + ": " + walked + " is not an array");
+      if (tok.index >= static_cast<long>(node->size()))
+        throw SettingsError("--set " + path + ": index " + walked + " out of range (size " + std::to_string(node->size()) + ")");
+      node = &(*node)[static_cast<std::size_t>(tok.index)];
+    } else {
+      walked += (walked.empty() ? "" : ".") + tok.key;
+      if (!node->is_object()) throw SettingsError("--set " + path + ": " + walked + " is not an object");
+      if (!last && !node->contains(tok.key)) throw SettingsError("--set " + path + ": unknown key " + walked);
+      if (last && !node->contains(tok.key)) throw SettingsError("--set " + path + ": unknown key " + walked);
+      node = &(*node)[tok.key];
+    }
+  }
+  *node = value;
+  try {
+    Scenario out = from_json<Scenario>(root);
+    const auto problems = validate(out);
+    if (!problems.empty()) throw SettingsError(problems.front());
+    return out;
+  } catch (const SettingsError& e) {
+    throw SettingsError("--set " + assignment + ": " + e.what());
+  }
+}
+
+namespace {
+
+Json vec(const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
+
+template <std::size_t N>
+Json arr(const std::array<double, N>& a) {
+  Json j = Json::array();
+  for (double v : a) j.push_back(v);
+  return j;
+}
+
+Json directions(const std::vector<StateVec>& dirs) {
+  Json j = Json::array();
+  for (const StateVec& d : dirs) {
+    // Sign is arbitrary; fix it so the largest component is positive.
+    int imax = 0;
+    for (int i = 1; i < state::kSize; ++i)
+      if (std::abs(d[i]) > std::abs(d[imax])) imax = i;
+    const StateVec e = d[imax] < 0 ? StateVec(-d) : d;
+    Json row = Json::array();
+    for (int i = 0; i < state::kSize; ++i) row.push_back(e[i]);
+    j.push_back(row);
+  }
+  return j;
+}
+
+Json nullable(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+}  // namespace
+
+Json observability_to_json(const ObservabilityResult& r) {
+  return Json{{"valid", r.valid},
+              {"window_samples", r.window_samples},
+              {"threshold_deg", r.threshold_deg},
+              {"rank", r.rank},
+              {"case", case_name(r.observability_case)},
+              {"case_description", case_description(r.observability_case)},
+              {"singular_values", arr(r.singular_values)},
+              {"spread_deg", arr(r.spread_deg)},
+              {"unobservable_directions", directions(r.unobservable_directions)},
+              {"rank_aided", r.rank_aided},
+              {"singular_values_aided", arr(r.singular_values_aided)},
+              {"unobservable_directions_aided", directions(r.unobservable_directions_aided)}};
+}
+
+Json summary_to_json(const Summary& s) {
+  return Json{{"final_window_s", s.final_window_s},
+              {"heading_err_final_rms_deg", nullable(s.heading_err_final_rms_deg)},
+              {"heading_err_raw_final_rms_deg", nullable(s.heading_err_raw_final_rms_deg)},
+              {"pitch_err_final_rms_deg", nullable(s.pitch_err_final_rms_deg)},
+              {"roll_err_final_rms_deg", nullable(s.roll_err_final_rms_deg)},
+              {"tilt_err_final_rms_deg", nullable(s.tilt_err_final_rms_deg)},
+              {"nees_final_mean", nullable(s.nees_final_mean)},
+              {"hard_iron_true_uT", vec(s.hard_iron_true_uT)},
+              {"hard_iron_est_uT", vec(s.hard_iron_est_uT)},
+              {"hard_iron_3sigma_uT", vec(s.hard_iron_3sigma_uT)},
+              {"hard_iron_err_uT", s.hard_iron_err_uT},
+              {"convergence_threshold_deg", s.convergence_threshold_deg},
+              {"convergence_time_s", s.converged ? Json(s.convergence_time_s) : Json(nullptr)},
+              {"observability", observability_to_json(s.observability)},
+              {"samples", s.samples}};
+}
+
+void write_csv_header(std::ostream& os) {
+  os << "t_s,segment,yaw_true_deg,pitch_true_deg,roll_true_deg,yaw_est_deg,pitch_est_deg,roll_est_deg,"
+        "heading_raw_deg,heading_err_deg,heading_err_raw_deg,pitch_err_deg,roll_err_deg,tilt_err_deg,"
+        "T_true_x_uT,T_true_y_uT,T_true_z_uT,T_est_x_uT,T_est_y_uT,T_est_z_uT,"
+        "T_3sigma_x_uT,T_3sigma_y_uT,T_3sigma_z_uT,"
+        "dT_true_x_uT,dT_true_y_uT,dT_true_z_uT,dT_est_x_uT,dT_est_y_uT,dT_est_z_uT,"
+        "dT_3sigma_x_uT,dT_3sigma_y_uT,dT_3sigma_z_uT,hard_iron_err_uT,"
+        "mag_x_uT,mag_y_uT,mag_z_uT,innovation_x_uT,innovation_y_uT,innovation_z_uT,P_trace_uT2,nees,"
+        "obs_rank,obs_rank_aided,obs_case,obs_sv1,obs_sv2,obs_sv3,obs_sv4,obs_sv5,obs_sv6,"
+        "obs_spread1_deg,obs_spread2_deg,obs_spread3_deg\n";
+}
+
+void write_csv_row(std::ostream& os, const Snapshot& s, const ObservabilityResult& obs) {
+  char buf[64];
+  auto put = [&](double v) {
+    std::snprintf(buf, sizeof buf, "%.9g,", v);
+    os << buf;
+  };
+  auto put3 = [&](const Vec3& v) {
+    put(v.x());
+    put(v.y());
+    put(v.z());
+  };
+  put(s.t_s);
+  os << s.segment << ',';
+  put(deg(s.euler_true.yaw_rad));
+  put(deg(s.euler_true.pitch_rad));
+  put(deg(s.euler_true.roll_rad));
+  put(deg(s.euler_est.yaw_rad));
+  put(deg(s.euler_est.pitch_rad));
+  put(deg(s.euler_est.roll_rad));
+  put(deg(s.heading_raw_rad));
+  put(deg(s.errors.heading_rad));
+  put(deg(s.errors.heading_raw_rad));
+  put(deg(s.errors.pitch_rad));
+  put(deg(s.errors.roll_rad));
+  put(deg(s.errors.tilt_rad));
+  put3(s.field_body_true_uT);
+  put3(s.field_body_est_uT);
+  put3(s.field_3sigma_uT);
+  put3(s.hard_iron_body_true_uT);
+  put3(s.hard_iron_body_est_uT);
+  put3(s.hard_iron_3sigma_uT);
+  put(s.hard_iron_err_uT);
+  put3(s.mag_body_uT);
+  put3(s.innovation_uT);
+  put(s.P_trace_uT2);
+  put(s.nees);
+  os << obs.rank << ',' << obs.rank_aided << ',' << case_name(obs.observability_case) << ',';
+  for (double v : obs.singular_values) put(v);
+  for (int i = 0; i < 3; ++i) {
+    std::snprintf(buf, sizeof buf, i < 2 ? "%.9g," : "%.9g\n", obs.spread_deg[i]);
+    os << buf;
+  }
+}
+
+}  // namespace magcone::io
