@@ -42,22 +42,41 @@ void MagFilter::predict(const Mat3& A) {
   P_.block<3, 3>(kHardIron, kEarthField) = P_Td.transpose();
 }
 
+namespace {
+
+// Inverse of a symmetric 3x3 matrix by its adjugate: one division and no square roots,
+// where a Cholesky factor would chain three of each. S >= R = r^2 E keeps it well posed.
+Mat3 symmetric_inverse3(const Mat3& S) {
+  const double c00 = S(1, 1) * S(2, 2) - S(1, 2) * S(1, 2);
+  const double c01 = S(0, 2) * S(1, 2) - S(0, 1) * S(2, 2);
+  const double c02 = S(0, 1) * S(1, 2) - S(0, 2) * S(1, 1);
+  const double c11 = S(0, 0) * S(2, 2) - S(0, 2) * S(0, 2);
+  const double c12 = S(0, 1) * S(0, 2) - S(0, 0) * S(1, 2);
+  const double c22 = S(0, 0) * S(1, 1) - S(0, 1) * S(0, 1);
+  const double inv_det = 1.0 / (S(0, 0) * c00 + S(0, 1) * c01 + S(0, 2) * c02);
+  Mat3 inv;
+  inv << c00, c01, c02, c01, c11, c12, c02, c12, c22;
+  return inv * inv_det;
+}
+
+}  // namespace
+
 void MagFilter::update(const Vec3& mag_body_uT) {
   // With H = [E E]:  M = P H^T = P_left + P_right (6x3),  H P H^T = M_top + M_bottom.
   const GainMat M = P_.leftCols<3>() + P_.rightCols<3>();
-  const double r2 = settings_.r_uT * settings_.r_uT;
   S_ = M.topRows<3>() + M.bottomRows<3>();
-  S_ = 0.5 * (S_ + S_.transpose()).eval();
-  S_.diagonal().array() += r2;
-  K_ = M * S_.inverse();
+  S_.diagonal().array() += settings_.r_uT * settings_.r_uT;
+  K_ = M * symmetric_inverse3(S_);
   innovation_uT_ = mag_body_uT - (x_.segment<3>(kEarthField) + x_.segment<3>(kHardIron));
   x_ += K_ * innovation_uT_;
-  // Joseph form expanded with the structure of H: (I-KH) P (I-KH)^T + K R K^T
-  //   = P - K M^T - M K^T + K (H P H^T + R) K^T = P - K M^T - M K^T + (K S) K^T.
-  const GainMat KS = K_ * S_;
-  const StateMat KMt = K_ * M.transpose();
-  StateMat P = P_ - KMt - KMt.transpose() + KS * K_.transpose();
-  P_ = 0.5 * (P + P.transpose());
+  // P -= K M^T (= M S^-1 M^T): one triangle computed and mirrored, so P stays symmetric.
+  for (int c = 0; c < state::kSize; ++c) {
+    for (int r = c; r < state::kSize; ++r) {
+      const double v = P_(r, c) - (K_(r, 0) * M(c, 0) + K_(r, 1) * M(c, 1) + K_(r, 2) * M(c, 2));
+      P_(r, c) = v;
+      P_(c, r) = v;
+    }
+  }
 }
 
 bool MagFilter::field_aid_ready() const {

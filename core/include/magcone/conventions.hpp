@@ -28,10 +28,14 @@ constexpr double kStandardGravity_m_s2 = 9.80665;
 inline double deg(double rad) { return rad * kDegPerRad; }
 inline double rad(double deg_value) { return deg_value * kRadPerDeg; }
 
-// Wraps an angle to (-pi, pi].
+// Wraps an angle to (-pi, pi]. Angles within one turn of the range (sums of atan2 results,
+// the common case) take two compares instead of a remainder() call.
 inline double wrap_pi(double angle_rad) {
-  double a = std::remainder(angle_rad, 2.0 * kPi);
-  return a <= -kPi ? a + 2.0 * kPi : a;
+  double a = angle_rad;
+  if (a > 3.0 * kPi || a < -3.0 * kPi) a = std::remainder(a, 2.0 * kPi);
+  if (a > kPi) a -= 2.0 * kPi;
+  if (a <= -kPi) a += 2.0 * kPi;
+  return a;
 }
 
 // Euler angles, ZYX order, radians.
@@ -48,20 +52,28 @@ inline Mat3 skew(const Vec3& v) {
   return m;
 }
 
-// Rotation by angle |rotvec| about rotvec (Rodrigues), exact for any angle.
+// Rotation by angle |rotvec| about rotvec (Rodrigues), exact for any angle:
+//   R = E + a [v x] + b [v x]^2,  a = sin(t)/t, b = (1 - cos(t))/t^2,  t = |v|,
+// with [v x]^2 = v v^T - t^2 E. Below t = 0.05 rad (every step of a gyro at 100 Hz under
+// 2.9 rad/s) a and b come from their Taylor series, whose truncation error there is under
+// 1e-20: no sin/cos on the hot path.
 inline Mat3 rotation_from_rotvec(const Vec3& rotvec) {
-  const double angle = rotvec.norm();
-  const Mat3 K = skew(rotvec);
-  double a, b;  // sin(angle)/angle, (1 - cos(angle))/angle^2, with series near zero
-  if (angle < 1e-4) {
-    const double a2 = angle * angle;
-    a = 1.0 - a2 / 6.0;
-    b = 0.5 - a2 / 24.0;
+  const double t2 = rotvec.squaredNorm();
+  double a, b;
+  if (t2 < 0.05 * 0.05) {
+    a = 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0)));
+    b = 0.5 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0 * (1.0 - t2 / 90.0))));
   } else {
-    a = std::sin(angle) / angle;
-    b = (1.0 - std::cos(angle)) / (angle * angle);
+    const double t = std::sqrt(t2);
+    a = std::sin(t) / t;
+    b = (1.0 - std::cos(t)) / t2;
   }
-  return Mat3::Identity() + a * K + b * K * K;
+  const double x = rotvec.x(), y = rotvec.y(), z = rotvec.z();
+  Mat3 R;
+  R << 1.0 - b * (y * y + z * z), b * x * y - a * z, b * x * z + a * y,
+       b * x * y + a * z, 1.0 - b * (x * x + z * z), b * y * z - a * x,
+       b * x * z - a * y, b * y * z + a * x, 1.0 - b * (x * x + y * y);
+  return R;
 }
 
 // Inverse of rotation_from_rotvec for a proper rotation matrix (angle in [0, pi]).

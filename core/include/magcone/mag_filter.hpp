@@ -3,8 +3,9 @@
 //             A_i = exp(-[w_i x] dt) (exact, Rodrigues) or E - [w_i x] dt (first order),
 //             P_{i+1} = Phi_i P_i Phi_i^T + Gamma Q Gamma^T,  Gamma = [E; 0],  Q = q E;
 //   update:   y_i = mag_body_uT = H x_i + v_i,  H = [E E],  R = r^2 E,
-//             K = P H^T (H P H^T + R)^-1,  x += K (y - H x),
-//             P = (I - K H) P (I - K H)^T + K R K^T   (Joseph form, kept symmetric);
+//             S = H P H^T + R,  K = P H^T S^-1,  x += K (y - H x),
+//             P -= K (P H^T)^T, one triangle computed and mirrored so P stays exactly
+//             symmetric (positive definiteness over long runs is tested);
 //   aid:      |T| = B (optional): h(x) = |T|, H_B = [T^T / |T|, 0], R_B = sigma_B^2.
 //             Linearised about T, it is started only once T is pinned down in all but its
 //             weakest direction u (second eigenvalue of P_TT <= gate^2); before that its
