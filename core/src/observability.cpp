@@ -5,6 +5,7 @@
 #include <Eigen/SVD>
 
 #include <algorithm>
+#include <limits>
 
 namespace magcone {
 
@@ -36,15 +37,22 @@ ObservabilityCase case_from_rank(int rank) {
 }
 
 ObservabilityMonitor::ObservabilityMonitor(const ObservabilitySettings& settings, double gyro_dt_s,
-                                           double mag_rate_hz, double gyro_noise_rad_s, double aid_weight)
-    : settings_(settings), aid_weight_(aid_weight) {
+                                           double mag_rate_hz, double mag_noise_uT, double gyro_noise_rad_s,
+                                           double aid_weight)
+    : settings_(settings), mag_noise_uT_(mag_noise_uT), aid_weight_(aid_weight) {
   capacity_ = std::max(2, static_cast<int>(std::lround(settings.window_s * mag_rate_hz)));
   const double gyro_steps = settings.window_s / gyro_dt_s;
   const double faked_rad = gyro_noise_rad_s * gyro_dt_s * std::sqrt(gyro_steps) +
                            rad(settings.residual_bias_deg_s) * settings.window_s;
-  threshold_deg_ = std::max(settings.min_spread_deg, deg(settings.noise_factor * faked_rad));
+  spread_floor_deg_ = std::max(settings.min_spread_deg, deg(settings.noise_factor * faked_rad));
   ring_.resize(capacity_);
   reset();
+}
+
+double ObservabilityMonitor::threshold_sv(int n) const {
+  const double from_resolution = mag_noise_uT_ / (std::sqrt(static_cast<double>(n)) * settings_.resolution_uT);
+  const double from_spread = std::sqrt(1.0 - std::cos(rad(spread_floor_deg_)));
+  return std::max(from_resolution, from_spread);
 }
 
 void ObservabilityMonitor::reset() {
@@ -77,7 +85,6 @@ void ObservabilityMonitor::push_measurement() {
 ObservabilityResult ObservabilityMonitor::evaluate(double t_s, const Vec3& field_body_estimate_uT) {
   next_eval_s_ = t_s + settings_.eval_interval_s;
   ObservabilityResult r;
-  r.threshold_deg = threshold_deg_;
   r.window_samples = count_;
   r.valid = count_ >= 2;
   if (!r.valid) {
@@ -85,17 +92,23 @@ ObservabilityResult ObservabilityMonitor::evaluate(double t_s, const Vec3& field
     r.singular_values_aided = r.singular_values;
     return r;
   }
+  const double s_threshold = threshold_sv(count_);
+  r.threshold_sv = s_threshold;
+  r.threshold_deg = deg(std::acos(std::max(-1.0, 1.0 - s_threshold * s_threshold)));
   // Sbar = (1/N) sum_k Pi_k Pi_e^T: attitude changes seen from the current body axes.
   const Mat3 Sbar = (sum_ / count_) * Pi_.transpose();
   const Eigen::JacobiSVD<Mat3> svd(Sbar, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const Vec3 c = svd.singularValues().cwiseMin(1.0);  // descending
-  const double cos_threshold = std::cos(rad(threshold_deg_));
+  const double sqrt_n = std::sqrt(static_cast<double>(count_));
   r.rank = 3;
-  for (int i = 0; i < 3; ++i) {
-    r.singular_values[i] = std::sqrt(1.0 + c[2 - i]);
-    r.singular_values[3 + i] = std::sqrt(std::max(0.0, 1.0 - c[i]));
-    r.spread_deg[i] = deg(std::acos(c[2 - i]));
-    if (c[i] < cos_threshold) {
+  for (int i = 0; i < 3; ++i) r.singular_values[i] = std::sqrt(1.0 + c[i]);
+  for (int j = 0; j < 3; ++j) {
+    const int i = 2 - j;  // j-th strongest weak direction: c ascending
+    const double s_weak = std::sqrt(std::max(0.0, 1.0 - c[i]));
+    r.singular_values[3 + j] = s_weak;
+    r.spread_deg[j] = deg(std::acos(c[i]));
+    r.resolution_uT[j] = s_weak > 0.0 ? mag_noise_uT_ / (sqrt_n * s_weak) : std::numeric_limits<double>::infinity();
+    if (s_weak > s_threshold) {
       ++r.rank;
     } else {
       StateVec d;
@@ -115,7 +128,6 @@ ObservabilityResult ObservabilityMonitor::evaluate(double t_s, const Vec3& field
     W.block<3, 3>(state::kEarthField, state::kEarthField) += aid_weight_ * aid_weight_ * t * t.transpose();
   }
   const Eigen::SelfAdjointEigenSolver<StateMat> eig(W);  // ascending eigenvalues
-  const double s_threshold = std::sqrt(1.0 - cos_threshold);
   r.rank_aided = 0;
   for (int i = 0; i < 6; ++i) {
     const double s = std::sqrt(std::max(0.0, eig.eigenvalues()[i]));

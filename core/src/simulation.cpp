@@ -38,7 +38,7 @@ Simulation::Simulation(const Scenario& scenario)
                  scenario.earth_field.magnitude_uT + scenario.filter.field_aid.map_error_uT,
                  rad(scenario.earth_field.inclination_deg)),
       monitor_(scenario.observability, 1.0 / scenario.gyro.rate_hz, scenario.magnetometer.rate_hz,
-               rad(scenario.gyro.noise_deg_s), aid_weight(scenario)),
+               scenario.filter.r_uT, rad(scenario.gyro.noise_deg_s), aid_weight(scenario)),
       convergence_(rad(scenario.metrics.convergence_threshold_deg)) {
   reset();
 }

@@ -3,18 +3,22 @@
 // R_k = Pi_k Pi_e^T, where Pi_k is the product of the exact gyro rotations up to instant k.
 // Because every R_k is a rotation, the Gramian is
 //   O^T O / N = [[E, Sbar^T], [Sbar, E]],   Sbar = (1/N) sum_k R_k = U diag(c_i) V^T,
-// with eigenvalues 1 + c_i and 1 - c_i (eigenvectors [v_i; +-u_i] / sqrt 2). The singular
-// values of O / sqrt(N) are therefore sqrt(1 +- c_i): three are always >= 1 (the sum T + dT
-// is always seen); the other three measure how far the body turned:
-//   spread_i = acos(c_i)  (0 = no turning about directions perpendicular to v_i; 90 deg = a
-//   full turn), and direction [v_i; -u_i] is unobservable when spread_i <= threshold,
-//   threshold = max(min_spread, noise_factor * (sigma_w dt sqrt(M) + b_res * window)),
-// i.e. the rotation must exceed what gyro noise (sigma_w per sample over M gyro steps) and
-// an uncalibrated bias b_res could fake within the window. rank = 3 + observable count.
+// with eigenvalues 1 + c_i and 1 - c_i (eigenvectors [v_i; +-u_i] / sqrt 2). So the
+// singular values of O / sqrt(N) are s = sqrt(1 +- c_i): three are always >= 1 (the sum
+// T + dT is always seen); the other three measure how far the body turned, as a spread
+//   spread_i = acos(c_i)   (0: no turning perpendicular to v_i; 90 deg: a full turn).
+// With magnetometer noise sigma_M, one window pins the combination [v_i; -u_i] to
+//   resolution_i = sigma_M / (sqrt(N) s_i),
+// and the direction counts as observable when s_i exceeds the threshold
+//   s_th = max( sigma_M / (sqrt(N) resolution_uT),  sqrt(1 - cos(spread_floor)) ),
+//   spread_floor = max(min_spread, noise_factor * (sigma_w dt sqrt(M) + b_res window)),
+// i.e. the window resolves it to resolution_uT and the turn exceeds what gyro noise
+// (sigma_w per sample over M gyro steps) and an uncalibrated bias b_res could fake.
+// rank = 3 + the number of observable weak directions.
 // With the |T| = B aid every instant also measures t^T T (t = T/|T|, constant along the
 // window since R_k is a rotation), weighted by w = sigma_M / sigma_B relative to the
-// magnetometer rows:  O_aid^T O_aid / N = O^T O / N + w^2 [[t t^T, 0], [0, 0]].
-// Its singular values are compared with sqrt(1 - cos(threshold)), the same criterion.
+// magnetometer rows:  O_aid^T O_aid / N = O^T O / N + w^2 [[t t^T, 0], [0, 0]]; its
+// singular values are compared with the same s_th.
 #pragma once
 
 #include <array>
@@ -36,12 +40,14 @@ ObservabilityCase case_from_rank(int rank);
 struct ObservabilityResult {
   bool valid = false;   // at least two instants in the window
   int window_samples = 0;
-  double threshold_deg = 0.0;
+  double threshold_sv = 0.0;   // s_th
+  double threshold_deg = 0.0;  // the spread that s_th corresponds to: acos(1 - s_th^2)
   // Without the aid.
   int rank = 3;
   ObservabilityCase observability_case = ObservabilityCase::kNoRotation;
   std::array<double, 6> singular_values{};  // of O / sqrt(N), descending
   std::array<double, 3> spread_deg{};       // of the three weak directions, descending
+  std::array<double, 3> resolution_uT{};    // of the same directions, ascending
   std::vector<StateVec> unobservable_directions;  // unit [T part; dT part] in current body axes
   // With the |T| = B aid.
   int rank_aided = 3;  // the motion's case stays as above; the aid only adds rank
@@ -52,10 +58,10 @@ struct ObservabilityResult {
 class ObservabilityMonitor {
  public:
   // gyro_dt_s: gyro step; mag_rate_hz: measurement rate (sets N = window_s * mag_rate_hz);
-  // gyro_noise_rad_s: per-sample gyro noise (for the threshold's floor);
+  // mag_noise_uT: sigma_M; gyro_noise_rad_s: per-sample gyro noise (for the spread floor);
   // aid_weight = sigma_M / sigma_B (0 without an aid).
   ObservabilityMonitor(const ObservabilitySettings& settings, double gyro_dt_s, double mag_rate_hz,
-                       double gyro_noise_rad_s, double aid_weight);
+                       double mag_noise_uT, double gyro_noise_rad_s, double aid_weight);
 
   void reset();
   // One gyro step. The exact rotation is used whatever the filter's propagation form, so
@@ -67,13 +73,16 @@ class ObservabilityMonitor {
   bool due(double t_s) const { return t_s + 1e-9 >= next_eval_s_; }
   ObservabilityResult evaluate(double t_s, const Vec3& field_body_estimate_uT);
 
-  double threshold_deg() const { return threshold_deg_; }
+  double spread_floor_deg() const { return spread_floor_deg_; }
+  // s_th for a window holding n instants.
+  double threshold_sv(int n) const;
   int capacity() const { return capacity_; }
 
  private:
   ObservabilitySettings settings_;
+  double mag_noise_uT_;
   double aid_weight_;
-  double threshold_deg_;
+  double spread_floor_deg_;
   int capacity_;
   std::vector<Mat3> ring_;
   int head_ = 0;

@@ -222,7 +222,7 @@ void describe(V& v, FieldAidSettings& s) {
 
 struct MagFilterSettings {
   Propagation propagation = Propagation::kExact;  // T_{i+1} = exp(-[w x] dt) T_i, or (E - [w x] dt) T_i
-  double q_uT2 = 2e-5;        // D_pred: variance of the one-step prediction error of T
+  double q_uT2 = 4.2e-6;      // D_pred: magcone-cli tune-q on the default gyro and field
   double r_uT = 0.3;          // sigma_M: magnetometer noise, R = r^2 E
   double p0_range_uT = 800.0; // P0 = range^2 on every state (x0 = 0)
   FieldAidSettings field_aid;
@@ -256,8 +256,9 @@ void describe(V& v, GravityFilterSettings& s) {
 // Observability over a sliding window of the gyro-driven transitions (observability.hpp).
 struct ObservabilitySettings {
   double window_s = 2.0;
-  double min_spread_deg = 2.0;      // rotation a direction needs to count as observable
-  double noise_factor = 3.0;        // threshold >= noise_factor * (gyro-faked rotation)
+  double resolution_uT = 2.0;       // observable = one window pins the direction to this
+  double min_spread_deg = 0.5;      // and the body turned at least this much about it
+  double noise_factor = 3.0;        // spread floor >= noise_factor * (gyro-faked rotation)
   double residual_bias_deg_s = 0.1; // gyro bias left after calibration, for that floor
   double eval_interval_s = 0.1;
 };
@@ -265,8 +266,9 @@ struct ObservabilitySettings {
 template <class V>
 void describe(V& v, ObservabilitySettings& s) {
   v.field("window_s", s.window_s, Meta{"s", 0.05, 600.0, "length of the sliding window of gyro-driven Phi"});
-  v.field("min_spread_deg", s.min_spread_deg, Meta{"deg", 0.01, 90.0, "attitude spread a direction needs in the window to count as observable"});
-  v.field("noise_factor", s.noise_factor, Meta{"1", 0.0, 100.0, "threshold is at least this many times the rotation gyro errors fake in the window"});
+  v.field("resolution_uT", s.resolution_uT, Meta{"uT", 1e-3, 1e4, "a direction is observable when one window would pin it to this 1-sigma, given the magnetometer noise"});
+  v.field("min_spread_deg", s.min_spread_deg, Meta{"deg", 0.0, 90.0, "and when the body turned at least this much about it in the window"});
+  v.field("noise_factor", s.noise_factor, Meta{"1", 0.0, 100.0, "that turn must also exceed this many times the rotation gyro errors fake in the window"});
   v.field("residual_bias_deg_s", s.residual_bias_deg_s, Meta{"deg/s", 0.0, 100.0, "uncalibrated gyro bias assumed in that floor"});
   v.field("eval_interval_s", s.eval_interval_s, Meta{"s", 0.0, 60.0, "how often the window is analysed (0: every sample)"});
 }
