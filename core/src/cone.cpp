@@ -7,8 +7,16 @@ namespace magcone {
 
 namespace {
 
+// The smallest rotation taking m_hat to t_hat: about n = m x t by the angle between them.
+// (Eigen's Quaterniond::FromTwoVectors loses ~eps / (1 + m.t) as the two approach opposite,
+// up to 1e-3 off orthonormal, and its exactly-opposite branch is off by the residual angle.)
+// Here the axis is made exactly normal to m_hat; its direction error (~eps / |m x t|) enters
+// R m_hat multiplied by sin(angle) = |m x t|, so R m_hat = t_hat to round-off at any angle.
 Mat3 base_attitude(const Vec3& m_hat, const Vec3& t_hat) {
-  return Eigen::Quaterniond::FromTwoVectors(m_hat, t_hat).toRotationMatrix();
+  const Vec3 cross = m_hat.cross(t_hat);
+  Vec3 axis = cross - m_hat * m_hat.dot(cross);
+  axis = axis.norm() > 0.0 ? axis.normalized() : m_hat.unitOrthogonal();
+  return rotation_from_rotvec(axis * std::atan2(cross.norm(), m_hat.dot(t_hat)));
 }
 
 }  // namespace
