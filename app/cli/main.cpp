@@ -250,12 +250,8 @@ int cmd_tune_r(int argc, char** argv) {
       if (cols.size() != 3) throw UsageError("--columns: expected three names X,Y,Z, got '" + list + "'");
     }
     const double scale = a.has("--scale") ? parse_double("--scale", a.get("--scale")) : 1.0;
-    const io::CsvTable t = io::read_csv(a.get("--csv"));
-    int idx[3];
-    for (int k = 0; k < 3; ++k) {
-      idx[k] = t.column(cols[k]);
-      if (idx[k] < 0) throw io::CsvError(t.source + ": missing column '" + cols[k] + "'");
-    }
+    const io::CsvTable t = io::read_csv(a.get("--csv"), false, cols);
+    const int idx[3] = {t.column(cols[0]), t.column(cols[1]), t.column(cols[2])};
     for (const auto& row : t.rows) m.emplace_back(row[idx[0]] * scale, row[idx[1]] * scale, row[idx[2]] * scale);
     source = a.get("--csv");
   } else {
@@ -296,7 +292,7 @@ int cmd_presets() {
   for (const auto& e : fs::directory_iterator(assets_dir() / "scenarios", ec))
     if (e.path().extension() == ".json") files.push_back(e.path());
   if (ec) throw io::SettingsError((assets_dir() / "scenarios").string() + ": cannot list presets: " + ec.message());
-  std::sort(files.begin(), files.end());
+  std::sort(files.begin(), files.end(), [](const fs::path& a, const fs::path& b) { return a.stem() < b.stem(); });
   for (const auto& f : files) {
     const Scenario s = io::load_scenario(f.string());
     std::printf("%-18s %s\n", f.stem().string().c_str(), s.description.c_str());

@@ -35,7 +35,7 @@ class TableVisitor {
   template <class E>
   void choice(const char* name, E& v, const Choices<E>& c, const Meta& m) {
     std::string all;
-    for (const auto& [e, n] : c.items) all += std::string(all.empty() ? "" : " \\| ") + n;
+    for (const auto& [e, n] : c.items) all += std::string(all.empty() ? "" : " | ") + n;
     rows.push_back({prefix + name, "", c.name_of(v), all, m.doc});
   }
   template <class S>
@@ -92,11 +92,26 @@ std::vector<SettingRow> settings_rows() {
   return v.rows;
 }
 
+namespace {
+
+// A '|' inside a cell (as in "|T| = B") would end the cell.
+std::string cell(const std::string& text) {
+  std::string out;
+  for (const char ch : text) {
+    if (ch == '|') out += '\\';
+    out += ch;
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string settings_markdown() {
   std::ostringstream os;
   os << "| key | unit | default | range | meaning |\n|---|---|---|---|---|\n";
   for (const auto& r : settings_rows())
-    os << "| `" << r.path << "` | " << r.unit << " | " << r.default_value << " | " << r.range << " | " << r.doc << " |\n";
+    os << "| `" << r.path << "` | " << cell(r.unit) << " | " << cell(r.default_value) << " | " << cell(r.range) << " | "
+       << cell(r.doc) << " |\n";
   return os.str();
 }
 

@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -35,8 +36,10 @@ std::vector<std::string> split(const std::string& line) {
 
 }  // namespace
 
-CsvTable parse_csv(const std::string& text, const std::string& source, bool allow_nan) {
+CsvTable parse_csv(const std::string& text, const std::string& source, bool allow_nan,
+                   const std::vector<std::string>& columns) {
   CsvTable t;
+  std::vector<bool> wanted;
   t.source = source;
   std::istringstream in(text);
   std::string line;
@@ -49,14 +52,21 @@ CsvTable parse_csv(const std::string& text, const std::string& source, bool allo
       for (std::size_t c = 0; c < t.header.size(); ++c)
         if (t.header[c].empty())
           throw CsvError(source + ":" + std::to_string(line_no) + ": column " + std::to_string(c + 1) + " has an empty name");
+      wanted.assign(t.header.size(), columns.empty());
+      for (const auto& name : columns) {
+        const int c = t.column(name);
+        if (c < 0) throw CsvError(source + ": missing column '" + name + "'");
+        wanted[static_cast<std::size_t>(c)] = true;
+      }
       continue;
     }
     const auto cells = split(line);
     if (cells.size() != t.header.size())
       throw CsvError(source + ":" + std::to_string(line_no) + ": expected " + std::to_string(t.header.size()) +
                      " columns, found " + std::to_string(cells.size()));
-    std::vector<double> row(cells.size());
+    std::vector<double> row(cells.size(), std::nan(""));
     for (std::size_t c = 0; c < cells.size(); ++c) {
+      if (!wanted[c]) continue;
       const std::string& cell = cells[c];
       const std::string where = source + ":" + std::to_string(line_no) + ": column " + std::to_string(c + 1) + " (" + t.header[c] + ")";
       if (cell.empty() || cell == "nan" || cell == "NaN" || cell == "NAN") {
@@ -79,12 +89,14 @@ CsvTable parse_csv(const std::string& text, const std::string& source, bool allo
   return t;
 }
 
-CsvTable read_csv(const std::string& path, bool allow_nan) {
+CsvTable read_csv(const std::string& path, bool allow_nan, const std::vector<std::string>& columns) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw CsvError(path + ": cannot open file (no such file)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw CsvError(path + ": cannot open file");
   std::stringstream ss;
   ss << in.rdbuf();
-  return parse_csv(ss.str(), path, allow_nan);
+  return parse_csv(ss.str(), path, allow_nan, columns);
 }
 
 }  // namespace magcone::io

@@ -2,18 +2,64 @@
 #include "magcone/io/scenario_io.hpp"
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <functional>
+#include <iterator>
 #include <ostream>
 #include <sstream>
 
 namespace magcone::io {
 
+namespace {
+
+// Tracks the key path while nlohmann parses, so that a number the parser itself rejects
+// (1e999 overflows to infinity: out_of_range 406) can be reported with its key path.
+class KeyPathTracker {
+ public:
+  bool operator()(int, Json::parse_event_t event, Json& parsed) {
+    switch (event) {
+      case Json::parse_event_t::object_start: stack_.push_back({false, "", 0}); break;
+      case Json::parse_event_t::array_start: stack_.push_back({true, "", 0}); break;
+      case Json::parse_event_t::key: if (!stack_.empty()) stack_.back().key = parsed.get<std::string>(); break;
+      case Json::parse_event_t::value: element_done(); break;
+      case Json::parse_event_t::object_end:
+      case Json::parse_event_t::array_end:
+        if (!stack_.empty()) stack_.pop_back();
+        element_done();
+        break;
+    }
+    return true;
+  }
+  std::string path() const {
+    std::string p;
+    for (const Level& l : stack_) p += l.array ? "[" + std::to_string(l.done) + "]" : (p.empty() ? "" : ".") + l.key;
+    return p.empty() ? "(top level)" : p;
+  }
+
+ private:
+  struct Level {
+    bool array;
+    std::string key;
+    std::size_t done;  // array elements completed so far = index of the one being parsed
+  };
+  void element_done() {
+    if (!stack_.empty() && stack_.back().array) ++stack_.back().done;
+  }
+  std::vector<Level> stack_;
+};
+
+}  // namespace
+
 Scenario parse_scenario(const std::string& text, const std::string& source) {
   Json j;
+  KeyPathTracker tracker;
   try {
-    j = Json::parse(text);
+    j = Json::parse(text, std::ref(tracker));
   } catch (const Json::parse_error& e) {
     throw SettingsError(source + ": malformed JSON (byte " + std::to_string(e.byte) + "): " + e.what());
+  } catch (const Json::out_of_range& e) {  // 1e999 and the like
+    throw SettingsError(source + ": " + tracker.path() + ": must be finite (" + e.what() + ")");
   }
   Scenario s;
   try {
@@ -31,6 +77,8 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
 }
 
 Scenario load_scenario(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw SettingsError(path + ": cannot open scenario file (no such file)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SettingsError(path + ": cannot open scenario file");
   std::stringstream ss;
@@ -93,14 +141,18 @@ Scenario apply_override(const Scenario& s, const std::string& assignment) {
     value = Json::parse(text);
   } catch (const Json::parse_error&) {
     value = text;  // a bare word such as first_order
+  } catch (const Json::out_of_range& e) {  // 1e999 and the like
+    throw SettingsError("--set " + assignment + ": " + path + ": must be finite (" + e.what() + ")");
   }
   Json root = to_json(s);
   Json* node = &root;
   std::string walked;
   const auto tokens = split_path(path);
   if (tokens.empty()) throw SettingsError("--set " + assignment + ": empty key");
+  Json* parent = nullptr;
   for (std::size_t t = 0; t < tokens.size(); ++t) {
     const PathToken& tok = tokens[t];
+    parent = node;
     const bool last = t + 1 == tokens.size();
     if (tok.index >= 0) {
       walked += "[" + std::to_string(tok.index) + "]";
@@ -117,6 +169,17 @@ Scenario apply_override(const Scenario& s, const std::string& assignment) {
     }
   }
   *node = value;
+  // A segment's keys depend on its type: when the type changes, drop the keys the new type
+  // does not use (written for the old type), so that e.g. "motion.segments[0].type=static"
+  // works on a spin segment. A bad type name is left for from_json to report below.
+  if (tokens.size() >= 3 && tokens.back().key == "type" && tokens[tokens.size() - 2].index >= 0 &&
+      tokens[tokens.size() - 3].key == "segments" && parent->is_object()) {
+    try {
+      const Json keep = to_json(from_json<MotionSegment>(Json{{"type", value}}));
+      for (auto it = parent->begin(); it != parent->end();) it = keep.contains(it.key()) ? std::next(it) : parent->erase(it);
+    } catch (const SettingsError&) {
+    }
+  }
   try {
     Scenario out = from_json<Scenario>(root);
     const auto problems = validate(out);
@@ -160,12 +223,14 @@ Json nullable(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 Json observability_to_json(const ObservabilityResult& r) {
   return Json{{"valid", r.valid},
               {"window_samples", r.window_samples},
+              {"threshold_sv", r.threshold_sv},
               {"threshold_deg", r.threshold_deg},
               {"rank", r.rank},
               {"case", case_name(r.observability_case)},
               {"case_description", case_description(r.observability_case)},
               {"singular_values", arr(r.singular_values)},
               {"spread_deg", arr(r.spread_deg)},
+              {"resolution_uT", arr(r.resolution_uT)},
               {"unobservable_directions", directions(r.unobservable_directions)},
               {"rank_aided", r.rank_aided},
               {"singular_values_aided", arr(r.singular_values_aided)},

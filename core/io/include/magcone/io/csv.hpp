@@ -25,7 +25,10 @@ struct CsvTable {
 };
 
 // allow_nan: accept "nan"/"NaN" and empty cells as NaN (for recordings with gaps).
-CsvTable read_csv(const std::string& path, bool allow_nan = false);
-CsvTable parse_csv(const std::string& text, const std::string& source, bool allow_nan = false);
+// columns: when not empty, only these columns are parsed (a missing one is an error) and
+// every other cell is left NaN unread, so text columns elsewhere in the file do no harm.
+CsvTable read_csv(const std::string& path, bool allow_nan = false, const std::vector<std::string>& columns = {});
+CsvTable parse_csv(const std::string& text, const std::string& source, bool allow_nan = false,
+                   const std::vector<std::string>& columns = {});
 
 }  // namespace magcone::io

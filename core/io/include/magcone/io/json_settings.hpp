@@ -71,7 +71,10 @@ class JsonWriter {
 class JsonReader {
  public:
   JsonReader(const Json& json, std::string path) : json_(json), path_(std::move(path)) {
-    if (!json_.is_object()) fail(path_.empty() ? "(top level)" : path_.substr(0, path_.size() - 1), "must be a JSON object");
+    // path_ ends in "." ("gyro.", "motion.segments[0]."); fail() would prefix it a second time.
+    if (!json_.is_object())
+      throw SettingsError((path_.empty() ? std::string("(top level)") : path_.substr(0, path_.size() - 1)) +
+                          ": must be a JSON object");
   }
 
   void field(const char* name, double& v, const Meta& m) {
