@@ -1,0 +1,128 @@
+// magcone-bench: speed of the estimator (Google Benchmark).
+//   BM_MagFilterStep     predict + update of the [T; dT] filter (ns per sample)
+//   BM_Pipeline          Estimator::step: transition, both channels, attitude (ns per sample)
+//   BM_ScenarioRun       a whole simulated scenario, truth + sensors + filter + monitor +
+//                        metrics (samples per second)
+// --check: after the run, fail (exit 1) unless the pipeline is under kPipelineTargetNs.
+// Inputs are pre-generated from a tumbling scenario so only the estimator is timed.
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <cstring>
+#include <unistd.h>
+#include <string>
+#include <vector>
+
+#include "magcone/estimator.hpp"
+#include "magcone/simulation.hpp"
+
+namespace {
+
+using namespace magcone;
+
+constexpr double kPipelineTargetNs = 250.0;
+
+Scenario tumble_scenario(double duration_s) {
+  Scenario s;
+  s.duration_s = duration_s;
+  s.motion.segments[0].type = SegmentType::kTumble;
+  s.motion.segments[0].rate_deg_s = 40.0;
+  s.motion.segments[0].rate2_deg_s = 25.0;
+  return s;
+}
+
+const std::vector<SensorSample>& samples() {
+  static const std::vector<SensorSample> v = [] {
+    Simulation sim(tumble_scenario(100.0));
+    std::vector<SensorSample> out;
+    while (sim.step()) out.push_back(sim.snapshot().sensors);
+    return out;
+  }();
+  return v;
+}
+
+void BM_MagFilterStep(benchmark::State& state) {
+  const auto& in = samples();
+  const Scenario s;
+  MagFilter f(s.filter, s.earth_field.magnitude_uT);
+  std::size_t i = 1;
+  for (auto _ : state) {
+    const SensorSample& x = in[i];
+    f.predict(body_vector_transition(x.gyro_body_rad_s, x.dt_s, Propagation::kExact));
+    f.update(x.mag_body_uT);
+    benchmark::DoNotOptimize(f.x().data());
+    if (++i == in.size()) i = 1;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_MagFilterStep);
+
+void BM_Pipeline(benchmark::State& state) {
+  const auto& in = samples();
+  const Scenario s;
+  Estimator e(s.filter, s.gravity_filter, 0.0, s.earth_field.magnitude_uT, rad(s.earth_field.inclination_deg));
+  std::size_t i = 1;
+  for (auto _ : state) {
+    e.step(in[i]);
+    benchmark::DoNotOptimize(e.attitude().euler.yaw_rad);
+    if (++i == in.size()) i = 1;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_Pipeline);
+
+void BM_ScenarioRun(benchmark::State& state) {
+  const Scenario s = tumble_scenario(60.0);
+  std::size_t n = 0;
+  for (auto _ : state) {
+    Simulation sim(s);
+    sim.run();
+    n += sim.samples();
+    benchmark::DoNotOptimize(sim.summary().heading_err_final_rms_deg);
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(n));
+}
+BENCHMARK(BM_ScenarioRun)->Unit(benchmark::kMillisecond);
+
+// Collects per-item times so --check can compare them with the targets.
+class CheckingReporter : public benchmark::ConsoleReporter {
+ public:
+  CheckingReporter() : ConsoleReporter(isatty(fileno(stdout)) ? OO_ColorTabular : OO_Tabular) {}
+  double pipeline_ns = -1.0;
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& r : runs)
+      if (r.benchmark_name() == "BM_Pipeline" && r.iterations > 0)
+        pipeline_ns = r.GetAdjustedRealTime() * 1e9 / benchmark::GetTimeUnitMultiplier(r.time_unit);
+    ConsoleReporter::ReportRuns(runs);
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool check = false;
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--check") == 0)
+      check = true;
+    else
+      args.push_back(argv[i]);
+  }
+  int n = static_cast<int>(args.size());
+  benchmark::Initialize(&n, args.data());
+  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 2;
+  CheckingReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  if (check) {
+    if (reporter.pipeline_ns < 0.0) {
+      std::fprintf(stderr, "magcone-bench --check: BM_Pipeline did not run\n");
+      return 1;
+    }
+    const bool ok = reporter.pipeline_ns < kPipelineTargetNs;
+    std::printf("check: full pipeline %.1f ns/sample (target < %.0f ns): %s\n", reporter.pipeline_ns,
+                kPipelineTargetNs, ok ? "ok" : "FAILED");
+    return ok ? 0 : 1;
+  }
+  return 0;
+}

@@ -1,0 +1,97 @@
+// Attitude from gravity and field (paper's (1)-(3)): tilt, tilt-compensated heading, raw heading with hard iron.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "magcone/attitude.hpp"
+#include "magcone/conventions.hpp"
+#include "magcone/rng.hpp"
+
+namespace magcone {
+namespace {
+
+constexpr double kDeclination_rad = 0.12;  // ~7 deg east
+
+Vec3 field_nav_uT() { return field_nav_from_angles(50.0, rad(66.0), kDeclination_rad); }
+Vec3 gravity_body(const Mat3& C) { return C.transpose() * Vec3(0.0, 0.0, kStandardGravity_m_s2); }
+
+EulerZYX random_euler(Rng& rng, double max_pitch_deg) {
+  return {rng.uniform(-kPi, kPi), rad(rng.uniform(-max_pitch_deg, max_pitch_deg)), rng.uniform(-kPi, kPi)};
+}
+
+TEST(Attitude, TiltFromGravityRecoversPitchAndRoll) {
+  Rng rng(601);
+  for (int i = 0; i < 2000; ++i) {
+    const EulerZYX e = random_euler(rng, 85.0);
+    const Tilt t = tilt_from_gravity(gravity_body(C_nav_body_from_euler(e)));
+    EXPECT_NEAR(t.pitch_rad, e.pitch_rad, 1e-12) << i;
+    EXPECT_NEAR(wrap_pi(t.roll_rad - e.roll_rad), 0.0, 1e-12) << i;
+    EXPECT_NEAR(t.sin_pitch, std::sin(e.pitch_rad), 1e-12);
+    EXPECT_NEAR(t.cos_pitch, std::cos(e.pitch_rad), 1e-12);
+    EXPECT_NEAR(t.sin_roll, std::sin(e.roll_rad), 1e-12);
+    EXPECT_NEAR(t.cos_roll, std::cos(e.roll_rad), 1e-12);
+  }
+  // Only the direction of gravity matters.
+  const Vec3 G = gravity_body(C_nav_body_from_euler({0.0, 0.3, -0.4}));
+  EXPECT_NEAR(tilt_from_gravity(3.0 * G).pitch_rad, 0.3, 1e-14);
+  EXPECT_NEAR(tilt_from_gravity(3.0 * G).roll_rad, -0.4, 1e-14);
+}
+
+TEST(Attitude, AttitudeFromVectorsRecoversEulerAnglesIncludingDeclination) {
+  Rng rng(602);
+  const Vec3 T_nav = field_nav_uT();
+  for (int i = 0; i < 2000; ++i) {
+    const EulerZYX e = random_euler(rng, 85.0);
+    const Mat3 C = C_nav_body_from_euler(e);
+    const Vec3 T_body_uT = C.transpose() * T_nav;
+    const AttitudeEstimate a = attitude_from_vectors(gravity_body(C), T_body_uT, T_body_uT, kDeclination_rad);
+    EXPECT_NEAR(wrap_pi(a.euler.yaw_rad - e.yaw_rad), 0.0, 1e-10) << i;
+    EXPECT_NEAR(a.euler.pitch_rad, e.pitch_rad, 1e-12) << i;
+    EXPECT_NEAR(wrap_pi(a.euler.roll_rad - e.roll_rad), 0.0, 1e-12) << i;
+    EXPECT_NEAR(wrap_pi(a.heading_raw_rad - e.yaw_rad), 0.0, 1e-10) << i;  // no hard iron here
+  }
+}
+
+TEST(Attitude, MagneticHeadingMatchesMethodFormula) {
+  Rng rng(603);
+  for (int i = 0; i < 1000; ++i) {
+    const double pitch = rad(rng.uniform(-85.0, 85.0)), roll = rng.uniform(-kPi, kPi);
+    const Vec3 T = rng.normal3(30.0);
+    const Tilt tilt = tilt_from_gravity(gravity_body(C_nav_body_from_euler({0.7, pitch, roll})));
+    // method.md: X_h = T_x cos(theta) + T_y sin(phi) sin(theta) + T_z cos(phi) sin(theta),
+    //            Y_h = T_y cos(phi) - T_z sin(phi),  psi = atan2(-Y_h, X_h).
+    const double X_h = T.x() * std::cos(pitch) + T.y() * std::sin(roll) * std::sin(pitch) + T.z() * std::cos(roll) * std::sin(pitch);
+    const double Y_h = T.y() * std::cos(roll) - T.z() * std::sin(roll);
+    EXPECT_NEAR(wrap_pi(magnetic_heading(T, tilt) - std::atan2(-Y_h, X_h)), 0.0, 1e-12) << i;
+  }
+  // Level, nose 40 deg east of magnetic north, field (H, 0, Z) in the magnetic frame.
+  const double yaw = rad(40.0);
+  const Vec3 T_body = C_nav_body_from_euler({yaw, 0.0, 0.0}).transpose() * Vec3(20.0, 0.0, 45.0);
+  EXPECT_NEAR(magnetic_heading(T_body, tilt_from_gravity(Vec3(0.0, 0.0, 9.8))), yaw, 1e-14);
+}
+
+TEST(Attitude, RawHeadingWithHardIronIsTheHeadingOfTheOffsetReading) {
+  Rng rng(604);
+  const Vec3 T_nav = field_nav_uT();
+  const Vec3 hard_iron_uT(15.0, -10.0, 25.0);
+  double sum_sq_raw_error = 0.0;
+  const int n = 1000;
+  for (int i = 0; i < n; ++i) {
+    const EulerZYX e = random_euler(rng, 85.0);
+    const Mat3 C = C_nav_body_from_euler(e);
+    const Vec3 T_body_uT = C.transpose() * T_nav;
+    const Vec3 raw_uT = T_body_uT + hard_iron_uT;
+    const Vec3 G = gravity_body(C);
+    const AttitudeEstimate a = attitude_from_vectors(G, T_body_uT, raw_uT, kDeclination_rad);
+    // The compensated heading is still the truth; the raw one is the offset reading's heading.
+    EXPECT_NEAR(wrap_pi(a.euler.yaw_rad - e.yaw_rad), 0.0, 1e-10) << i;
+    const double expected_raw = wrap_pi(magnetic_heading(raw_uT, tilt_from_gravity(G)) + kDeclination_rad);
+    EXPECT_NEAR(wrap_pi(a.heading_raw_rad - expected_raw), 0.0, 1e-14) << i;
+    sum_sq_raw_error += std::pow(wrap_pi(a.heading_raw_rad - e.yaw_rad), 2);
+  }
+  // A 32 uT hard iron against a 20 uT horizontal field: tens of degrees of heading error.
+  EXPECT_GT(deg(std::sqrt(sum_sq_raw_error / n)), 20.0);
+}
+
+}  // namespace
+}  // namespace magcone

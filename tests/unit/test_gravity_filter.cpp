@@ -1,0 +1,155 @@
+// Gravity channel: convergence to the true gravity vector and equality with a dense 3x3 Kalman filter.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "magcone/gravity_filter.hpp"
+#include "magcone/mag_filter.hpp"
+#include "magcone/motion.hpp"
+#include "magcone/rng.hpp"
+#include "magcone/sensors.hpp"
+
+namespace magcone {
+namespace {
+
+// The full 3x3 filter of the header's model, for reference.
+struct DenseGravityKalman {
+  double q, r;
+  Vec3 G = Vec3::Zero();
+  Mat3 P;
+  explicit DenseGravityKalman(const GravityFilterSettings& s) : q(s.q_m_s2_sq), r(s.r_m_s2) {
+    P = Mat3::Identity() * s.p0_range_m_s2 * s.p0_range_m_s2;
+  }
+  void predict(const Mat3& A) {
+    G = A * G;
+    P = A * P * A.transpose() + q * Mat3::Identity();
+  }
+  void update(const Vec3& accel_body_m_s2) {
+    const Mat3 S = P + r * r * Mat3::Identity();
+    const Mat3 K = P * S.inverse();
+    G = G + K * (-accel_body_m_s2 - G);
+    P = (Mat3::Identity() - K) * P;
+  }
+};
+
+MotionSettings tumble() {
+  MotionSettings m;
+  m.initial_euler_deg = Vec3(30.0, 10.0, -5.0);
+  MotionSegment seg;
+  seg.type = SegmentType::kTumble;
+  seg.duration_s = 1e3;
+  seg.axis_body = Vec3(0.2, 1.0, 0.3);
+  seg.rate_deg_s = 60.0;
+  seg.axis2_body = Vec3(1.0, -0.4, 0.6);
+  seg.rate2_deg_s = -25.0;
+  m.segments = {seg};
+  return m;
+}
+
+struct GravityRun {
+  double final_error_m_s2 = 0.0;
+  double final_angle_deg = 0.0;
+  double worst_rel_G = 0.0, worst_rel_P = 0.0, worst_anisotropy = 0.0;
+};
+
+// 20 s of a tumble at 100 Hz, accelerometer at 50 Hz; the filter and the dense reference
+// get the same inputs.
+GravityRun run(const GyroSettings& gyro, const AccelerometerSettings& accel) {
+  const MotionProfile motion(tumble());
+  SensorSimulator sensors(gyro, accel, MagnetometerSettings{}, Vec3(20.0, 0.0, 45.0));
+  const GravityFilterSettings gs;
+  GravityFilter filter(gs);
+  DenseGravityKalman ref(gs);
+  Rng rng(501);
+  const double dt_s = 0.01;
+  GravityRun out;
+  Mat3 C_prev = motion.at(0.0).C_nav_body;
+  for (int k = 0; k <= 2000; ++k) {
+    const double t_s = k * dt_s;
+    const Mat3 C_now = motion.at(t_s).C_nav_body;
+    const SensorSample s = sensors.sample(t_s, k == 0 ? 0.0 : dt_s, C_prev, C_now, rng);
+    if (s.dt_s > 0.0) {
+      const Mat3 A = body_vector_transition(s.gyro_body_rad_s, s.dt_s, Propagation::kExact);
+      filter.predict(A);
+      ref.predict(A);
+    }
+    if (s.has_accel) {
+      filter.update(s.accel_body_m_s2);
+      ref.update(s.accel_body_m_s2);
+    }
+    if (ref.G.norm() > 0.0) out.worst_rel_G = std::max(out.worst_rel_G, (filter.gravity_body_m_s2() - ref.G).norm() / ref.G.norm());
+    out.worst_rel_P = std::max(out.worst_rel_P, (filter.P() - ref.P).norm() / ref.P.norm());
+    const double p = ref.P.trace() / 3.0;
+    out.worst_anisotropy = std::max(out.worst_anisotropy, (ref.P - p * Mat3::Identity()).norm() / p);
+    C_prev = C_now;
+  }
+  const Vec3 G_true = C_prev.transpose() * Vec3(0.0, 0.0, kStandardGravity_m_s2);
+  out.final_error_m_s2 = (filter.gravity_body_m_s2() - G_true).norm();
+  out.final_angle_deg = deg(angle_between(filter.gravity_body_m_s2(), G_true));
+  return out;
+}
+
+TEST(GravityFilter, ConvergesToTrueGravityNoiseFree) {
+  GyroSettings gyro;
+  gyro.noise_deg_s = 0.0;
+  AccelerometerSettings accel;
+  accel.rate_hz = 50.0;
+  accel.noise_m_s2 = 0.0;
+  const GravityRun r = run(gyro, accel);
+  EXPECT_LT(r.final_error_m_s2, 1e-6);
+}
+
+TEST(GravityFilter, ConvergesToTrueGravityWithNoise) {
+  GyroSettings gyro;  // 0.05 deg/s noise
+  AccelerometerSettings accel;
+  accel.rate_hz = 50.0;  // 0.02 m/s^2 noise
+  const GravityRun r = run(gyro, accel);
+  EXPECT_LT(r.final_error_m_s2, 0.02);
+  EXPECT_LT(r.final_angle_deg, 0.1);
+}
+
+TEST(GravityFilter, IsotropicCovarianceEqualsDenseFilter) {
+  GyroSettings gyro;
+  AccelerometerSettings accel;
+  accel.rate_hz = 50.0;
+  const GravityRun r = run(gyro, accel);
+  // With P0, Q, R multiples of E and A a rotation, the dense filter's P stays p E ...
+  EXPECT_LT(r.worst_anisotropy, 1e-12);
+  // ... and the scalar filter reproduces it and its estimate.
+  EXPECT_LT(r.worst_rel_P, 1e-12);
+  EXPECT_LT(r.worst_rel_G, 1e-12);
+}
+
+TEST(GravityFilter, ScalarVarianceRecursion) {
+  GravityFilterSettings s;
+  s.q_m_s2_sq = 1e-4;
+  s.r_m_s2 = 0.5;
+  s.p0_range_m_s2 = 10.0;
+  GravityFilter f(s);
+  EXPECT_DOUBLE_EQ(f.variance_m2_s4(), 100.0);
+  EXPECT_EQ(f.gravity_body_m_s2().norm(), 0.0);
+  // Update: k = p / (p + r^2), G = k * G_meas, p = (1 - k) p.
+  f.update(Vec3(0.0, 0.0, -9.8));
+  const double k = 100.0 / (100.0 + 0.25);
+  EXPECT_NEAR(f.variance_m2_s4(), (1.0 - k) * 100.0, 1e-12);
+  EXPECT_LT((f.gravity_body_m_s2() - k * Vec3(0.0, 0.0, 9.8)).norm(), 1e-12);
+  // Exact rotation: p + q, G rotated.
+  const double p1 = f.variance_m2_s4();
+  const Mat3 A = body_vector_transition(Vec3(0.5, -0.2, 0.1), 0.01, Propagation::kExact);
+  const Vec3 G1 = f.gravity_body_m_s2();
+  f.predict(A);
+  EXPECT_NEAR(f.variance_m2_s4(), p1 + 1e-4, 1e-14);
+  EXPECT_LT((f.gravity_body_m_s2() - A * G1).norm(), 1e-14);
+  // First order: tr(A A^T) / 3 = 1 + 2 |theta|^2 / 3.
+  const Vec3 theta = Vec3(0.5, -0.2, 0.1) * 0.01;
+  const double p2 = f.variance_m2_s4();
+  f.predict(body_vector_transition(Vec3(0.5, -0.2, 0.1), 0.01, Propagation::kFirstOrder));
+  EXPECT_NEAR(f.variance_m2_s4(), p2 * (1.0 + 2.0 * theta.squaredNorm() / 3.0) + 1e-4, 1e-14);
+  EXPECT_EQ((f.P() - f.variance_m2_s4() * Mat3::Identity()).norm(), 0.0);
+  f.reset();
+  EXPECT_DOUBLE_EQ(f.variance_m2_s4(), 100.0);
+  EXPECT_EQ(f.gravity_body_m_s2().norm(), 0.0);
+}
+
+}  // namespace
+}  // namespace magcone

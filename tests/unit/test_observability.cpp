@@ -1,0 +1,217 @@
+// Observability over the sliding window (observability.hpp): the paper's three cases, the
+// unobservable direction [a; -a], the |T| = B aid, and a threshold tied to gyro noise.
+#include <Eigen/SVD>
+
+#include "magcone/observability.hpp"
+#include "test_support.hpp"
+
+namespace magcone {
+namespace {
+
+// Feeds a monitor with gyro readings of a given motion and returns its evaluation.
+constexpr double kMagNoise_uT = 0.3;
+
+// Gyro samples from from_s to seconds (100 Hz), a magnetometer instant at each.
+ObservabilityResult observe(const MotionSettings& motion, double seconds, double noise_rad_s,
+                            const Vec3& field_body_uT, double aid_weight, double from_s = 0.0) {
+  ObservabilitySettings settings;
+  const double dt = 0.01;
+  ObservabilityMonitor monitor(settings, dt, 100.0, kMagNoise_uT, noise_rad_s, aid_weight);
+  const MotionProfile profile(motion);
+  Rng rng(3);
+  const int first = static_cast<int>(std::lround(from_s / dt));
+  Mat3 C_prev = profile.at(first * dt).C_nav_body;
+  monitor.push_measurement();
+  const int steps = static_cast<int>(std::lround(seconds / dt));
+  for (int k = first + 1; k <= steps; ++k) {
+    const Mat3 C = profile.at(k * dt).C_nav_body;
+    const Vec3 w = mean_body_rate(C_prev, C, dt) + rng.normal3(noise_rad_s);
+    monitor.push_gyro(w, dt);
+    monitor.push_measurement();
+    C_prev = C;
+  }
+  return monitor.evaluate(steps * dt, field_body_uT);
+}
+
+MotionSettings one_segment(SegmentType type, const Vec3& axis = Vec3::UnitX()) {
+  MotionSettings m;
+  m.initial_euler_deg = Vec3(30, 10, -5);
+  m.segments[0].type = type;
+  m.segments[0].axis_body = axis;
+  m.segments[0].rate_deg_s = type == SegmentType::kTumble ? 40.0 : 30.0;  // as the presets
+  m.segments[0].axis2_body = Vec3::UnitZ();
+  m.segments[0].rate2_deg_s = 25.0;
+  return m;
+}
+
+const Vec3 kField(20.0, -5.0, 45.0);
+
+TEST(Observability, AtRestRankIsThreeWithThreeUnobservableDirections) {
+  const auto r = observe(one_segment(SegmentType::kStatic), 5.0, rad(0.05), kField, 0.0);
+  ASSERT_TRUE(r.valid);
+  EXPECT_EQ(r.rank, 3);
+  EXPECT_EQ(r.observability_case, ObservabilityCase::kNoRotation);
+  ASSERT_EQ(r.unobservable_directions.size(), 3u);
+  // Each unobservable direction is [v; -v]/sqrt(2): T and dT move oppositely.
+  for (const StateVec& d : r.unobservable_directions) {
+    EXPECT_NEAR(d.norm(), 1.0, 1e-12);
+    EXPECT_LT((d.head<3>() + d.tail<3>()).norm(), 1e-3);  // up to the gyro noise's turning
+  }
+  // The three "sum" singular values are sqrt(2); the others are ~0.
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(r.singular_values[i], std::sqrt(2.0), 1e-6);
+  for (int i = 3; i < 6; ++i) EXPECT_LT(r.singular_values[i], 1e-3);
+}
+
+TEST(Observability, PlainNumericalRankIsFooledByGyroNoiseAtRest) {
+  // The reason for a physical threshold: with gyro noise the stacked observability matrix
+  // [H; H Phi_1; ...] has full numerical rank at rest although nothing turned.
+  const double dt = 0.01, noise = rad(0.05);
+  Rng rng(5);
+  Eigen::MatrixXd O(600, 6);
+  Mat3 Pi = Mat3::Identity();
+  for (int k = 0; k < 200; ++k) {
+    O.block<3, 3>(3 * k, 0) = Pi;
+    O.block<3, 3>(3 * k, 3) = Mat3::Identity();
+    Pi = rotation_from_rotvec(-rng.normal3(noise) * dt) * Pi;
+  }
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(O);
+  EXPECT_EQ(svd.rank(), 6);  // Eigen's default threshold: round-off level
+  // ...while the monitor, with the same kind of data, says 3.
+  EXPECT_EQ(observe(one_segment(SegmentType::kStatic), 2.0, noise, kField, 0.0).rank, 3);
+}
+
+TEST(Observability, SingleAxisSpinIsRankFiveWithDirectionAMinusA) {
+  for (const Vec3& axis : {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1), Vec3(1, 1, 0).normalized()}) {
+    const auto r = observe(one_segment(SegmentType::kSpin, axis), 5.0, rad(0.05), kField, 0.0);
+    EXPECT_EQ(r.rank, 5) << axis.transpose();
+    EXPECT_EQ(r.observability_case, ObservabilityCase::kSingleAxis);
+    ASSERT_EQ(r.unobservable_directions.size(), 1u);
+    StateVec expected;
+    expected << axis, -axis;
+    expected /= std::sqrt(2.0);
+    EXPECT_LT(test::distance_up_to_sign(r.unobservable_directions[0], expected), 1e-3) << axis.transpose();
+  }
+}
+
+TEST(Observability, ChangingAxisIsRankSix) {
+  const auto r = observe(one_segment(SegmentType::kTumble), 5.0, rad(0.05), kField, 0.0);
+  EXPECT_EQ(r.rank, 6);
+  EXPECT_EQ(r.observability_case, ObservabilityCase::kChangingAxis);
+  EXPECT_TRUE(r.unobservable_directions.empty());
+  for (double spread : r.spread_deg) EXPECT_GT(spread, r.threshold_deg);
+}
+
+TEST(Observability, FieldMagnitudeAidMakesSingleAxisObservable) {
+  const auto plain = observe(one_segment(SegmentType::kSpin), 5.0, rad(0.05), kField, 0.0);
+  const auto aided = observe(one_segment(SegmentType::kSpin), 5.0, rad(0.05), kField, 0.3 / 0.5);
+  EXPECT_EQ(plain.rank_aided, 5);  // no aid weight: nothing gained
+  EXPECT_EQ(aided.rank, 5);        // the motion is still single-axis...
+  EXPECT_EQ(aided.rank_aided, 6);  // ...but |T| = B pins the missing direction
+  EXPECT_TRUE(aided.unobservable_directions_aided.empty());
+}
+
+TEST(Observability, AidCannotHelpWhenTheFieldIsPerpendicularToTheSpinAxis) {
+  // |T| does not change to first order with T_a when T_a = 0: d|T| = t . dT.
+  const Vec3 field_perpendicular_to_x(0.0, 20.0, 45.0);
+  const auto r = observe(one_segment(SegmentType::kSpin), 5.0, rad(0.05), field_perpendicular_to_x, 0.6);
+  EXPECT_EQ(r.rank_aided, 5);
+}
+
+TEST(Observability, AidAtRestAddsOnlyTheFieldDirection) {
+  const auto r = observe(one_segment(SegmentType::kStatic), 5.0, rad(0.05), kField, 0.6);
+  EXPECT_EQ(r.rank, 3);
+  EXPECT_EQ(r.rank_aided, 4);
+}
+
+TEST(Observability, SlowRotationIsBelowTheThreshold) {
+  // 0.5 deg/s for a 2 s window turns the body by 1 deg: below the 2 deg threshold.
+  MotionSettings slow = one_segment(SegmentType::kSpin);
+  slow.segments[0].rate_deg_s = 0.5;
+  EXPECT_EQ(observe(slow, 5.0, rad(0.05), kField, 0.0).rank, 3);
+  slow.segments[0].rate_deg_s = 10.0;
+  EXPECT_EQ(observe(slow, 5.0, rad(0.05), kField, 0.0).rank, 5);
+}
+
+TEST(Observability, ThresholdFollowsMagnetometerNoiseWindowAndGyroNoise) {
+  ObservabilitySettings s;
+  // Resolution term: sigma_M / (sqrt(N) resolution) = 0.3 / (sqrt(200) * 2).
+  const ObservabilityMonitor quiet(s, 0.01, 100.0, 0.3, rad(0.05), 0.0);
+  EXPECT_NEAR(quiet.threshold_sv(200), 0.3 / (std::sqrt(200.0) * 2.0), 1e-12);
+  // A noisier magnetometer needs more turning; a longer window less.
+  const ObservabilityMonitor noisy_mag(s, 0.01, 100.0, 3.0, rad(0.05), 0.0);
+  EXPECT_NEAR(noisy_mag.threshold_sv(200), 10.0 * quiet.threshold_sv(200), 1e-12);
+  EXPECT_LT(quiet.threshold_sv(2000), quiet.threshold_sv(200));
+  // Spread floor: 3 * (sigma_w dt sqrt(200) + 0.1 deg/s * 2 s), here 3 * (4.24 + 0.2) deg.
+  const ObservabilityMonitor noisy_gyro(s, 0.01, 100.0, 0.3, rad(30.0), 0.0);
+  EXPECT_NEAR(noisy_gyro.spread_floor_deg(), 3.0 * (30.0 * 0.01 * std::sqrt(200.0) + 0.2), 1e-9);
+  EXPECT_NEAR(noisy_gyro.threshold_sv(200), std::sqrt(1.0 - std::cos(rad(noisy_gyro.spread_floor_deg()))), 1e-12);
+  EXPECT_NEAR(quiet.spread_floor_deg(), std::max(s.min_spread_deg, 3.0 * (0.05 * 0.01 * std::sqrt(200.0) + 0.2)), 1e-12);
+  s.residual_bias_deg_s = 0.0;
+  const ObservabilityMonitor calibrated(s, 0.01, 100.0, 0.3, rad(0.05), 0.0);
+  EXPECT_DOUBLE_EQ(calibrated.spread_floor_deg(), s.min_spread_deg);
+}
+
+TEST(Observability, ResolutionIsSigmaOverRootNTimesSingularValue) {
+  const auto r = observe(one_segment(SegmentType::kTumble), 5.0, rad(0.05), kField, 0.0);
+  ASSERT_EQ(r.window_samples, 200);
+  for (int j = 0; j < 3; ++j)
+    EXPECT_NEAR(r.resolution_uT[j], kMagNoise_uT / (std::sqrt(200.0) * r.singular_values[3 + j]), 1e-9);
+  EXPECT_LT(r.resolution_uT[2], ObservabilitySettings{}.resolution_uT);
+  // Singular values are reported in descending order.
+  for (int i = 0; i + 1 < 6; ++i) EXPECT_GE(r.singular_values[i], r.singular_values[i + 1]);
+}
+
+TEST(Observability, SpreadMatchesTheRotationAngleForAFullTurn) {
+  // A window holding exactly one full turn about x: mean rotation in the y-z plane is 0,
+  // so the spread of those directions is 90 deg, and along x it is 0.
+  MotionSettings m = one_segment(SegmentType::kSpin);
+  m.segments[0].rate_deg_s = 180.0;  // 360 deg in the 2 s window
+  const auto r = observe(m, 4.0, 0.0, kField, 0.0);
+  EXPECT_NEAR(r.spread_deg[0], 90.0, 1.0);
+  EXPECT_NEAR(r.spread_deg[1], 90.0, 1.0);
+  EXPECT_NEAR(r.spread_deg[2], 0.0, 1e-3);
+}
+
+TEST(Observability, WindowSlidesFromSpinToRest) {
+  // After 3 s of rest following a spin, the 2 s window sees only rest again.
+  MotionSettings m = one_segment(SegmentType::kSpin);
+  m.segments[0].duration_s = 5.0;
+  MotionSegment rest;
+  rest.type = SegmentType::kStatic;
+  m.segments.push_back(rest);
+  EXPECT_EQ(observe(m, 4.9, rad(0.05), kField, 0.0).rank, 5);
+  EXPECT_EQ(observe(m, 8.0, rad(0.05), kField, 0.0).rank, 3);
+}
+
+TEST(Observability, LongRunsDoNotDrift) {
+  // The running sum is rebuilt every window and Pi re-orthonormalised: after 10^5 samples
+  // the result equals that of a fresh monitor fed only the last few seconds.
+  const MotionSettings m = one_segment(SegmentType::kTumble);
+  const auto long_run = observe(m, 1000.0, 0.0, kField, 0.6);
+  const auto fresh = observe(m, 1000.0, 0.0, kField, 0.6, 995.0);
+  EXPECT_EQ(long_run.rank, 6);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(long_run.singular_values[i], fresh.singular_values[i], 1e-9);
+    EXPECT_NEAR(long_run.singular_values_aided[i], fresh.singular_values_aided[i], 1e-9);
+  }
+}
+
+TEST(Observability, SlowlyChangingAxisLooksSingleAxisWithinAShortWindow) {
+  // A tumble whose axis turns slowly barely differs from a spin within 2 s: the weakest
+  // direction's spread stays under the threshold. The rank is a property of the window.
+  MotionSettings m = one_segment(SegmentType::kTumble);
+  m.segments[0].rate2_deg_s = 2.0;
+  const auto r = observe(m, 5.0, rad(0.05), kField, 0.0);
+  EXPECT_EQ(r.rank, 5);
+  EXPECT_LT(r.spread_deg[2], r.threshold_deg);
+}
+
+TEST(Observability, CaseNamesAndDescriptions) {
+  EXPECT_STREQ(case_name(case_from_rank(3)), "no_rotation");
+  EXPECT_STREQ(case_name(case_from_rank(5)), "single_axis");
+  EXPECT_STREQ(case_name(case_from_rank(6)), "changing_axis");
+  EXPECT_NE(std::string(case_description(ObservabilityCase::kSingleAxis)).find("one axis"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace magcone

@@ -1,0 +1,206 @@
+// The paper's claims as behaviour tests on the preset scenarios (fixed seeds), plus the
+// stepping API's contract: reset, reproducibility, rates, propagation forms.
+#include "test_support.hpp"
+
+namespace magcone {
+namespace {
+
+using test::load_preset;
+using test::run_to_end;
+
+TEST(PaperClaims, AtRestOnlyTheSumIsSeenAndTheHardIronIsNotRecovered) {
+  const Summary s = run_to_end(load_preset("static"));
+  EXPECT_EQ(s.observability.rank, 3);
+  EXPECT_EQ(s.observability.observability_case, ObservabilityCase::kNoRotation);
+  EXPECT_EQ(s.observability.unobservable_directions.size(), 3u);
+  EXPECT_GT(s.hard_iron_err_uT, 5.0);
+  // Blind filter: its heading is worse than the uncompensated magnetometer's.
+  EXPECT_GT(s.heading_err_final_rms_deg, s.heading_err_raw_final_rms_deg);
+  EXPECT_FALSE(s.converged);
+}
+
+TEST(PaperClaims, SpinAboutBodyXIsRankFiveWithDirectionXMinusX) {
+  const Scenario sc = load_preset("spin-x");
+  Simulation sim(sc);
+  sim.run();
+  const Summary s = sim.summary();
+  EXPECT_EQ(s.observability.rank, 5);
+  EXPECT_EQ(s.observability.observability_case, ObservabilityCase::kSingleAxis);
+  ASSERT_EQ(s.observability.unobservable_directions.size(), 1u);
+  StateVec expected;
+  expected << 1, 0, 0, -1, 0, 0;
+  expected /= std::sqrt(2.0);
+  EXPECT_LT(test::distance_up_to_sign(s.observability.unobservable_directions[0], expected), 1e-3);
+  // Across the axis the hard iron separates; along it only the sum T_x + dT_x is known, and
+  // the filter says so: its x estimate wanders (gyro noise is all that moves it) inside a
+  // 3-sigma bound that stays two orders above the others.
+  const Vec3 err = s.hard_iron_est_uT - s.hard_iron_true_uT;
+  EXPECT_LT(std::abs(err.y()), 0.5);
+  EXPECT_LT(std::abs(err.z()), 0.5);
+  EXPECT_LT(s.hard_iron_3sigma_uT.y(), 0.5);
+  EXPECT_LT(s.hard_iron_3sigma_uT.z(), 0.5);
+  EXPECT_GT(s.hard_iron_3sigma_uT.x(), 20.0);
+  const Snapshot& last = sim.snapshot();
+  EXPECT_NEAR(last.field_body_est_uT.x() + last.hard_iron_body_est_uT.x(),
+              last.field_body_true_uT.x() + last.hard_iron_body_true_uT.x(), 0.5);
+  EXPECT_GT(s.heading_err_final_rms_deg, 2.0);
+}
+
+TEST(PaperClaims, FieldMagnitudeAidRecoversTheSingleAxisCase) {
+  const Summary plain = run_to_end(load_preset("spin-x"));
+  const Summary aided = run_to_end(load_preset("spin-x-field-aid"));
+  EXPECT_EQ(aided.observability.rank, 5);
+  EXPECT_EQ(aided.observability.rank_aided, 6);
+  EXPECT_LT(aided.hard_iron_err_uT, 0.5);
+  EXPECT_LT(aided.heading_err_final_rms_deg, 1.0);
+  EXPECT_LT(aided.heading_err_final_rms_deg, plain.heading_err_final_rms_deg / 10.0);
+  EXPECT_TRUE(aided.converged);
+}
+
+TEST(PaperClaims, FieldAidPicksTheRootByInclinationWhenTheHalfSplitHasTheWrongSign) {
+  // dT_x = -30 uT against T_x of about +9 uT: x0 = 0 splits the sum half and half, which
+  // points T_x the wrong way; the dip (nose pitched 10 deg) picks the right root.
+  Scenario sc = load_preset("spin-x-field-aid");
+  sc.magnetometer.hard_iron_uT = Vec3(-30.0, -10.0, 25.0);
+  const Summary s = run_to_end(sc);
+  EXPECT_LT(s.hard_iron_err_uT, 0.5);
+  EXPECT_LT(s.heading_err_final_rms_deg, 1.0);
+}
+
+TEST(PaperClaims, LevelTurnIsRankFiveYetTheHeadingIsFine) {
+  const Summary s = run_to_end(load_preset("spin-z-level"));
+  EXPECT_EQ(s.observability.rank, 5);
+  ASSERT_EQ(s.observability.unobservable_directions.size(), 1u);
+  StateVec vertical;
+  vertical << 0, 0, 1, 0, 0, -1;
+  vertical /= std::sqrt(2.0);
+  EXPECT_LT(test::distance_up_to_sign(s.observability.unobservable_directions[0], vertical), 1e-3);
+  EXPECT_GT(std::abs(s.hard_iron_est_uT.z() - s.hard_iron_true_uT.z()), 2.0);  // vertical part unknown
+  EXPECT_LT(s.heading_err_final_rms_deg, 1.0);                                  // but unused by the heading
+}
+
+TEST(PaperClaims, TumblingSeparatesFieldAndHardIron) {
+  const Summary s = run_to_end(load_preset("tumble"));
+  EXPECT_EQ(s.observability.rank, 6);
+  EXPECT_EQ(s.observability.observability_case, ObservabilityCase::kChangingAxis);
+  EXPECT_LT(s.heading_err_final_rms_deg, 1.0);
+  EXPECT_LT(s.hard_iron_err_uT, 0.5);
+  EXPECT_TRUE(s.converged);
+  EXPECT_LT(s.convergence_time_s, 10.0);
+  EXPECT_GT(s.heading_err_raw_final_rms_deg, 10.0);  // the hard iron really matters here
+  // Consistent, not over-confident: the error is inside the 3-sigma bounds, and the mean
+  // NEES is below the 99 % chi-square bound for 6 degrees of freedom.
+  const Vec3 err = (s.hard_iron_est_uT - s.hard_iron_true_uT).cwiseAbs();
+  EXPECT_TRUE((err.array() < s.hard_iron_3sigma_uT.array()).all());
+  EXPECT_LT(s.nees_final_mean, 16.8);
+}
+
+TEST(PaperClaims, RestSpinTumbleWalksThroughTheThreeCases) {
+  Simulation sim(load_preset("rest-spin-tumble"));
+  std::vector<std::pair<double, int>> ranks;
+  double hard_iron_err_at_29s = 0.0;
+  while (sim.step()) {
+    const double t = sim.time_s();
+    if (std::abs(t - 9.0) < 1e-9 || std::abs(t - 25.0) < 1e-9 || std::abs(t - 55.0) < 1e-9)
+      ranks.emplace_back(t, sim.observability().rank);
+    if (std::abs(t - 29.0) < 1e-9) hard_iron_err_at_29s = sim.snapshot().hard_iron_err_uT;
+  }
+  ASSERT_EQ(ranks.size(), 3u);
+  EXPECT_EQ(ranks[0].second, 3);
+  EXPECT_EQ(ranks[1].second, 5);
+  EXPECT_EQ(ranks[2].second, 6);
+  EXPECT_GT(hard_iron_err_at_29s, 2.0);  // single axis: x still mixed
+  EXPECT_LT(sim.summary().hard_iron_err_uT, 0.5);
+  EXPECT_GT(sim.summary().convergence_time_s, 30.0);  // only the tumble brings the heading in
+}
+
+TEST(Simulation, ResetReplaysTheSameRun) {
+  Simulation sim(load_preset("tumble"));
+  for (int i = 0; i < 500; ++i) sim.step();
+  const Snapshot first = sim.snapshot();
+  const StateMat first_P = sim.estimator().mag().P();
+  sim.reset();
+  EXPECT_EQ(sim.samples(), 0u);
+  for (int i = 0; i < 500; ++i) sim.step();
+  EXPECT_EQ(sim.snapshot().t_s, first.t_s);
+  EXPECT_EQ(sim.snapshot().sensors.mag_body_uT, first.sensors.mag_body_uT);
+  EXPECT_EQ(sim.snapshot().field_body_est_uT, first.field_body_est_uT);
+  EXPECT_EQ(sim.estimator().mag().P(), first_P);
+}
+
+TEST(Simulation, SeedsChangeTheNoiseOnly) {
+  Scenario a = load_preset("tumble");
+  Scenario b = a;
+  b.seed = 2;
+  Simulation sa(a), sb(b), sa2(a);
+  for (int i = 0; i < 100; ++i) {
+    sa.step();
+    sb.step();
+    sa2.step();
+  }
+  EXPECT_EQ(sa.snapshot().sensors.mag_body_uT, sa2.snapshot().sensors.mag_body_uT);
+  EXPECT_NE(sa.snapshot().sensors.mag_body_uT, sb.snapshot().sensors.mag_body_uT);
+  EXPECT_EQ(sa.snapshot().C_nav_body_true, sb.snapshot().C_nav_body_true);
+}
+
+TEST(Simulation, StepCountTimeAndEnd) {
+  Scenario sc = load_preset("tumble");
+  sc.duration_s = 2.0;
+  Simulation sim(sc);
+  EXPECT_EQ(sim.total_samples(), 201u);
+  int n = 0;
+  while (sim.step()) ++n;
+  EXPECT_EQ(n, 201);
+  EXPECT_TRUE(sim.done());
+  EXPECT_FALSE(sim.step());
+  EXPECT_DOUBLE_EQ(sim.time_s(), 2.0);
+  EXPECT_EQ(sim.summary().samples, 201u);
+}
+
+TEST(Simulation, SlowerMagnetometerStillConverges) {
+  Scenario sc = load_preset("tumble");
+  sc.magnetometer.rate_hz = 20.0;
+  Simulation sim(sc);
+  int mag_samples = 0;
+  while (sim.step()) mag_samples += sim.snapshot().sensors.has_mag ? 1 : 0;
+  EXPECT_EQ(mag_samples, 1201);
+  EXPECT_LT(sim.summary().heading_err_final_rms_deg, 1.0);
+  EXPECT_LT(sim.summary().hard_iron_err_uT, 0.5);
+  EXPECT_EQ(sim.summary().observability.window_samples, 40);
+}
+
+TEST(Simulation, ExactPropagationBeatsFirstOrderOnFastMotion) {
+  Scenario sc = load_preset("tumble");
+  sc.motion.segments[0].rate_deg_s = 400.0;
+  sc.motion.segments[0].rate2_deg_s = 250.0;
+  sc.filter.propagation = Propagation::kExact;
+  Simulation exact(sc);
+  sc.filter.propagation = Propagation::kFirstOrder;
+  Simulation first(sc);
+  exact.run();
+  first.run();
+  // Without a measurement the first-order form would grow |T| every step; with one the
+  // filter fights that growth, and the heading pays for it.
+  EXPECT_LT(exact.summary().heading_err_final_rms_deg, first.summary().heading_err_final_rms_deg);
+  EXPECT_LT(exact.summary().hard_iron_err_uT, first.summary().hard_iron_err_uT);
+  EXPECT_LT(exact.summary().heading_err_final_rms_deg, 1.0);
+}
+
+TEST(Simulation, SoftIronIsOutsideTheModel) {
+  Scenario sc = load_preset("tumble");
+  sc.magnetometer.soft_iron << 1.1, 0.05, 0.0, 0.05, 0.95, 0.0, 0.0, 0.0, 1.0;
+  const Summary s = run_to_end(sc);
+  EXPECT_GT(s.heading_err_final_rms_deg, 1.0);  // no constant vector can absorb it
+}
+
+TEST(Simulation, RejectsInvalidScenarios) {
+  Scenario sc;
+  sc.magnetometer.rate_hz = 500.0;  // above the 100 Hz gyro
+  EXPECT_THROW(Simulation{sc}, std::invalid_argument);
+  sc = Scenario{};
+  sc.motion.segments.clear();
+  EXPECT_THROW(Simulation{sc}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace magcone
