@@ -145,4 +145,10 @@ Summary Simulation::summary() const {
   return m;
 }
 
+ConeAnalysis Simulation::cone(ConeReading reading, int samples) const {
+  const Vec3 m = reading == ConeReading::kRaw ? snapshot_.mag_body_uT
+                                              : Vec3(snapshot_.mag_body_uT - snapshot_.hard_iron_body_est_uT);
+  return analyse_cone(m, snapshot_.gravity_body_est_m_s2, field_nav_uT_, samples);
+}
+
 }  // namespace magcone

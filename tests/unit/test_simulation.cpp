@@ -114,6 +114,30 @@ TEST(PaperClaims, RestSpinTumbleWalksThroughTheThreeCases) {
   EXPECT_GT(sim.summary().convergence_time_s, 30.0);  // only the tumble brings the heading in
 }
 
+TEST(PaperClaims, HardIronMovesTheConeAndCompensationMovesItBack) {
+  Simulation sim(load_preset("tumble"));
+  sim.run();
+  const Snapshot& s = sim.snapshot();
+  const ConeAnalysis raw = sim.cone(ConeReading::kRaw);
+  const ConeAnalysis fixed = sim.cone(ConeReading::kCompensated);
+  // The true nose lies on the compensated cone, not on the raw one.
+  const Vec3 nose_true = s.C_nav_body_true.col(0);
+  const double nose_angle = angle_between(nose_true, sim.field_nav_uT());
+  EXPECT_NEAR(fixed.cone.half_angle_rad, nose_angle, rad(0.3));
+  EXPECT_GT(std::abs(raw.cone.half_angle_rad - nose_angle), rad(5.0));
+  // The unique attitude from the compensated reading is the truth up to one reading's noise
+  // (0.3 uT against a 20 uT horizontal field: about 1 deg); from the raw one it is off by
+  // the uncompensated heading error.
+  EXPECT_LT(std::abs(heading_error(fixed.unique_euler, s.C_nav_body_true)), rad(3.0));
+  EXPECT_NEAR(std::abs(heading_error(raw.unique_euler, s.C_nav_body_true)), std::abs(s.errors.heading_raw_rad), rad(0.5));
+  EXPECT_GT(std::abs(s.errors.heading_raw_rad), rad(5.0));
+  // Cut by the estimated pitch, one of the two candidates is the truth.
+  ASSERT_EQ(fixed.candidates.count, 2);
+  const double best = std::min(angle_between(fixed.candidates.C_nav_body[0].col(0), nose_true),
+                               angle_between(fixed.candidates.C_nav_body[1].col(0), nose_true));
+  EXPECT_LT(best, rad(3.0));
+}
+
 TEST(Simulation, ResetReplaysTheSameRun) {
   Simulation sim(load_preset("tumble"));
   for (int i = 0; i < 500; ++i) sim.step();

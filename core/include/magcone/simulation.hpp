@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <string>
 
+#include "magcone/cone.hpp"
 #include "magcone/estimator.hpp"
 #include "magcone/metrics.hpp"
 #include "magcone/motion.hpp"
@@ -71,6 +72,10 @@ struct Summary {
   std::size_t samples = 0;
 };
 
+// Which reading the uncertainty cone is built from: the raw magnetometer, or the reading
+// with the estimated hard iron removed (m - dT_est).
+enum class ConeReading { kRaw, kCompensated };
+
 class Simulation {
  public:
   // Throws std::invalid_argument naming every problem validate() finds.
@@ -93,6 +98,9 @@ class Simulation {
   const MotionProfile& motion() const { return motion_; }
   const Vec3& field_nav_uT() const { return field_nav_uT_; }
   Summary summary() const;
+  // The cone of the latest reading against the scenario's nav field, cut by the estimated
+  // pitch and closed by the estimated gravity (cone.hpp).
+  ConeAnalysis cone(ConeReading reading, int samples = 72) const;
 
  private:
   Scenario scenario_;
