@@ -1,18 +1,6 @@
 # The estimator core: Eigen only, no UI, GL or platform headers.
-add_library(magcone_core
-  src/attitude.cpp
-  src/cone.cpp
-  src/estimator.cpp
-  src/gravity_filter.cpp
-  src/mag_filter.cpp
-  src/metrics.cpp
-  src/motion.cpp
-  src/observability.cpp
-  src/sensors.cpp
-  src/settings.cpp
-  src/settings_table.cpp
-  src/simulation.cpp
-  src/tuning.cpp)
+file(GLOB MAGCONE_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(magcone_core ${MAGCONE_CORE_SOURCES})
 target_include_directories(magcone_core PUBLIC include)
 target_link_libraries(magcone_core PUBLIC Eigen3::Eigen)
 
