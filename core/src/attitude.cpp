@@ -26,14 +26,27 @@ double magnetic_heading(const Vec3& T, const Tilt& t) {
   return std::atan2(-Y_h, X_h);
 }
 
-AttitudeEstimate attitude_from_vectors(const Vec3& gravity_body, const Vec3& field_body,
-                                       const Vec3& raw_mag_body, double declination_rad) {
+double heading_sigma(const Vec3& T, const Tilt& t, const Mat3& cov) {
+  const Vec3 a(t.cos_pitch, t.sin_roll * t.sin_pitch, t.cos_roll * t.sin_pitch);
+  const Vec3 b(0.0, t.cos_roll, -t.sin_roll);
+  const double X_h = a.dot(T), Y_h = b.dot(T);
+  const double h2 = X_h * X_h + Y_h * Y_h;
+  if (!(h2 > 0.0)) return kPi;
+  const Vec3 J = (Y_h * a - X_h * b) / h2;
+  return std::sqrt(std::max(0.0, J.dot(cov * J)));
+}
+
+AttitudeEstimate attitude_from_vectors(const Vec3& gravity_body, const Vec3& field_body, const Mat3& field_cov,
+                                       const Vec3& raw_mag_body, double declination_rad, double fallback_sigma_rad) {
   const Tilt t = tilt_from_gravity(gravity_body);
   AttitudeEstimate a;
   a.euler.pitch_rad = t.pitch_rad;
   a.euler.roll_rad = t.roll_rad;
   a.euler.yaw_rad = wrap_pi(magnetic_heading(field_body, t) + declination_rad);
   a.heading_raw_rad = wrap_pi(magnetic_heading(raw_mag_body, t) + declination_rad);
+  a.heading_sigma_rad = heading_sigma(field_body, t, field_cov);
+  a.fused_uses_filter = a.heading_sigma_rad <= fallback_sigma_rad;
+  a.heading_fused_rad = a.fused_uses_filter ? a.euler.yaw_rad : a.heading_raw_rad;
   return a;
 }
 

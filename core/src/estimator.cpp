@@ -37,7 +37,8 @@ void Estimator::step(const SensorSample& s) {
     if (aid_started_) aid_applied_ = mag_.update_field_magnitude();
   }
   attitude_ = attitude_from_vectors(gravity_.gravity_body_m_s2(), mag_.earth_field_body_uT(),
-                                    last_mag_body_uT_, declination_rad_);
+                                    mag_.P().block<3, 3>(state::kEarthField, state::kEarthField), last_mag_body_uT_,
+                                    declination_rad_, rad(mag_.settings().heading_fallback_sigma_deg));
 }
 
 }  // namespace magcone

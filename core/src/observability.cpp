@@ -118,15 +118,20 @@ ObservabilityResult ObservabilityMonitor::evaluate(double t_s, const Vec3& field
   }
   r.observability_case = case_from_rank(r.rank);
 
-  // With the aid: add w^2 t t^T to the T block of the normalised Gramian.
+  // With the aid: add w^2 t t^T to the T block of the normalised Gramian. Without one
+  // (w = 0) that is the Gramian above: no need to decompose it again.
+  const double field_norm = field_body_estimate_uT.norm();
+  if (!(aid_weight_ > 0.0 && field_norm > 0.0)) {
+    r.rank_aided = r.rank;
+    r.singular_values_aided = r.singular_values;
+    r.unobservable_directions_aided = r.unobservable_directions;
+    return r;
+  }
   StateMat W = StateMat::Identity();
   W.block<3, 3>(state::kHardIron, state::kEarthField) = Sbar;
   W.block<3, 3>(state::kEarthField, state::kHardIron) = Sbar.transpose();
-  const double field_norm = field_body_estimate_uT.norm();
-  if (aid_weight_ > 0.0 && field_norm > 0.0) {
-    const Vec3 t = field_body_estimate_uT / field_norm;
-    W.block<3, 3>(state::kEarthField, state::kEarthField) += aid_weight_ * aid_weight_ * t * t.transpose();
-  }
+  const Vec3 t = field_body_estimate_uT / field_norm;
+  W.block<3, 3>(state::kEarthField, state::kEarthField) += aid_weight_ * aid_weight_ * t * t.transpose();
   const Eigen::SelfAdjointEigenSolver<StateMat> eig(W);  // ascending eigenvalues
   r.rank_aided = 0;
   for (int i = 0; i < 6; ++i) {

@@ -53,8 +53,8 @@ void Simulation::reset() {
   snapshot_ = Snapshot{};
   observability_ = ObservabilityResult{};
   final_from_s_ = scenario_.duration_s - scenario_.metrics.final_window_s;
-  heading_rms_ = heading_raw_rms_ = pitch_rms_ = roll_rms_ = tilt_rms_ = RunningRms{};
-  nees_mean_ = RunningMean{};
+  heading_rms_ = heading_raw_rms_ = heading_fused_rms_ = pitch_rms_ = roll_rms_ = tilt_rms_ = RunningRms{};
+  nees_mean_ = fused_share_ = RunningMean{};
   convergence_ = ConvergenceTracker(rad(scenario_.metrics.convergence_threshold_deg));
 }
 
@@ -91,6 +91,9 @@ bool Simulation::step() {
   s.mag_body_uT = estimator_.last_mag_body_uT();
   s.euler_est = estimator_.attitude().euler;
   s.heading_raw_rad = estimator_.attitude().heading_raw_rad;
+  s.heading_fused_rad = estimator_.attitude().heading_fused_rad;
+  s.heading_sigma_rad = estimator_.attitude().heading_sigma_rad;
+  s.fused_uses_filter = estimator_.attitude().fused_uses_filter;
   s.field_body_est_uT = mag.earth_field_body_uT();
   s.hard_iron_body_est_uT = mag.hard_iron_body_uT();
   s.field_3sigma_uT = mag.earth_field_3sigma_uT();
@@ -99,6 +102,7 @@ bool Simulation::step() {
   s.innovation_uT = mag.innovation_uT();
   s.P_trace_uT2 = mag.P().trace();
   s.errors = attitude_errors(s.euler_est, s.heading_raw_rad, s.gravity_body_est_m_s2, truth.C_nav_body);
+  s.heading_fused_err_rad = s.fused_uses_filter ? s.errors.heading_rad : s.errors.heading_raw_rad;
   s.hard_iron_err_uT = (s.hard_iron_body_est_uT - s.hard_iron_body_true_uT).norm();
   StateVec x_true;
   x_true << s.field_body_true_uT, s.hard_iron_body_true_uT;
@@ -108,6 +112,8 @@ bool Simulation::step() {
   if (t + 1e-9 >= final_from_s_) {
     heading_rms_.add(s.errors.heading_rad);
     heading_raw_rms_.add(s.errors.heading_raw_rad);
+    heading_fused_rms_.add(s.heading_fused_err_rad);
+    fused_share_.add(s.fused_uses_filter ? 1.0 : 0.0);
     pitch_rms_.add(s.errors.pitch_rad);
     roll_rms_.add(s.errors.roll_rad);
     tilt_rms_.add(s.errors.tilt_rad);
@@ -129,6 +135,8 @@ Summary Simulation::summary() const {
   m.final_window_s = scenario_.metrics.final_window_s;
   m.heading_err_final_rms_deg = deg(heading_rms_.rms());
   m.heading_err_raw_final_rms_deg = deg(heading_raw_rms_.rms());
+  m.heading_err_fused_final_rms_deg = deg(heading_fused_rms_.rms());
+  m.fused_filter_share = fused_share_.mean();
   m.pitch_err_final_rms_deg = deg(pitch_rms_.rms());
   m.roll_err_final_rms_deg = deg(roll_rms_.rms());
   m.tilt_err_final_rms_deg = deg(tilt_rms_.rms());

@@ -44,7 +44,7 @@ TEST(Attitude, AttitudeFromVectorsRecoversEulerAnglesIncludingDeclination) {
     const EulerZYX e = random_euler(rng, 85.0);
     const Mat3 C = C_nav_body_from_euler(e);
     const Vec3 T_body_uT = C.transpose() * T_nav;
-    const AttitudeEstimate a = attitude_from_vectors(gravity_body(C), T_body_uT, T_body_uT, kDeclination_rad);
+    const AttitudeEstimate a = attitude_from_vectors(gravity_body(C), T_body_uT, Mat3::Zero(), T_body_uT, kDeclination_rad, rad(2.0));
     EXPECT_NEAR(wrap_pi(a.euler.yaw_rad - e.yaw_rad), 0.0, 1e-10) << i;
     EXPECT_NEAR(a.euler.pitch_rad, e.pitch_rad, 1e-12) << i;
     EXPECT_NEAR(wrap_pi(a.euler.roll_rad - e.roll_rad), 0.0, 1e-12) << i;
@@ -82,7 +82,7 @@ TEST(Attitude, RawHeadingWithHardIronIsTheHeadingOfTheOffsetReading) {
     const Vec3 T_body_uT = C.transpose() * T_nav;
     const Vec3 raw_uT = T_body_uT + hard_iron_uT;
     const Vec3 G = gravity_body(C);
-    const AttitudeEstimate a = attitude_from_vectors(G, T_body_uT, raw_uT, kDeclination_rad);
+    const AttitudeEstimate a = attitude_from_vectors(G, T_body_uT, Mat3::Zero(), raw_uT, kDeclination_rad, rad(2.0));
     // The compensated heading is still the truth; the raw one is the offset reading's heading.
     EXPECT_NEAR(wrap_pi(a.euler.yaw_rad - e.yaw_rad), 0.0, 1e-10) << i;
     const double expected_raw = wrap_pi(magnetic_heading(raw_uT, tilt_from_gravity(G)) + kDeclination_rad);
@@ -91,6 +91,42 @@ TEST(Attitude, RawHeadingWithHardIronIsTheHeadingOfTheOffsetReading) {
   }
   // A 32 uT hard iron against a 20 uT horizontal field: tens of degrees of heading error.
   EXPECT_GT(deg(std::sqrt(sum_sq_raw_error / n)), 20.0);
+}
+
+TEST(Attitude, HeadingSigmaMatchesANumericalJacobian) {
+  // sigma^2 = J P J^T with J = d(heading)/dT: check J against central differences by
+  // feeding a covariance that picks one axis at a time.
+  Rng rng(611);
+  for (int i = 0; i < 200; ++i) {
+    const EulerZYX e = random_euler(rng, 80.0);
+    const Mat3 C = C_nav_body_from_euler(e);
+    const Vec3 T = C.transpose() * field_nav_uT();
+    const Tilt tilt = tilt_from_gravity(gravity_body(C));
+    for (int k = 0; k < 3; ++k) {
+      const double h = 1e-5;
+      Vec3 dT = Vec3::Zero();
+      dT[k] = h;
+      const double numeric = wrap_pi(magnetic_heading(T + dT, tilt) - magnetic_heading(T - dT, tilt)) / (2 * h);
+      Mat3 cov = Mat3::Zero();
+      cov(k, k) = 1.0;
+      EXPECT_NEAR(heading_sigma(T, tilt, cov), std::abs(numeric), 1e-7) << i << " axis " << k;
+    }
+  }
+}
+
+TEST(Attitude, FusedHeadingFallsBackWhileTheFilterIsUnsure) {
+  const Mat3 C = C_nav_body_from_euler({rad(30.0), rad(10.0), rad(-5.0)});
+  const Vec3 T = C.transpose() * field_nav_uT();
+  const Vec3 raw = T + Vec3(15.0, -10.0, 25.0);
+  const Vec3 G = gravity_body(C);
+  const AttitudeEstimate sure = attitude_from_vectors(G, T, Mat3::Identity() * 0.01, raw, 0.0, rad(2.0));
+  EXPECT_TRUE(sure.fused_uses_filter);
+  EXPECT_EQ(sure.heading_fused_rad, sure.euler.yaw_rad);
+  EXPECT_LT(sure.heading_sigma_rad, rad(1.0));
+  const AttitudeEstimate unsure = attitude_from_vectors(G, T, Mat3::Identity() * 100.0, raw, 0.0, rad(2.0));
+  EXPECT_FALSE(unsure.fused_uses_filter);
+  EXPECT_EQ(unsure.heading_fused_rad, unsure.heading_raw_rad);
+  EXPECT_GT(unsure.heading_sigma_rad, rad(2.0));
 }
 
 }  // namespace

@@ -4,6 +4,12 @@
 //   Y_h = T_y cos(roll) - T_z sin(roll),
 //   heading = atan2(-Y_h, X_h) + declination   (true heading, from true north).
 // sin/cos of pitch and roll come from G directly, so the hot path has no sin/cos calls.
+// The heading's own uncertainty from the filter's covariance of T:
+//   sigma_psi^2 = J P_TT J^T,  J = d(heading)/dT = (Y_h a - X_h b) / (X_h^2 + Y_h^2),
+//   a = (cos(pitch), sin(roll) sin(pitch), cos(roll) sin(pitch)), b = (0, cos(roll), -sin(roll)).
+// The paper: the filter must not be used while it cannot separate T from dT; an invariant
+// scheme is the fallback. So the fused heading is the filter's while sigma_psi is under a
+// threshold, else the uncompensated magnetometer's.
 #pragma once
 
 #include "magcone/conventions.hpp"
@@ -20,12 +26,19 @@ Tilt tilt_from_gravity(const Vec3& gravity_body);
 // Magnetic heading (from magnetic north) of a body-frame field reading levelled by the tilt.
 double magnetic_heading(const Vec3& field_body, const Tilt& tilt);
 
+// 1-sigma of magnetic_heading(field_body, tilt) given the covariance of field_body.
+double heading_sigma(const Vec3& field_body, const Tilt& tilt, const Mat3& field_cov);
+
 struct AttitudeEstimate {
   EulerZYX euler;                  // yaw is the true heading
   double heading_raw_rad = 0.0;    // same formula on the raw magnetometer (no hard-iron removal)
+  double heading_sigma_rad = 0.0;  // the filter heading's own 1-sigma (from P_TT)
+  double heading_fused_rad = 0.0;  // filter heading when trusted, else heading_raw_rad
+  bool fused_uses_filter = false;
 };
 
-AttitudeEstimate attitude_from_vectors(const Vec3& gravity_body, const Vec3& field_body,
-                                       const Vec3& raw_mag_body, double declination_rad);
+// field_cov: covariance of field_body (P_TT); fallback_sigma_rad: trust threshold.
+AttitudeEstimate attitude_from_vectors(const Vec3& gravity_body, const Vec3& field_body, const Mat3& field_cov,
+                                       const Vec3& raw_mag_body, double declination_rad, double fallback_sigma_rad);
 
 }  // namespace magcone

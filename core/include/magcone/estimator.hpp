@@ -3,8 +3,10 @@
 // which predicts both channels (the field filter [T; dT] and the gravity vector G);
 // a new accelerometer sample corrects G, a new magnetometer sample corrects [T; dT] (and
 // the |T| = B aid when enabled: once its gate opens, T is first aligned with the map's
-// magnitude and inclination using G, then |T| = B is applied at every magnetometer sample); then attitude_from_vectors(G, T) gives the Euler angles,
-// and the same formula on the raw reading gives the uncompensated heading.
+// magnitude and inclination using G, then |T| = B is applied at every magnetometer
+// sample); then attitude_from_vectors(G, T, P_TT) gives the Euler angles, the heading's
+// 1-sigma, and the same formula on the raw reading gives the uncompensated heading, which
+// the fused heading falls back to while the filter cannot vouch for its own.
 #pragma once
 
 #include "magcone/attitude.hpp"

@@ -226,6 +226,7 @@ struct MagFilterSettings {
   double r_uT = 0.3;          // sigma_M: magnetometer noise, R = r^2 E
   double p0_range_uT = 800.0; // P0 = range^2 on every state (x0 = 0)
   FieldAidSettings field_aid;
+  double heading_fallback_sigma_deg = 2.0;  // fused heading: filter's only while its 1-sigma is below
 };
 
 template <class V>
@@ -235,6 +236,7 @@ void describe(V& v, MagFilterSettings& s) {
   v.field("r_uT", s.r_uT, Meta{"uT", 1e-4, 1e3, "R = r^2 E: magnetometer noise sigma (tune-r)"});
   v.field("p0_range_uT", s.p0_range_uT, Meta{"uT", 1e-3, 1e5, "P0 = range^2 E (x0 = 0): we know almost nothing"});
   v.object("field_aid", s.field_aid, Meta{"", 0, 0, "|T| = B magnetic-map aid"});
+  v.field("heading_fallback_sigma_deg", s.heading_fallback_sigma_deg, Meta{"deg", 0.0, 180.0, "the fused heading is the filter's while the filter's own heading 1-sigma is below this, else the uncompensated magnetometer's (the paper's invariant fallback)"});
 }
 
 // Gravity channel: G_body propagated by the same transition as T and corrected by the

@@ -39,6 +39,9 @@ struct Snapshot {
   // Estimate.
   EulerZYX euler_est;
   double heading_raw_rad = 0.0;
+  double heading_fused_rad = 0.0;    // filter heading while trusted, else the raw one
+  double heading_sigma_rad = 0.0;    // the filter heading's own 1-sigma
+  bool fused_uses_filter = false;
   Vec3 field_body_est_uT = Vec3::Zero();
   Vec3 hard_iron_body_est_uT = Vec3::Zero();
   Vec3 field_3sigma_uT = Vec3::Zero();
@@ -48,6 +51,7 @@ struct Snapshot {
   double P_trace_uT2 = 0.0;
   // Errors.
   AttitudeErrors errors;
+  double heading_fused_err_rad = 0.0;
   double hard_iron_err_uT = 0.0;
   double nees = 0.0;
   bool observability_updated = false;
@@ -57,6 +61,8 @@ struct Summary {
   double final_window_s = 0.0;
   double heading_err_final_rms_deg = 0.0;
   double heading_err_raw_final_rms_deg = 0.0;
+  double heading_err_fused_final_rms_deg = 0.0;
+  double fused_filter_share = 0.0;   // fraction of the final window where the fused heading is the filter's
   double pitch_err_final_rms_deg = 0.0;
   double roll_err_final_rms_deg = 0.0;
   double tilt_err_final_rms_deg = 0.0;
@@ -118,8 +124,8 @@ class Simulation {
   ObservabilityResult observability_;
   // Online metrics.
   double final_from_s_ = 0.0;
-  RunningRms heading_rms_, heading_raw_rms_, pitch_rms_, roll_rms_, tilt_rms_;
-  RunningMean nees_mean_;
+  RunningRms heading_rms_, heading_raw_rms_, heading_fused_rms_, pitch_rms_, roll_rms_, tilt_rms_;
+  RunningMean nees_mean_, fused_share_;
   ConvergenceTracker convergence_;
 };
 

@@ -131,7 +131,7 @@ std::vector<PathToken> split_path(const std::string& path) {
 
 }  // namespace
 
-Scenario apply_override(const Scenario& s, const std::string& assignment) {
+Json apply_override_json(Json root, const std::string& assignment) {
   const std::size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) throw SettingsError("--set " + assignment + ": expected key.path=value");
   const std::string path = assignment.substr(0, eq);
@@ -144,7 +144,6 @@ Scenario apply_override(const Scenario& s, const std::string& assignment) {
   } catch (const Json::out_of_range& e) {  // 1e999 and the like
     throw SettingsError("--set " + assignment + ": " + path + ": must be finite (" + e.what() + ")");
   }
-  Json root = to_json(s);
   Json* node = &root;
   std::string walked;
   const auto tokens = split_path(path);
@@ -180,6 +179,11 @@ Scenario apply_override(const Scenario& s, const std::string& assignment) {
     } catch (const SettingsError&) {
     }
   }
+  return root;
+}
+
+Scenario apply_override(const Scenario& s, const std::string& assignment) {
+  const Json root = apply_override_json(to_json(s), assignment);
   try {
     Scenario out = from_json<Scenario>(root);
     const auto problems = validate(out);
@@ -241,6 +245,8 @@ Json summary_to_json(const Summary& s) {
   return Json{{"final_window_s", s.final_window_s},
               {"heading_err_final_rms_deg", nullable(s.heading_err_final_rms_deg)},
               {"heading_err_raw_final_rms_deg", nullable(s.heading_err_raw_final_rms_deg)},
+              {"heading_err_fused_final_rms_deg", nullable(s.heading_err_fused_final_rms_deg)},
+              {"fused_filter_share", nullable(s.fused_filter_share)},
               {"pitch_err_final_rms_deg", nullable(s.pitch_err_final_rms_deg)},
               {"roll_err_final_rms_deg", nullable(s.roll_err_final_rms_deg)},
               {"tilt_err_final_rms_deg", nullable(s.tilt_err_final_rms_deg)},
@@ -257,7 +263,8 @@ Json summary_to_json(const Summary& s) {
 
 void write_csv_header(std::ostream& os) {
   os << "t_s,segment,yaw_true_deg,pitch_true_deg,roll_true_deg,yaw_est_deg,pitch_est_deg,roll_est_deg,"
-        "heading_raw_deg,heading_err_deg,heading_err_raw_deg,pitch_err_deg,roll_err_deg,tilt_err_deg,"
+        "heading_raw_deg,heading_fused_deg,heading_sigma_deg,fused_uses_filter,heading_err_deg,heading_err_raw_deg,"
+        "heading_err_fused_deg,pitch_err_deg,roll_err_deg,tilt_err_deg,"
         "T_true_x_uT,T_true_y_uT,T_true_z_uT,T_est_x_uT,T_est_y_uT,T_est_z_uT,"
         "T_3sigma_x_uT,T_3sigma_y_uT,T_3sigma_z_uT,"
         "dT_true_x_uT,dT_true_y_uT,dT_true_z_uT,dT_est_x_uT,dT_est_y_uT,dT_est_z_uT,"
@@ -287,8 +294,12 @@ void write_csv_row(std::ostream& os, const Snapshot& s, const ObservabilityResul
   put(deg(s.euler_est.pitch_rad));
   put(deg(s.euler_est.roll_rad));
   put(deg(s.heading_raw_rad));
+  put(deg(s.heading_fused_rad));
+  put(deg(s.heading_sigma_rad));
+  os << (s.fused_uses_filter ? 1 : 0) << ',';
   put(deg(s.errors.heading_rad));
   put(deg(s.errors.heading_raw_rad));
+  put(deg(s.heading_fused_err_rad));
   put(deg(s.errors.pitch_rad));
   put(deg(s.errors.roll_rad));
   put(deg(s.errors.tilt_rad));

@@ -19,6 +19,8 @@ void save_scenario(const Scenario& s, const std::string& path);
 
 // Applies "key.path=value" overrides (value as JSON; a bare word is taken as a string).
 Scenario apply_override(const Scenario& s, const std::string& assignment);
+// The same on any settings tree (the key must exist); the caller reads the result back.
+Json apply_override_json(Json root, const std::string& assignment);
 
 Json observability_to_json(const ObservabilityResult& r);
 Json summary_to_json(const Summary& s);
