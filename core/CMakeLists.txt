@@ -4,7 +4,21 @@ add_library(magcone_core ${MAGCONE_CORE_SOURCES})
 target_include_directories(magcone_core PUBLIC include)
 target_link_libraries(magcone_core PUBLIC Eigen3::Eigen)
 
+# WMM2025 coefficients, turned into a C++ table at build time: the core reads no files at run
+# time (the same core runs in the browser).
+set(MAGCONE_WMM_COF ${MAGCONE_ASSETS_DIR}/wmm/WMM2025.COF)
+set(MAGCONE_WMM_TABLE ${CMAKE_CURRENT_BINARY_DIR}/generated/wmm2025_coefficients.cpp)
+add_custom_command(
+  OUTPUT ${MAGCONE_WMM_TABLE}
+  COMMAND ${CMAKE_COMMAND} -DCOF=${MAGCONE_WMM_COF} -DOUT=${MAGCONE_WMM_TABLE}
+          -DFUNCTION=wmm2025_coefficients -DMAX_DEGREE=12
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_wmm_cof.cmake
+  DEPENDS ${MAGCONE_WMM_COF} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_wmm_cof.cmake
+  COMMENT "Embedding the WMM2025 coefficients"
+  VERBATIM)
+target_sources(magcone_core PRIVATE ${MAGCONE_WMM_TABLE})
+
 # JSON scenario I/O and CSV: its own small target (nlohmann_json).
-add_library(magcone_io io/src/scenario_io.cpp io/src/csv.cpp)
+add_library(magcone_io io/src/scenario_io.cpp io/src/csv.cpp io/src/recording_io.cpp io/src/replay_io.cpp)
 target_include_directories(magcone_io PUBLIC io/include)
 target_link_libraries(magcone_io PUBLIC magcone_core nlohmann_json::nlohmann_json)

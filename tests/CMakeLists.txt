@@ -11,6 +11,8 @@ target_compile_definitions(magcone-tests PRIVATE
   MAGCONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(magcone-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
+add_subdirectory(wmm)
+
 # End-to-end tests of magcone-cli: the real binary, its exit codes and outputs.
 file(GLOB MAGCONE_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 if(MAGCONE_BUILD_CLI AND MAGCONE_CLI_TESTS)
