@@ -1,0 +1,136 @@
+// Invariant complementary attitude filter (complementary_filter.hpp).
+#include "magcone/complementary_filter.hpp"
+
+#include <cmath>
+
+#include "magcone/cone.hpp"
+
+namespace magcone {
+
+namespace {
+
+// Unit quaternion of the rotation by |v| about v. Below 0.05 rad (every gyro step at 100 Hz
+// under 2.9 rad/s) cos(t/2) and sin(t/2)/t come from their series (error under 1e-17).
+Eigen::Quaterniond quaternion_from_rotvec(const Vec3& v) {
+  const double t2 = v.squaredNorm();
+  double c, s;  // cos(t/2), sin(t/2) / t
+  if (t2 < 0.05 * 0.05) {
+    c = 1.0 - t2 / 8.0 * (1.0 - t2 / 48.0 * (1.0 - t2 / 120.0));
+    s = 0.5 * (1.0 - t2 / 24.0 * (1.0 - t2 / 80.0 * (1.0 - t2 / 168.0)));
+  } else {
+    const double t = std::sqrt(t2);
+    c = std::cos(0.5 * t);
+    s = std::sin(0.5 * t) / t;
+  }
+  return Eigen::Quaterniond(c, s * v.x(), s * v.y(), s * v.z());
+}
+
+// Fraction of the error removed over one sensor interval: exact for de/dt = -k e.
+double gain_fraction(double k_1_s, double dt_s) { return -std::expm1(-k_1_s * dt_s); }
+
+}  // namespace
+
+ComplementaryFilter::ComplementaryFilter(const ComplementaryFilterSettings& settings, double declination_rad)
+    : settings_(settings), declination_rad_(declination_rad) {
+  reset();
+}
+
+void ComplementaryFilter::reset() {
+  q_ = Eigen::Quaterniond::Identity();
+  bias_rad_s_.setZero();
+  initialised_ = false;
+  have_down_ = have_mag_ = false;
+  pending_down_body_.setZero();
+  pending_mag_body_uT_.setZero();
+  since_accel_s_ = since_mag_s_ = 0.0;
+}
+
+void ComplementaryFilter::reset(const Mat3& C_nav_body, const Vec3& gyro_bias_rad_s) {
+  reset();
+  q_ = Eigen::Quaterniond(C_nav_body).normalized();
+  bias_rad_s_ = gyro_bias_rad_s;
+  initialised_ = true;
+}
+
+void ComplementaryFilter::initialise(const Vec3& down_body, const Vec3& mag_body_uT) {
+  // TRIAD: gravity exact, the reading's horizontal part towards magnetic north.
+  const Vec3 north_nav(std::cos(declination_rad_), std::sin(declination_rad_), 0.0);
+  q_ = Eigen::Quaterniond(attitude_with_gravity(mag_body_uT, down_body, north_nav)).normalized();
+  initialised_ = true;
+  since_accel_s_ = since_mag_s_ = 0.0;
+}
+
+Vec3 ComplementaryFilter::correct_tilt(const Vec3& accel_body_m_s2, double dt_sensor_s) {
+  const double norm = accel_body_m_s2.norm();
+  if (!(norm > 0.0) || std::abs(norm - kStandardGravity_m_s2) > settings_.accel_gate_m_s2) return Vec3::Zero();
+  const Vec3 g = -accel_body_m_s2 / norm;
+  const Vec3 g_hat = q_.conjugate() * Vec3::UnitZ();
+  const Vec3 cross = g.cross(g_hat);
+  const double s = cross.norm();
+  const double angle = std::atan2(s, g.dot(g_hat));
+  if (angle == 0.0) return Vec3::Zero();
+  const Vec3 axis = s > 0.0 ? Vec3(cross / s) : g.unitOrthogonal();  // upside down: any horizontal axis
+  // C exp([e x]) turns g_hat = C^T e_z by -angle about g x g_hat, i.e. onto g.
+  const Vec3 delta = gain_fraction(settings_.k_acc_1_s, dt_sensor_s) * angle * axis;
+  q_ = (q_ * quaternion_from_rotvec(delta)).normalized();
+  return delta;
+}
+
+Vec3 ComplementaryFilter::correct_heading(const Vec3& mag_body_uT, double dt_sensor_s) {
+  const Vec3 m_nav = q_ * mag_body_uT;
+  const double hx = m_nav.x(), hy = m_nav.y();
+  // A field (nearly) along the vertical holds no heading.
+  if (!(std::hypot(hx, hy) > 1e-6 * m_nav.norm())) return Vec3::Zero();
+  const double cD = std::cos(declination_rad_), sD = std::sin(declination_rad_);
+  const double error = std::atan2(hx * sD - hy * cD, hx * cD + hy * sD);  // from h to north, about e_z
+  const double angle = gain_fraction(settings_.k_mag_1_s, dt_sensor_s) * error;
+  // Left factor: about nav down only, so C^T e_z (the tilt) is untouched.
+  q_ = (Eigen::Quaterniond(std::cos(0.5 * angle), 0.0, 0.0, std::sin(0.5 * angle)) * q_).normalized();
+  return angle * (q_.conjugate() * Vec3::UnitZ());  // the same rotation in body axes
+}
+
+void ComplementaryFilter::step(const SensorSample& sample) {
+  if (sample.dt_s > 0.0) {
+    const Vec3 rotvec = (sample.gyro_body_rad_s - bias_rad_s_) * sample.dt_s;
+    if (initialised_) {
+      q_ = (q_ * quaternion_from_rotvec(rotvec)).normalized();
+    } else {
+      // Nav-fixed vectors turn against the body: v <- exp(-[w dt x]) v.
+      const Mat3 A = rotation_from_rotvec(-rotvec);
+      pending_down_body_ = (A * pending_down_body_).eval();
+      pending_mag_body_uT_ = (A * pending_mag_body_uT_).eval();
+    }
+    since_accel_s_ += sample.dt_s;
+    since_mag_s_ += sample.dt_s;
+  }
+
+  if (!initialised_) {
+    if (sample.has_accel && sample.accel_body_m_s2.norm() > 0.0) {
+      pending_down_body_ = -sample.accel_body_m_s2.normalized();
+      have_down_ = true;
+    }
+    if (sample.has_mag && sample.mag_body_uT.norm() > 0.0) {
+      pending_mag_body_uT_ = sample.mag_body_uT;
+      have_mag_ = true;
+    }
+    // TRIAD needs the field off the vertical.
+    if (have_down_ && have_mag_ &&
+        pending_down_body_.cross(pending_mag_body_uT_).norm() > 1e-6 * pending_mag_body_uT_.norm())
+      initialise(pending_down_body_, pending_mag_body_uT_);
+    return;
+  }
+
+  Vec3 delta = Vec3::Zero();
+  if (sample.has_accel) {
+    delta += correct_tilt(sample.accel_body_m_s2, since_accel_s_);
+    since_accel_s_ = 0.0;
+  }
+  if (sample.has_mag) {
+    delta += correct_heading(sample.mag_body_uT, since_mag_s_);
+    since_mag_s_ = 0.0;
+  }
+  // db/dt = -k_bias w_corr, and delta = w_corr * (sensor interval).
+  if (settings_.k_bias_1_s > 0.0) bias_rad_s_ -= settings_.k_bias_1_s * delta;
+}
+
+}  // namespace magcone
