@@ -1,12 +1,15 @@
 // Strict numeric CSV (csv.hpp).
 #include "magcone/io/csv.hpp"
 
-#include <cerrno>
+#include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <limits>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 namespace magcone::io {
 
@@ -18,37 +21,72 @@ int CsvTable::column(const std::string& name) const {
 
 namespace {
 
-std::string trim(const std::string& s) {
+std::string_view trim(std::string_view s) {
   const auto b = s.find_first_not_of(" \t\r\"");
-  if (b == std::string::npos) return "";
+  if (b == std::string_view::npos) return {};
   const auto e = s.find_last_not_of(" \t\r\"");
   return s.substr(b, e - b + 1);
 }
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream is(line);
-  while (std::getline(is, cell, ',')) cells.push_back(trim(cell));
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
+// Calls f(index, cell) for each comma-separated, trimmed cell; returns the cell count.
+template <class F>
+std::size_t for_each_cell(std::string_view line, F&& f) {
+  std::size_t n = 0, start = 0;
+  while (true) {
+    const std::size_t comma = line.find(',', start);
+    const std::string_view cell = line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
+    f(n++, trim(cell));
+    if (comma == std::string_view::npos) return n;
+    start = comma + 1;
+  }
+}
+
+// The whole cell must be a number. std::from_chars where the library has it for double
+// (several times faster than strtod), strtod on a terminated copy elsewhere (Emscripten's
+// libc++).
+bool parse_number(std::string_view cell, double& v) {
+#if defined(__cpp_lib_to_chars) && __cpp_lib_to_chars >= 201611L && !defined(__EMSCRIPTEN__)
+  const char* first = cell.data();
+  if (*first == '+') ++first;  // from_chars does not take a leading '+'
+  const auto [end, ec] = std::from_chars(first, cell.data() + cell.size(), v);
+  if (ec == std::errc::result_out_of_range) {
+    v = std::numeric_limits<double>::infinity();  // reported as not finite
+    return end == cell.data() + cell.size();
+  }
+  return ec == std::errc() && end == cell.data() + cell.size();
+#else
+  char buf[64];
+  if (cell.size() >= sizeof buf) return false;
+  cell.copy(buf, cell.size());
+  buf[cell.size()] = '\0';
+  char* end = nullptr;
+  v = std::strtod(buf, &end);
+  return end != buf && *end == '\0';
+#endif
 }
 
 }  // namespace
 
+// Scans the text in place (no per-cell allocation): recordings of tens of megabytes parse
+// at the speed of strtod.
 CsvTable parse_csv(const std::string& text, const std::string& source, bool allow_nan,
                    const std::vector<std::string>& columns) {
   CsvTable t;
   std::vector<bool> wanted;
   t.source = source;
-  std::istringstream in(text);
-  std::string line;
-  std::size_t line_no = 0;
-  while (std::getline(in, line)) {
+  const std::string_view all(text);
+  t.rows.reserve(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')));
+  t.line_of_row.reserve(t.rows.capacity());
+  std::size_t pos = 0, line_no = 0;
+  while (pos < all.size()) {
+    std::size_t eol = all.find('\n', pos);
+    if (eol == std::string_view::npos) eol = all.size();
+    const std::string_view line = all.substr(pos, eol - pos);
+    pos = eol + 1;
     ++line_no;
     if (trim(line).empty()) continue;
     if (t.header.empty()) {
-      t.header = split(line);
+      for_each_cell(line, [&](std::size_t, std::string_view cell) { t.header.emplace_back(cell); });
       for (std::size_t c = 0; c < t.header.size(); ++c)
         if (t.header[c].empty())
           throw CsvError(source + ":" + std::to_string(line_no) + ": column " + std::to_string(c + 1) + " has an empty name");
@@ -60,27 +98,24 @@ CsvTable parse_csv(const std::string& text, const std::string& source, bool allo
       }
       continue;
     }
-    const auto cells = split(line);
-    if (cells.size() != t.header.size())
-      throw CsvError(source + ":" + std::to_string(line_no) + ": expected " + std::to_string(t.header.size()) +
-                     " columns, found " + std::to_string(cells.size()));
-    std::vector<double> row(cells.size(), std::nan(""));
-    for (std::size_t c = 0; c < cells.size(); ++c) {
-      if (!wanted[c]) continue;
-      const std::string& cell = cells[c];
-      const std::string where = source + ":" + std::to_string(line_no) + ": column " + std::to_string(c + 1) + " (" + t.header[c] + ")";
+    std::vector<double> row(t.header.size(), std::nan(""));
+    const std::size_t cells = for_each_cell(line, [&](std::size_t c, std::string_view cell) {
+      if (c >= row.size() || !wanted[c]) return;
+      auto where = [&] {
+        return source + ":" + std::to_string(line_no) + ": column " + std::to_string(c + 1) + " (" + t.header[c] + ")";
+      };
       if (cell.empty() || cell == "nan" || cell == "NaN" || cell == "NAN") {
-        if (!allow_nan) throw CsvError(where + ": " + (cell.empty() ? "empty value" : "NaN value"));
-        row[c] = std::nan("");
-        continue;
+        if (!allow_nan) throw CsvError(where() + ": " + (cell.empty() ? "empty value" : "NaN value"));
+        return;
       }
-      errno = 0;
-      char* end = nullptr;
-      const double v = std::strtod(cell.c_str(), &end);
-      if (end == cell.c_str() || *end != '\0') throw CsvError(where + ": cannot parse '" + cell + "' as a number");
-      if (!std::isfinite(v)) throw CsvError(where + ": value '" + cell + "' is not finite");
+      double v = 0.0;
+      if (!parse_number(cell, v)) throw CsvError(where() + ": cannot parse '" + std::string(cell) + "' as a number");
+      if (!std::isfinite(v)) throw CsvError(where() + ": value '" + std::string(cell) + "' is not finite");
       row[c] = v;
-    }
+    });
+    if (cells != t.header.size())
+      throw CsvError(source + ":" + std::to_string(line_no) + ": expected " + std::to_string(t.header.size()) +
+                     " columns, found " + std::to_string(cells));
     t.rows.push_back(std::move(row));
     t.line_of_row.push_back(line_no);
   }
@@ -94,9 +129,11 @@ CsvTable read_csv(const std::string& path, bool allow_nan, const std::vector<std
   if (!std::filesystem::is_regular_file(path, ec)) throw CsvError(path + ": cannot open file (no such file)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw CsvError(path + ": cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_csv(ss.str(), path, allow_nan, columns);
+  // One read into a buffer of the file's size: a stringstream would copy it several times.
+  std::string text(static_cast<std::size_t>(std::filesystem::file_size(path, ec)), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (in.gcount() != static_cast<std::streamsize>(text.size())) throw CsvError(path + ": read error");
+  return parse_csv(text, path, allow_nan, columns);
 }
 
 }  // namespace magcone::io

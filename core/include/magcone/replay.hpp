@@ -1,0 +1,233 @@
+// Replay of a Recording (recording.hpp) through the same Estimator and ObservabilityMonitor
+// as the simulator, beside the baselines a user would otherwise pick. Events are the union
+// of the two streams in time order, restricted to [t_from, t_to]:
+//   gyro/accel sample at t:  dt = t - t_prev, w = gyro_body_rad_s - b_gyro (b_gyro from a
+//                            rest period, see GyroBiasSettings); a magnetometer sample at the
+//                            same instant joins the same step;
+//   magnetometer-only at t:  propagated from t_prev with the latest gyro reading (zero-order
+//                            hold), then the update: every new magnetometer sample updates.
+// With ground truth (C_true), errors are split as the BROAD benchmark does: the error
+// rotation C_est C_true^T in nav axes = twist about the vertical (heading error) times the
+// rest (inclination error, the angle of the swing). RMS over [t_from + settle, t_to], rows
+// without a valid reference skipped. Baselines on the same data, window and gravity estimate:
+//   uncompensated  the raw reading, tilt-compensated (attitude.hpp);
+//   sphere_fit     m - c, c from fit_sphere over the window's readings;
+//   ellipsoid_fit  W (m - c), from fit_ellipsoid over the window;
+//   complementary  the invariant complementary filter (complementary_filter.hpp).
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "magcone/calibration.hpp"
+#include "magcone/complementary_filter.hpp"
+#include "magcone/estimator.hpp"
+#include "magcone/metrics.hpp"
+#include "magcone/observability.hpp"
+#include "magcone/recording.hpp"
+#include "magcone/settings.hpp"
+
+namespace magcone {
+
+enum class GyroBiasMode { kNone, kDetect, kWindow, kValue };
+
+inline const Choices<GyroBiasMode>& gyro_bias_mode_choices() {
+  static const Choices<GyroBiasMode> c{{{GyroBiasMode::kNone, "none"},
+                                        {GyroBiasMode::kDetect, "detect"},
+                                        {GyroBiasMode::kWindow, "window"},
+                                        {GyroBiasMode::kValue, "value"}}};
+  return c;
+}
+
+// The paper's filter has no gyro-bias state, so a biased gyro turns the field in the model
+// while it stands still. The bias is removed before the replay: the mean gyro over a rest
+// period, given (window) or detected (the first stretch of detect_window_s or more where the
+// gyro's per-axis standard deviation stays under detect_max_std_deg_s and the accelerometer
+// magnitude's under detect_max_accel_std_m_s2), or a value measured elsewhere.
+struct GyroBiasSettings {
+  GyroBiasMode mode = GyroBiasMode::kDetect;
+  double window_from_s = 0.0;
+  double window_to_s = 0.0;
+  Vec3 value_deg_s = Vec3::Zero();
+  double detect_window_s = 2.0;
+  double detect_max_std_deg_s = 0.5;
+  double detect_max_accel_std_m_s2 = 0.1;
+};
+
+template <class V>
+void describe(V& v, GyroBiasSettings& s) {
+  v.choice("mode", s.mode, gyro_bias_mode_choices(), Meta{"", 0, 0, "none, detect (a rest period), window (a given rest period) or value"});
+  v.field("window_from_s", s.window_from_s, Meta{"s", -1e9, 1e9, "rest period start (mode window)"});
+  v.field("window_to_s", s.window_to_s, Meta{"s", -1e9, 1e9, "rest period end (mode window)"});
+  v.field("value_deg_s", s.value_deg_s, Meta{"deg/s", -1000.0, 1000.0, "bias in the core's body axes (mode value)"});
+  v.field("detect_window_s", s.detect_window_s, Meta{"s", 0.1, 1e6, "shortest rest period that counts (mode detect)"});
+  v.field("detect_max_std_deg_s", s.detect_max_std_deg_s, Meta{"deg/s", 0.0, 100.0, "largest per-axis gyro standard deviation at rest"});
+  v.field("detect_max_accel_std_m_s2", s.detect_max_accel_std_m_s2, Meta{"m/s^2", 0.0, 100.0, "largest standard deviation of |accel| at rest"});
+}
+
+struct ReplaySettings {
+  double t_from_s = -1e9;  // replay window (clipped to the recording)
+  double t_to_s = 1e9;
+  double settle_s = 0.0;   // errors count from t_from + settle
+  // The field the aid and the heading need: B and inclination for |T| = B, declination for
+  // true heading (0 when the reference is aligned with magnetic north, as BROAD's is).
+  EarthFieldSettings earth_field;
+  // R from the rest period by the three-sigma rule, and the gyro noise there for the
+  // observability threshold, instead of filter.r_uT and observability's floor defaults.
+  bool noise_from_rest = true;
+  GyroBiasSettings gyro_bias;
+  MagFilterSettings filter;
+  GravityFilterSettings gravity_filter;
+  ObservabilitySettings observability;
+  ComplementaryFilterSettings complementary;
+};
+
+template <class V>
+void describe(V& v, ReplaySettings& s) {
+  v.field("t_from_s", s.t_from_s, Meta{"s", -1e9, 1e9, "start of the replay window"});
+  v.field("t_to_s", s.t_to_s, Meta{"s", -1e9, 1e9, "end of the replay window"});
+  v.field("settle_s", s.settle_s, Meta{"s", 0.0, 1e9, "errors count from t_from_s + settle_s"});
+  v.object("earth_field", s.earth_field, Meta{"", 0, 0, "field at the recording site (aid and declination)"});
+  v.field("noise_from_rest", s.noise_from_rest, Meta{"", 0, 0, "take R (three-sigma rule) and the gyro noise from the rest period"});
+  v.object("gyro_bias", s.gyro_bias, Meta{"", 0, 0, "gyro bias removal"});
+  v.object("filter", s.filter, Meta{"", 0, 0, "magnetometer Kalman filter [T; dT]"});
+  v.object("gravity_filter", s.gravity_filter, Meta{"", 0, 0, "gravity channel"});
+  v.object("observability", s.observability, Meta{"", 0, 0, "windowed observability analysis"});
+  v.object("complementary", s.complementary, Meta{"", 0, 0, "complementary-filter baseline"});
+}
+
+// Heading and inclination errors of one estimate against the reference.
+struct HeadingInclination {
+  double heading_rad = 0.0;
+  double inclination_rad = 0.0;
+};
+HeadingInclination split_error(const Mat3& C_est, const Mat3& C_true);
+// The two parts alone: the heading needs E's top-left block, the inclination only the
+// estimated and true down directions in body axes (so estimates that share a gravity
+// estimate share it).
+double heading_error_part(const Mat3& C_est, const Mat3& C_true);
+double inclination_error_part(const Vec3& down_body_est, const Vec3& down_body_true);
+
+// What was done about the gyro bias.
+struct GyroBiasReport {
+  GyroBiasMode mode = GyroBiasMode::kNone;
+  bool found = false;               // a rest period was used (detect/window)
+  double from_s = 0.0, to_s = 0.0;  // that period
+  Vec3 bias_rad_s = Vec3::Zero();   // subtracted from every gyro reading
+  Vec3 rest_gyro_std_rad_s = Vec3::Zero();
+  double rest_r_uT = 0.0;           // three-sigma magnetometer sigma over the rest period (0: none)
+  std::string note;                 // why nothing was found, etc.
+};
+
+struct BaselineResult {
+  std::string name;
+  bool available = false;
+  std::string note;                 // why not available, or what was fitted
+  double heading_rmse_deg = 0.0;    // NaN without a reference
+  double inclination_rmse_deg = 0.0;
+  Vec3 offset_uT = Vec3::Zero();    // fits: the hard-iron estimate
+  double radius_uT = 0.0;           // fits: field magnitude as seen
+  Mat3 soft_iron = Mat3::Identity();  // ellipsoid fit: W
+};
+
+struct ReplaySnapshot {
+  double t_s = 0.0;
+  bool has_mag = false;
+  Vec3 mag_body_uT = Vec3::Zero();  // latest reading
+  EulerZYX euler_est;
+  double heading_raw_rad = 0.0;
+  Vec3 field_body_est_uT = Vec3::Zero();
+  Vec3 hard_iron_body_est_uT = Vec3::Zero();
+  Vec3 field_3sigma_uT = Vec3::Zero();
+  Vec3 hard_iron_3sigma_uT = Vec3::Zero();
+  Vec3 gravity_body_est_m_s2 = Vec3::Zero();
+  bool has_truth = false;
+  Mat3 C_nav_body_true = Mat3::Identity();
+  HeadingInclination error;         // filter
+  HeadingInclination error_raw;     // uncompensated
+  HeadingInclination error_fused;   // filter while trusted, else uncompensated
+  bool fused_uses_filter = false;
+};
+
+struct ReplaySummary {
+  std::string source, format;
+  double t_from_s = 0.0, t_to_s = 0.0, settle_s = 0.0;
+  std::size_t samples = 0;          // events processed (gyro steps and magnetometer-only updates)
+  std::size_t imu_samples = 0, mag_samples = 0, truth_samples_scored = 0;
+  bool has_truth = false;
+  // heading_rmse_deg: the estimator's output heading (fused: the filter's while its own
+  // 1-sigma is under filter.heading_fallback_sigma_deg, else the uncompensated one);
+  // heading_rmse_filter_deg: the filter's heading alone, as the paper defines it.
+  double heading_rmse_deg = 0.0, inclination_rmse_deg = 0.0, heading_rmse_raw_deg = 0.0;
+  double heading_rmse_filter_deg = 0.0, filter_heading_share = 0.0;
+  Vec3 hard_iron_est_uT = Vec3::Zero();
+  Vec3 hard_iron_3sigma_uT = Vec3::Zero();
+  double field_magnitude_est_uT = 0.0;
+  double r_uT_used = 0.0;
+  bool field_aid = false;
+  ObservabilityResult observability;        // over the last window
+  int observability_rank_min = 6, observability_rank_max = 0;  // over the run
+  // Share of the run's windows (evaluations) in each case, and the commonest case: what a
+  // recording "is" (a hand-held turn wobbles out of single-axis now and then).
+  std::array<double, 3> case_share{};        // no_rotation, single_axis, changing_axis
+  ObservabilityCase dominant_case = ObservabilityCase::kNoRotation;
+  std::array<double, 3> case_share_aided{};  // the same with the |T| = B aid
+  ObservabilityCase dominant_case_aided = ObservabilityCase::kNoRotation;
+  GyroBiasReport gyro_bias;
+  std::vector<BaselineResult> baselines;
+};
+
+class Replay {
+ public:
+  // Throws std::invalid_argument when the window holds no gyro or magnetometer samples.
+  Replay(const Recording& recording, const ReplaySettings& settings);
+
+  bool step();   // one event; false once the window is done
+  void run();
+  bool done() const { return next_imu_ >= imu_end_ && next_mag_ >= mag_end_; }
+
+  const ReplaySnapshot& snapshot() const { return snapshot_; }
+  const Estimator& estimator() const { return estimator_; }
+  const ObservabilityResult& observability() const { return observability_; }
+  const ReplaySettings& settings() const { return settings_; }
+  const GyroBiasReport& gyro_bias() const { return bias_; }
+  ReplaySummary summary() const;
+
+ private:
+  struct Prepared;  // effective settings, bias report and nominal rates (replay.cpp)
+  Replay(const Recording& recording, const Prepared& prepared);
+  static Prepared prepare(const Recording& recording, const ReplaySettings& settings);
+
+  struct Scored {
+    std::string name;
+    RunningRms heading, inclination;
+  };
+  void score(const Mat3& C_true);
+
+  const Recording& rec_;
+  ReplaySettings settings_;
+  GyroBiasReport bias_;
+  std::size_t imu_begin_ = 0, imu_end_ = 0, mag_begin_ = 0, mag_end_ = 0;
+  std::size_t next_imu_ = 0, next_mag_ = 0, next_truth_ = 0;
+  Estimator estimator_;
+  ObservabilityMonitor monitor_;
+  ComplementaryFilter complementary_;
+  std::optional<SphereFit> sphere_;
+  std::optional<EllipsoidFit> ellipsoid_;
+  std::string sphere_note_, ellipsoid_note_;
+  bool started_ = false;
+  double t_prev_ = 0.0;
+  Vec3 gyro_prev_ = Vec3::Zero();
+  std::size_t events_ = 0, imu_done_ = 0, mag_done_ = 0;
+  ReplaySnapshot snapshot_;
+  ObservabilityResult observability_;
+  int rank_min_ = 6, rank_max_ = 0;
+  std::array<std::size_t, 3> case_count_{}, case_count_aided_{};
+  // Fused, filter, uncompensated, sphere, ellipsoid, complementary.
+  std::vector<Scored> scored_;
+  std::size_t truth_scored_ = 0, fused_from_filter_ = 0;
+};
+
+}  // namespace magcone

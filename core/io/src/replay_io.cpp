@@ -1,0 +1,157 @@
+// Replay settings and reports (replay_io.hpp).
+#include "magcone/io/replay_io.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <ostream>
+#include <sstream>
+
+#include "magcone/io/scenario_io.hpp"
+
+namespace magcone::io {
+
+ReplaySettings load_replay_settings(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw SettingsError(path + ": cannot open settings file (no such file)");
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  try {
+    return from_json<ReplaySettings>(Json::parse(ss.str()));
+  } catch (const Json::parse_error& e) {
+    throw SettingsError(path + ": malformed JSON (byte " + std::to_string(e.byte) + "): " + e.what());
+  } catch (const Json::out_of_range& e) {
+    throw SettingsError(path + ": a number is out of range (" + std::string(e.what()) + ")");
+  } catch (const SettingsError& e) {
+    throw SettingsError(path + ": " + e.what());
+  }
+}
+
+ReplaySettings apply_override(const ReplaySettings& s, const std::string& assignment) {
+  const Json root = apply_override_json(to_json(s), assignment);
+  try {
+    return from_json<ReplaySettings>(root);
+  } catch (const SettingsError& e) {
+    throw SettingsError("--set " + assignment + ": " + e.what());
+  }
+}
+
+namespace {
+
+Json vec(const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
+Json nullable(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+Json share(const std::array<double, 3>& s) {
+  Json j = Json::object();
+  for (int i = 0; i < 3; ++i) j[case_name(static_cast<ObservabilityCase>(i))] = s[static_cast<std::size_t>(i)];
+  return j;
+}
+
+}  // namespace
+
+Json replay_summary_to_json(const ReplaySummary& s) {
+  Json baselines = Json::object();
+  for (const BaselineResult& b : s.baselines) {
+    Json j{{"available", b.available},
+           {"note", b.note},
+           {"heading_rmse_deg", b.available ? nullable(b.heading_rmse_deg) : Json(nullptr)},
+           {"inclination_rmse_deg", b.available ? nullable(b.inclination_rmse_deg) : Json(nullptr)}};
+    if (b.name == "sphere_fit" || b.name == "ellipsoid_fit") {
+      j["offset_uT"] = b.available ? vec(b.offset_uT) : Json(nullptr);
+      j["radius_uT"] = b.available ? Json(b.radius_uT) : Json(nullptr);
+    }
+    if (b.name == "ellipsoid_fit" && b.available) {
+      Json rows = Json::array();
+      for (int r = 0; r < 3; ++r) rows.push_back(vec(b.soft_iron.row(r).transpose()));
+      j["soft_iron"] = rows;
+    }
+    baselines[b.name] = j;
+  }
+  const GyroBiasReport& g = s.gyro_bias;
+  Json bias{{"mode", gyro_bias_mode_choices().name_of(g.mode)},
+            {"rest_period_found", g.found},
+            {"bias_deg_s", vec(g.bias_rad_s * kDegPerRad)},
+            {"note", g.note}};
+  if (g.found) {
+    bias["rest_from_s"] = g.from_s;
+    bias["rest_to_s"] = g.to_s;
+    bias["rest_gyro_std_deg_s"] = vec(g.rest_gyro_std_rad_s * kDegPerRad);
+    bias["rest_mag_r_uT"] = g.rest_r_uT;
+  }
+  return Json{{"source", s.source},
+              {"format", s.format},
+              {"t_from_s", s.t_from_s},
+              {"t_to_s", s.t_to_s},
+              {"settle_s", s.settle_s},
+              {"samples", s.samples},
+              {"imu_samples", s.imu_samples},
+              {"mag_samples", s.mag_samples},
+              {"has_truth", s.has_truth},
+              {"truth_samples_scored", s.truth_samples_scored},
+              {"heading_rmse_deg", nullable(s.heading_rmse_deg)},
+              {"inclination_rmse_deg", nullable(s.inclination_rmse_deg)},
+              {"heading_rmse_raw_deg", nullable(s.heading_rmse_raw_deg)},
+              {"heading_rmse_filter_deg", nullable(s.heading_rmse_filter_deg)},
+              {"filter_heading_share", nullable(s.filter_heading_share)},
+              {"hard_iron_est_uT", vec(s.hard_iron_est_uT)},
+              {"hard_iron_3sigma_uT", vec(s.hard_iron_3sigma_uT)},
+              {"field_magnitude_est_uT", s.field_magnitude_est_uT},
+              {"r_uT_used", s.r_uT_used},
+              {"field_aid", s.field_aid},
+              {"observability", observability_to_json(s.observability)},
+              {"observability_rank_min", s.observability_rank_min},
+              {"observability_rank_max", s.observability_rank_max},
+              {"case_share", share(s.case_share)},
+              {"dominant_case", case_name(s.dominant_case)},
+              {"case_share_aided", share(s.case_share_aided)},
+              {"dominant_case_aided", case_name(s.dominant_case_aided)},
+              {"gyro_bias", bias},
+              {"baselines", baselines}};
+}
+
+void write_replay_csv_header(std::ostream& os) {
+  os << "t_s,has_mag,yaw_est_deg,pitch_est_deg,roll_est_deg,heading_raw_deg,has_truth,yaw_true_deg,pitch_true_deg,"
+        "roll_true_deg,heading_err_deg,inclination_err_deg,heading_err_raw_deg,heading_err_fused_deg,fused_uses_filter,"
+        "T_est_x_uT,T_est_y_uT,T_est_z_uT,T_3sigma_x_uT,T_3sigma_y_uT,T_3sigma_z_uT,"
+        "dT_est_x_uT,dT_est_y_uT,dT_est_z_uT,dT_3sigma_x_uT,dT_3sigma_y_uT,dT_3sigma_z_uT,"
+        "mag_x_uT,mag_y_uT,mag_z_uT,obs_rank,obs_rank_aided\n";
+}
+
+void write_replay_csv_row(std::ostream& os, const ReplaySnapshot& s, const ObservabilityResult& obs) {
+  char buf[48];
+  auto put = [&](double v) {
+    std::snprintf(buf, sizeof buf, "%.9g,", v);
+    os << buf;
+  };
+  auto put3 = [&](const Vec3& v) {
+    put(v.x());
+    put(v.y());
+    put(v.z());
+  };
+  const double nan = std::nan("");
+  put(s.t_s);
+  os << (s.has_mag ? 1 : 0) << ',';
+  put(deg(s.euler_est.yaw_rad));
+  put(deg(s.euler_est.pitch_rad));
+  put(deg(s.euler_est.roll_rad));
+  put(deg(s.heading_raw_rad));
+  os << (s.has_truth ? 1 : 0) << ',';
+  const EulerZYX truth = euler_from_C_nav_body(s.C_nav_body_true);
+  put(s.has_truth ? deg(truth.yaw_rad) : nan);
+  put(s.has_truth ? deg(truth.pitch_rad) : nan);
+  put(s.has_truth ? deg(truth.roll_rad) : nan);
+  put(s.has_truth ? deg(s.error.heading_rad) : nan);
+  put(s.has_truth ? deg(s.error.inclination_rad) : nan);
+  put(s.has_truth ? deg(s.error_raw.heading_rad) : nan);
+  put(s.has_truth ? deg(s.error_fused.heading_rad) : nan);
+  os << (s.fused_uses_filter ? 1 : 0) << ',';
+  put3(s.field_body_est_uT);
+  put3(s.field_3sigma_uT);
+  put3(s.hard_iron_body_est_uT);
+  put3(s.hard_iron_3sigma_uT);
+  put3(s.mag_body_uT);
+  os << obs.rank << ',' << obs.rank_aided << '\n';
+}
+
+}  // namespace magcone::io

@@ -1,0 +1,436 @@
+// Replay of recordings with baselines and BROAD-style errors (replay.hpp).
+#include "magcone/replay.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+#include "magcone/attitude.hpp"
+#include "magcone/tuning.hpp"
+
+namespace magcone {
+
+// E = C_est C_true^T = Rz(heading) * swing. The twist angle is atan2(E10 - E01, E00 + E11)
+// (= 2 atan2(q_z, q_w)); the swing's angle is the angle between the true and estimated
+// vertical, E22 = (C_est^T e_z) . (C_true^T e_z). Only the entries needed are formed.
+double heading_error_part(const Mat3& C_est, const Mat3& C_true) {
+  auto e = [&](int r, int c) { return C_est.row(r).dot(C_true.row(c)); };
+  return std::atan2(e(1, 0) - e(0, 1), e(0, 0) + e(1, 1));
+}
+
+double inclination_error_part(const Vec3& down_est, const Vec3& down_true) {
+  return std::atan2(down_est.cross(down_true).norm(), down_est.dot(down_true));
+}
+
+HeadingInclination split_error(const Mat3& C_est, const Mat3& C_true) {
+  return {heading_error_part(C_est, C_true), inclination_error_part(C_est.row(2).transpose(), C_true.row(2).transpose())};
+}
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// C_nav_body = Rz(psi) Ry(theta) Rx(phi) from sines and cosines (no trigonometric calls).
+Mat3 C_from(double cy, double sy, const Tilt& t) {
+  const double cp = t.cos_pitch, sp = t.sin_pitch, cr = t.cos_roll, sr = t.sin_roll;
+  Mat3 C;
+  C << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
+       sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
+       -sp, cp * sr, cp * cr;
+  return C;
+}
+
+// Attitude from the tilt and a body-frame field, heading = magnetic heading + declination.
+Mat3 C_from_field(const Vec3& T, const Tilt& t, double cos_d, double sin_d) {
+  const double X_h = T.x() * t.cos_pitch + T.y() * t.sin_roll * t.sin_pitch + T.z() * t.cos_roll * t.sin_pitch;
+  const double Y_h = T.y() * t.cos_roll - T.z() * t.sin_roll;
+  const double h = std::hypot(X_h, Y_h);
+  const double cm = h > 0.0 ? X_h / h : 1.0, sm = h > 0.0 ? -Y_h / h : 0.0;  // magnetic heading
+  return C_from(cm * cos_d - sm * sin_d, sm * cos_d + cm * sin_d, t);
+}
+
+std::size_t lower_index(const std::vector<ImuRecord>& v, double t) {
+  return static_cast<std::size_t>(
+      std::lower_bound(v.begin(), v.end(), t, [](const ImuRecord& r, double x) { return r.t_s < x; }) - v.begin());
+}
+std::size_t upper_index(const std::vector<ImuRecord>& v, double t) {
+  return static_cast<std::size_t>(
+      std::upper_bound(v.begin(), v.end(), t, [](double x, const ImuRecord& r) { return x < r.t_s; }) - v.begin());
+}
+std::size_t lower_index(const std::vector<MagRecord>& v, double t) {
+  return static_cast<std::size_t>(
+      std::lower_bound(v.begin(), v.end(), t, [](const MagRecord& r, double x) { return r.t_s < x; }) - v.begin());
+}
+std::size_t upper_index(const std::vector<MagRecord>& v, double t) {
+  return static_cast<std::size_t>(
+      std::upper_bound(v.begin(), v.end(), t, [](double x, const MagRecord& r) { return x < r.t_s; }) - v.begin());
+}
+
+struct RestStats {
+  Vec3 mean = Vec3::Zero(), std = Vec3::Zero();
+};
+
+RestStats gyro_stats(const std::vector<ImuRecord>& imu, std::size_t a, std::size_t b) {
+  RestStats s;
+  const double n = static_cast<double>(b - a);
+  for (std::size_t i = a; i < b; ++i) s.mean += imu[i].gyro_body_rad_s;
+  s.mean /= n;
+  for (std::size_t i = a; i < b; ++i) s.std += (imu[i].gyro_body_rad_s - s.mean).cwiseAbs2();
+  s.std = (s.std / n).cwiseSqrt();
+  return s;
+}
+
+// First rest period of at least window_s: per-axis gyro std and |accel| std under their
+// limits. Prefix sums make every window O(1); a found window is extended while it holds.
+bool detect_rest(const std::vector<ImuRecord>& imu, const GyroBiasSettings& g, std::size_t& from, std::size_t& to) {
+  const std::size_t n = imu.size();
+  std::vector<Vec3> s1(n + 1, Vec3::Zero()), s2(n + 1, Vec3::Zero());
+  std::vector<double> a1(n + 1, 0.0), a2(n + 1, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& w = imu[i].gyro_body_rad_s;
+    const double a = imu[i].accel_body_m_s2.norm();
+    s1[i + 1] = s1[i] + w;
+    s2[i + 1] = s2[i] + w.cwiseAbs2();
+    a1[i + 1] = a1[i] + a;
+    a2[i + 1] = a2[i] + a * a;
+  }
+  const double max_var = std::pow(rad(g.detect_max_std_deg_s), 2);
+  const double max_accel_var = g.detect_max_accel_std_m_s2 * g.detect_max_accel_std_m_s2;
+  auto quiet = [&](std::size_t i, std::size_t j) {
+    const double m = static_cast<double>(j - i);
+    const Vec3 mean = (s1[j] - s1[i]) / m;
+    const Vec3 var = (s2[j] - s2[i]) / m - mean.cwiseAbs2();
+    const double am = (a1[j] - a1[i]) / m;
+    const double av = (a2[j] - a2[i]) / m - am * am;
+    return var.maxCoeff() <= max_var && av <= max_accel_var;
+  };
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    j = std::max(j, i + 1);
+    while (j < n && imu[j].t_s < imu[i].t_s + g.detect_window_s) ++j;
+    if (j >= n) break;
+    if (j - i >= 10 && quiet(i, j + 1)) {
+      std::size_t end = j + 1;
+      while (end < n && quiet(i, end + 1)) ++end;
+      from = i;
+      to = end;
+      return true;
+    }
+  }
+  return false;
+}
+
+double median_dt(const std::vector<double>& t) {
+  std::vector<double> d;
+  d.reserve(t.size());
+  for (std::size_t i = 1; i < t.size(); ++i) d.push_back(t[i] - t[i - 1]);
+  if (d.empty()) return 0.01;
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  return d[d.size() / 2];
+}
+
+}  // namespace
+
+struct Replay::Prepared {
+  ReplaySettings settings;
+  GyroBiasReport bias;
+  double gyro_dt_s = 0.01, mag_rate_hz = 100.0, gyro_noise_rad_s = 0.0;
+};
+
+Replay::Prepared Replay::prepare(const Recording& rec, const ReplaySettings& in) {
+  if (rec.imu.size() < 2) throw std::invalid_argument(rec.source + ": fewer than 2 gyro samples");
+  if (rec.mag.size() < 2) throw std::invalid_argument(rec.source + ": fewer than 2 magnetometer samples");
+  if (!(in.t_to_s > in.t_from_s)) throw std::invalid_argument("replay window: t_to_s must be after t_from_s");
+  Replay::Prepared p;
+  p.settings = in;
+  GyroBiasReport& b = p.bias;
+  b.mode = in.gyro_bias.mode;
+  std::size_t from = 0, to = 0;
+  switch (in.gyro_bias.mode) {
+    case GyroBiasMode::kNone:
+      b.note = "no gyro bias removed";
+      break;
+    case GyroBiasMode::kValue:
+      b.bias_rad_s = in.gyro_bias.value_deg_s * kRadPerDeg;
+      b.note = "given value";
+      break;
+    case GyroBiasMode::kWindow:
+      from = lower_index(rec.imu, in.gyro_bias.window_from_s);
+      to = upper_index(rec.imu, in.gyro_bias.window_to_s);
+      if (to < from + 10)
+        throw std::invalid_argument("gyro_bias window [" + std::to_string(in.gyro_bias.window_from_s) + ", " +
+                                    std::to_string(in.gyro_bias.window_to_s) + "] s holds fewer than 10 gyro samples");
+      b.found = true;
+      break;
+    case GyroBiasMode::kDetect:
+      b.found = detect_rest(rec.imu, in.gyro_bias, from, to);
+      if (!b.found) b.note = "no rest period found: gyro bias not removed (give gyro_bias.mode value or window)";
+      break;
+  }
+  if (b.found) {
+    const RestStats s = gyro_stats(rec.imu, from, to);
+    b.from_s = rec.imu[from].t_s;
+    b.to_s = rec.imu[to - 1].t_s;
+    b.bias_rad_s = s.mean;
+    b.rest_gyro_std_rad_s = s.std;
+    p.gyro_noise_rad_s = s.std.maxCoeff();
+    std::vector<Vec3> m;
+    for (std::size_t k = lower_index(rec.mag, b.from_s); k < upper_index(rec.mag, b.to_s); ++k) m.push_back(rec.mag[k].mag_body_uT);
+    if (m.size() >= 10) b.rest_r_uT = tune_r_three_sigma(m).r_uT;
+    if (b.note.empty()) b.note = "mean gyro over the rest period";
+  }
+  if (in.noise_from_rest && b.rest_r_uT > 0.0) p.settings.filter.r_uT = std::max(b.rest_r_uT, 0.01);
+
+  std::vector<double> ti, tm;
+  for (const auto& r : rec.imu) ti.push_back(r.t_s);
+  for (const auto& r : rec.mag) tm.push_back(r.t_s);
+  p.gyro_dt_s = median_dt(ti);
+  p.mag_rate_hz = 1.0 / median_dt(tm);
+  if (!in.noise_from_rest) p.gyro_noise_rad_s = 0.0;
+  return p;
+}
+
+namespace {
+
+double aid_weight(const ReplaySettings& s) {
+  return s.filter.field_aid.enabled ? s.filter.r_uT / s.filter.field_aid.sigma_uT : 0.0;
+}
+
+}  // namespace
+
+Replay::Replay(const Recording& recording, const ReplaySettings& settings)
+    : Replay(recording, prepare(recording, settings)) {}
+
+Replay::Replay(const Recording& recording, const Prepared& prepared)
+    : rec_(recording),
+      settings_(prepared.settings),
+      bias_(prepared.bias),
+      estimator_(settings_.filter, settings_.gravity_filter, rad(settings_.earth_field.declination_deg),
+                 settings_.earth_field.magnitude_uT + settings_.filter.field_aid.map_error_uT,
+                 rad(settings_.earth_field.inclination_deg)),
+      monitor_(settings_.observability, prepared.gyro_dt_s, prepared.mag_rate_hz, settings_.filter.r_uT,
+               prepared.gyro_noise_rad_s, aid_weight(settings_)),
+      complementary_(settings_.complementary, rad(settings_.earth_field.declination_deg)) {
+  imu_begin_ = lower_index(rec_.imu, settings_.t_from_s);
+  imu_end_ = upper_index(rec_.imu, settings_.t_to_s);
+  if (imu_end_ < imu_begin_ + 2) throw std::invalid_argument(rec_.source + ": fewer than 2 gyro samples in the replay window");
+  // Magnetometer samples before the first gyro sample have nothing to propagate from.
+  mag_begin_ = lower_index(rec_.mag, rec_.imu[imu_begin_].t_s);
+  mag_end_ = upper_index(rec_.mag, settings_.t_to_s);
+  if (mag_end_ < mag_begin_ + 2) throw std::invalid_argument(rec_.source + ": fewer than 2 magnetometer samples in the replay window");
+
+  std::vector<Vec3> window;
+  window.reserve(mag_end_ - mag_begin_);
+  for (std::size_t k = mag_begin_; k < mag_end_; ++k) window.push_back(rec_.mag[k].mag_body_uT);
+  try {
+    sphere_ = fit_sphere(window);
+    // A sphere through readings that cover too few directions (a rest period is a noise
+    // blob) fits the noise: its radius is no Earth field.
+    const double B = settings_.earth_field.magnitude_uT;
+    if (sphere_->radius_uT < 0.5 * B || sphere_->radius_uT > 1.5 * B) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "fitted radius %.3g uT is not the Earth field (earth_field.magnitude_uT = %.4g uT): the readings do "
+                    "not cover enough directions",
+                    sphere_->radius_uT, B);
+      sphere_note_ = buf;
+      sphere_.reset();
+    }
+  } catch (const std::invalid_argument& e) {
+    sphere_note_ = e.what();
+  }
+  try {
+    FitOptions o;
+    o.target_radius_uT = sphere_ ? sphere_->radius_uT : 0.0;
+    ellipsoid_ = fit_ellipsoid(window, o);
+    const double B = settings_.earth_field.magnitude_uT;
+    if (!sphere_ || ellipsoid_->radius_uT < 0.5 * B || ellipsoid_->radius_uT > 1.5 * B) {
+      ellipsoid_note_ = sphere_ ? "fitted radius is not the Earth field: the readings do not cover enough directions"
+                                : "no sphere fit to scale it: " + sphere_note_;
+      ellipsoid_.reset();
+    }
+  } catch (const std::invalid_argument& e) {
+    ellipsoid_note_ = e.what();
+  }
+  for (const char* n : {"fused", "filter", "uncompensated", "sphere_fit", "ellipsoid_fit", "complementary"})
+    scored_.push_back({n, {}, {}});
+  next_imu_ = imu_begin_;
+  next_mag_ = mag_begin_;
+  next_truth_ = 0;
+}
+
+bool Replay::step() {
+  if (done()) return false;
+  SensorSample s;
+  const bool imu_next = next_imu_ < imu_end_ && (next_mag_ >= mag_end_ || rec_.imu[next_imu_].t_s <= rec_.mag[next_mag_].t_s);
+  if (imu_next) {
+    const ImuRecord& r = rec_.imu[next_imu_++];
+    s.t_s = r.t_s;
+    s.gyro_body_rad_s = r.gyro_body_rad_s - bias_.bias_rad_s;
+    s.has_accel = true;
+    s.accel_body_m_s2 = r.accel_body_m_s2;
+    gyro_prev_ = s.gyro_body_rad_s;
+    ++imu_done_;
+    if (next_mag_ < mag_end_ && rec_.mag[next_mag_].t_s == r.t_s) {
+      s.has_mag = true;
+      s.mag_body_uT = rec_.mag[next_mag_++].mag_body_uT;
+    }
+  } else {
+    const MagRecord& m = rec_.mag[next_mag_++];
+    s.t_s = m.t_s;
+    s.gyro_body_rad_s = gyro_prev_;  // zero-order hold between gyro samples
+    s.has_mag = true;
+    s.mag_body_uT = m.mag_body_uT;
+  }
+  s.dt_s = started_ ? s.t_s - t_prev_ : 0.0;
+  started_ = true;
+  t_prev_ = s.t_s;
+  if (s.has_mag) ++mag_done_;
+  ++events_;
+
+  estimator_.step(s);
+  complementary_.step(s);
+  if (s.dt_s > 0.0) monitor_.push_gyro(s.gyro_body_rad_s, s.dt_s);
+  if (s.has_mag) monitor_.push_measurement();
+  const MagFilter& mag = estimator_.mag();
+  if (monitor_.due(s.t_s) || done()) {
+    observability_ = monitor_.evaluate(s.t_s, mag.earth_field_body_uT());
+    if (observability_.valid) {
+      rank_min_ = std::min(rank_min_, observability_.rank);
+      rank_max_ = std::max(rank_max_, observability_.rank);
+      ++case_count_[static_cast<std::size_t>(observability_.observability_case)];
+      ++case_count_aided_[static_cast<std::size_t>(case_from_rank(observability_.rank_aided))];
+    }
+  }
+
+  ReplaySnapshot& snap = snapshot_;
+  snap.t_s = s.t_s;
+  snap.has_mag = s.has_mag;
+  snap.mag_body_uT = estimator_.last_mag_body_uT();
+  snap.euler_est = estimator_.attitude().euler;
+  snap.heading_raw_rad = estimator_.attitude().heading_raw_rad;
+  snap.field_body_est_uT = mag.earth_field_body_uT();
+  snap.hard_iron_body_est_uT = mag.hard_iron_body_uT();
+  snap.field_3sigma_uT = mag.earth_field_3sigma_uT();
+  snap.hard_iron_3sigma_uT = mag.hard_iron_3sigma_uT();
+  snap.gravity_body_est_m_s2 = estimator_.gravity().gravity_body_m_s2();
+  snap.has_truth = false;
+  if (imu_next && !rec_.truth.empty()) {
+    while (next_truth_ < rec_.truth.size() && rec_.truth[next_truth_].t_s < s.t_s) ++next_truth_;
+    if (next_truth_ < rec_.truth.size() && rec_.truth[next_truth_].t_s == s.t_s && rec_.truth[next_truth_].valid) {
+      snap.has_truth = true;
+      const Mat3& C_true = rec_.truth[next_truth_].C_nav_body;
+      snap.C_nav_body_true = C_true;
+      score(C_true);
+    }
+  }
+  return true;
+}
+
+void Replay::score(const Mat3& C_true) {
+  const Tilt tilt = tilt_from_gravity(snapshot_.gravity_body_est_m_s2);
+  const double d = rad(settings_.earth_field.declination_deg);
+  const double cd = std::cos(d), sd = std::sin(d);
+  const Vec3& m = snapshot_.mag_body_uT;
+  // Every field-based estimate shares the gravity channel's tilt, hence its inclination.
+  const Vec3 down_true = C_true.row(2).transpose();
+  const double inclination = inclination_error_part(snapshot_.gravity_body_est_m_s2.normalized(), down_true);
+  auto field_error = [&](const Vec3& field_body) {
+    return HeadingInclination{heading_error_part(C_from_field(field_body, tilt, cd, sd), C_true), inclination};
+  };
+  snapshot_.error = field_error(snapshot_.field_body_est_uT);
+  snapshot_.error_raw = field_error(m);
+  snapshot_.fused_uses_filter = estimator_.attitude().fused_uses_filter;
+  snapshot_.error_fused = snapshot_.fused_uses_filter ? snapshot_.error : snapshot_.error_raw;
+  if (snapshot_.t_s + 1e-9 < rec_.imu[imu_begin_].t_s + settings_.settle_s) return;
+  ++truth_scored_;
+  fused_from_filter_ += snapshot_.fused_uses_filter ? 1 : 0;
+  auto add = [](Scored& sc, const HeadingInclination& e) {
+    sc.heading.add(e.heading_rad);
+    sc.inclination.add(e.inclination_rad);
+  };
+  add(scored_[0], snapshot_.error_fused);
+  add(scored_[1], snapshot_.error);
+  add(scored_[2], snapshot_.error_raw);
+  if (sphere_) add(scored_[3], field_error(apply(*sphere_, m)));
+  if (ellipsoid_) add(scored_[4], field_error(apply(*ellipsoid_, m)));
+  if (complementary_.initialised()) add(scored_[5], split_error(complementary_.C_nav_body(), C_true));
+}
+
+void Replay::run() {
+  while (step()) {
+  }
+}
+
+ReplaySummary Replay::summary() const {
+  ReplaySummary r;
+  r.source = rec_.source;
+  r.format = rec_.format;
+  r.t_from_s = rec_.imu[imu_begin_].t_s;
+  r.t_to_s = rec_.imu[imu_end_ - 1].t_s;
+  r.settle_s = settings_.settle_s;
+  r.samples = events_;
+  r.imu_samples = imu_done_;
+  r.mag_samples = mag_done_;
+  r.truth_samples_scored = truth_scored_;
+  r.has_truth = truth_scored_ > 0;
+  auto rms_deg = [](const RunningRms& x) { return x.count() ? deg(x.rms()) : kNaN; };
+  r.heading_rmse_deg = rms_deg(scored_[0].heading);
+  r.inclination_rmse_deg = rms_deg(scored_[0].inclination);
+  r.heading_rmse_filter_deg = rms_deg(scored_[1].heading);
+  r.heading_rmse_raw_deg = rms_deg(scored_[2].heading);
+  r.filter_heading_share = truth_scored_ ? static_cast<double>(fused_from_filter_) / truth_scored_ : kNaN;
+  r.hard_iron_est_uT = estimator_.mag().hard_iron_body_uT();
+  r.hard_iron_3sigma_uT = estimator_.mag().hard_iron_3sigma_uT();
+  r.field_magnitude_est_uT = estimator_.mag().earth_field_body_uT().norm();
+  r.r_uT_used = settings_.filter.r_uT;
+  r.field_aid = settings_.filter.field_aid.enabled;
+  r.observability = observability_;
+  r.observability_rank_min = rank_min_;
+  r.observability_rank_max = rank_max_;
+  r.gyro_bias = bias_;
+  auto shares = [](const std::array<std::size_t, 3>& count, std::array<double, 3>& share, ObservabilityCase& dominant) {
+    const std::size_t total = count[0] + count[1] + count[2];
+    std::size_t best = 0;
+    for (std::size_t i = 0; i < 3; ++i) {
+      share[i] = total ? static_cast<double>(count[i]) / total : 0.0;
+      if (count[i] > count[best]) best = i;
+    }
+    dominant = static_cast<ObservabilityCase>(best);
+  };
+  shares(case_count_, r.case_share, r.dominant_case);
+  shares(case_count_aided_, r.case_share_aided, r.dominant_case_aided);
+
+  for (std::size_t i = 2; i < scored_.size(); ++i) {
+    BaselineResult b;
+    b.name = scored_[i].name;
+    b.heading_rmse_deg = rms_deg(scored_[i].heading);
+    b.inclination_rmse_deg = rms_deg(scored_[i].inclination);
+    b.available = true;
+    if (b.name == "sphere_fit") {
+      b.available = sphere_.has_value();
+      b.note = sphere_ ? "center of a least-squares sphere through the window's readings" : sphere_note_;
+      if (sphere_) {
+        b.offset_uT = sphere_->center_uT;
+        b.radius_uT = sphere_->radius_uT;
+      }
+    } else if (b.name == "ellipsoid_fit") {
+      b.available = ellipsoid_.has_value();
+      b.note = ellipsoid_ ? "least-squares ellipsoid through the window's readings (hard and soft iron)" : ellipsoid_note_;
+      if (ellipsoid_) {
+        b.offset_uT = ellipsoid_->center_uT;
+        b.radius_uT = ellipsoid_->radius_uT;
+        b.soft_iron = ellipsoid_->W;
+      }
+    } else if (b.name == "uncompensated") {
+      b.note = "raw magnetometer, tilt-compensated with the same gravity estimate";
+    } else {
+      b.note = "invariant complementary filter (no hard-iron state)";
+    }
+    r.baselines.push_back(b);
+  }
+  return r;
+}
+
+}  // namespace magcone
