@@ -16,8 +16,11 @@
 #include <vector>
 
 #include "magcone/io/csv.hpp"
+#include "magcone/io/recording_io.hpp"
+#include "magcone/io/replay_io.hpp"
 #include "magcone/io/scenario_io.hpp"
 #include "magcone/settings_table.hpp"
+#include "magcone/replay.hpp"
 #include "magcone/simulation.hpp"
 #include "magcone/tuning.hpp"
 
@@ -55,6 +58,20 @@ usage:
       (columns mag_x_uT, mag_y_uT, mag_z_uT by default; --columns picks others, --scale
       multiplies them into uT, e.g. 100 for gauss), or a static record simulated from the
       scenario's magnetometer (its motion is replaced by rest). Prints JSON.
+  magcone-cli replay PATH --format broad|sunsided|xio|generic [--t-from S] [--t-to S]
+                  [--settle S] [--gyro-bias none|detect|FROM:TO|X,Y,Z] [--field-aid]
+                  [--settings REPLAY.json] [--set KEY=VALUE ...] [--keep-held-mag|--drop-held-mag]
+                  [--summary OUT.json] [--csv OUT.csv] [--csv-every N] [--quiet]
+      Replays a recording through the same filter (propagate on every gyro sample,
+      update on every new magnetometer sample), beside the baselines (uncompensated,
+      sphere fit, ellipsoid fit, complementary filter). With ground truth (broad, generic
+      with q_*) it scores heading and inclination errors over [t-from + settle, t-to].
+      --gyro-bias: removal from a detected rest period (default), a given period FROM:TO
+      (s), a value X,Y,Z (deg/s, core body axes) or none. --set keys are those of
+      `magcone-cli replay-settings` (e.g. earth_field.magnitude_uT=44, filter.field_aid.enabled=true).
+      Formats: see README ("Recordings").
+  magcone-cli replay-settings [--markdown]
+      Every replay settings key with unit, default and meaning (JSON for --settings).
   magcone-cli settings [--markdown]
       Every scenario key with unit, default, range and meaning.
   magcone-cli presets
@@ -274,6 +291,132 @@ int cmd_tune_r(int argc, char** argv) {
   return 0;
 }
 
+std::vector<double> parse_list(const std::string& flag, const std::string& text, char sep) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, sep)) out.push_back(parse_double(flag, item));
+  return out;
+}
+
+int cmd_replay(int argc, char** argv) {
+  const Args a = parse_args(argc, argv, 2,
+                            {"--format", "--t-from", "--t-to", "--settle", "--gyro-bias", "--settings", "--summary", "--csv",
+                             "--csv-every"},
+                            {"--field-aid", "--keep-held-mag", "--drop-held-mag", "--quiet"});
+  if (a.positional.size() != 1) throw UsageError("replay needs one recording PATH");
+  if (!a.has("--format")) throw UsageError("replay needs --format broad|sunsided|xio|generic");
+  io::RecordingFormat format;
+  try {
+    format = io::parse_recording_format(a.get("--format"));
+  } catch (const io::RecordingError& e) {
+    throw UsageError(std::string("--format: ") + e.what());
+  }
+  if (a.has("--keep-held-mag") && a.has("--drop-held-mag")) throw UsageError("--keep-held-mag and --drop-held-mag exclude each other");
+  ReplaySettings settings = a.has("--settings") ? io::load_replay_settings(a.get("--settings")) : ReplaySettings{};
+  for (const auto& set : a.sets) settings = io::apply_override(settings, set);
+  if (a.has("--t-from")) settings.t_from_s = parse_double("--t-from", a.get("--t-from"));
+  if (a.has("--t-to")) settings.t_to_s = parse_double("--t-to", a.get("--t-to"));
+  if (a.has("--settle")) {
+    settings.settle_s = parse_double("--settle", a.get("--settle"));
+    if (settings.settle_s < 0.0) throw UsageError("--settle must not be negative");
+  }
+  if (settings.t_to_s <= settings.t_from_s) throw UsageError("--t-to must be after --t-from");
+  if (a.has("--field-aid")) settings.filter.field_aid.enabled = true;
+  if (a.has("--gyro-bias")) {
+    const std::string g = a.get("--gyro-bias");
+    GyroBiasSettings& b = settings.gyro_bias;
+    if (g == "none") {
+      b.mode = GyroBiasMode::kNone;
+    } else if (g == "detect") {
+      b.mode = GyroBiasMode::kDetect;
+    } else if (g.find(':') != std::string::npos) {
+      const auto w = parse_list("--gyro-bias", g, ':');
+      if (w.size() != 2 || w[1] <= w[0]) throw UsageError("--gyro-bias FROM:TO needs FROM < TO, got '" + g + "'");
+      b.mode = GyroBiasMode::kWindow;
+      b.window_from_s = w[0];
+      b.window_to_s = w[1];
+    } else {
+      const auto v = parse_list("--gyro-bias", g, ',');
+      if (v.size() != 3) throw UsageError("--gyro-bias: expected none, detect, FROM:TO or X,Y,Z, got '" + g + "'");
+      b.mode = GyroBiasMode::kValue;
+      b.value_deg_s = Vec3(v[0], v[1], v[2]);
+    }
+  }
+  const long every = a.has("--csv-every") ? parse_long("--csv-every", a.get("--csv-every"), 1) : 1;
+  io::RecordingLoadOptions load;
+  if (a.has("--keep-held-mag")) load.drop_held_mag = false;
+  if (a.has("--drop-held-mag")) load.drop_held_mag = true;
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const Recording rec = io::load_recording(a.positional[0], format, load);
+  const auto t1 = std::chrono::steady_clock::now();
+  std::ofstream csv;
+  if (a.has("--csv")) {
+    csv.open(a.get("--csv"), std::ios::binary);
+    if (!csv) throw OutputError(a.get("--csv") + ": cannot open for writing");
+    io::write_replay_csv_header(csv);
+  }
+  Replay replay(rec, settings);
+  std::size_t n = 0;
+  const auto t2 = std::chrono::steady_clock::now();
+  while (replay.step()) {
+    if (csv.is_open() && (n++ % static_cast<std::size_t>(every) == 0 || replay.done()))
+      io::write_replay_csv_row(csv, replay.snapshot(), replay.observability());
+  }
+  const auto t3 = std::chrono::steady_clock::now();
+  if (csv.is_open()) {
+    csv.flush();
+    if (!csv) throw OutputError(a.get("--csv") + ": write error");
+  }
+  const ReplaySummary sum = replay.summary();
+  const double parse_s = std::chrono::duration<double>(t1 - t0).count();
+  const double run_s = std::chrono::duration<double>(t3 - t2).count();
+  Json j = io::replay_summary_to_json(sum);
+  j["parse_time_s"] = parse_s;
+  j["wall_time_s"] = run_s;
+  j["samples_per_s"] = sum.samples / std::max(run_s, 1e-9);
+  if (a.has("--summary")) write_text(a.get("--summary"), j.dump(2) + "\n");
+  if (!a.has("--quiet") && !(a.has("--summary") && a.get("--summary") == "-")) {
+    std::printf("recording %s (%s): %zu gyro + %zu magnetometer samples in [%.2f, %.2f] s\n", sum.source.c_str(),
+                sum.format.c_str(), sum.imu_samples, sum.mag_samples, sum.t_from_s, sum.t_to_s);
+    std::printf("parsed in %.3f s; replayed %zu samples in %.3f s (%.2f million samples/s)\n", parse_s, sum.samples, run_s,
+                sum.samples / std::max(run_s, 1e-9) / 1e6);
+    std::printf("gyro bias: %s [%.3f %.3f %.3f] deg/s (%s)\n", gyro_bias_mode_choices().name_of(sum.gyro_bias.mode),
+                deg(sum.gyro_bias.bias_rad_s.x()), deg(sum.gyro_bias.bias_rad_s.y()), deg(sum.gyro_bias.bias_rad_s.z()),
+                sum.gyro_bias.note.c_str());
+    if (sum.has_truth) {
+      std::printf("heading RMSE after %.1f s: %.2f deg (filter alone %.2f deg, trusted %.0f %% of the time), inclination %.2f deg (%zu reference samples)\n",
+                  sum.settle_s, sum.heading_rmse_deg, sum.heading_rmse_filter_deg, 100.0 * sum.filter_heading_share,
+                  sum.inclination_rmse_deg, sum.truth_samples_scored);
+      for (const auto& b : sum.baselines)
+        if (b.available) std::printf("  baseline %-14s heading RMSE %.2f deg\n", b.name.c_str(), b.heading_rmse_deg);
+    } else {
+      std::printf("no ground truth: no heading errors\n");
+    }
+    std::printf("hard iron estimate [%.2f %.2f %.2f] uT (3-sigma [%.2f %.2f %.2f])\n", sum.hard_iron_est_uT.x(),
+                sum.hard_iron_est_uT.y(), sum.hard_iron_est_uT.z(), sum.hard_iron_3sigma_uT.x(), sum.hard_iron_3sigma_uT.y(),
+                sum.hard_iron_3sigma_uT.z());
+    for (const auto& b : sum.baselines)
+      if (b.available && (b.name == "sphere_fit" || b.name == "ellipsoid_fit"))
+        std::printf("  %-14s offset [%.2f %.2f %.2f] uT, radius %.2f uT\n", b.name.c_str(), b.offset_uT.x(), b.offset_uT.y(),
+                    b.offset_uT.z(), b.radius_uT);
+    std::printf("observability (last window): rank %d (%s), with |T|=B aid rank %d; over the run %d..%d\n",
+                sum.observability.rank, case_name(sum.observability.observability_case), sum.observability.rank_aided,
+                sum.observability_rank_min, sum.observability_rank_max);
+    std::printf("share of the run: no rotation %.0f %%, single axis %.0f %%, changing axis %.0f %% (mostly %s)\n",
+                100 * sum.case_share[0], 100 * sum.case_share[1], 100 * sum.case_share[2], case_name(sum.dominant_case));
+  }
+  return 0;
+}
+
+int cmd_replay_settings(int argc, char** argv) {
+  const Args a = parse_args(argc, argv, 2, {}, {"--json"});
+  if (!a.positional.empty()) throw UsageError("replay-settings takes no arguments");
+  std::cout << io::to_json(ReplaySettings{}).dump(2) << "\n";
+  return 0;
+}
+
 int cmd_settings(int argc, char** argv) {
   const Args a = parse_args(argc, argv, 2, {}, {"--markdown"});
   if (!a.positional.empty()) throw UsageError("settings takes no arguments");
@@ -327,8 +470,10 @@ int main(int argc, char** argv) {
     if (cmd == "tune-q") return cmd_tune_q(argc, argv);
     if (cmd == "tune-r") return cmd_tune_r(argc, argv);
     if (cmd == "settings") return cmd_settings(argc, argv);
+    if (cmd == "replay") return cmd_replay(argc, argv);
+    if (cmd == "replay-settings") return cmd_replay_settings(argc, argv);
     if (cmd == "presets") return cmd_presets();
-    throw UsageError("unknown command '" + cmd + "' (run, tune-q, tune-r, settings, presets, --help)");
+    throw UsageError("unknown command '" + cmd + "' (run, replay, tune-q, tune-r, settings, replay-settings, presets, --help)");
   } catch (const UsageError& e) {
     std::fprintf(stderr, "magcone-cli: %s\n(see magcone-cli --help)\n", e.what());
     return kExitUsage;

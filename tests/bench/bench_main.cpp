@@ -9,11 +9,13 @@
 
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <unistd.h>
 #include <string>
 #include <vector>
 
 #include "magcone/estimator.hpp"
+#include "magcone/replay.hpp"
 #include "magcone/simulation.hpp"
 
 namespace {
@@ -83,6 +85,42 @@ void BM_ScenarioRun(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<int64_t>(n));
 }
 BENCHMARK(BM_ScenarioRun)->Unit(benchmark::kMillisecond);
+
+// A recording made from a simulated tumble (100 Hz, 100 s), with its truth, so that the
+// replay benchmark runs with or without ../shared/data.
+const Recording& recording() {
+  static const Recording rec = [] {
+    Recording r;
+    r.source = "simulated tumble";
+    r.format = "generic";
+    Simulation sim(tumble_scenario(100.0));
+    while (sim.step()) {
+      const Snapshot& s = sim.snapshot();
+      r.imu.push_back({s.t_s, s.sensors.gyro_body_rad_s, s.sensors.accel_body_m_s2});
+      r.mag.push_back({s.t_s, s.sensors.mag_body_uT});
+      r.truth.push_back({s.t_s, s.C_nav_body_true, true});
+    }
+    return r;
+  }();
+  return rec;
+}
+
+// Replay: one event through estimator, observability, complementary filter, baselines and
+// BROAD-style scoring (ns per sample); parsing and the offline fits are not part of it.
+void BM_Replay(benchmark::State& state) {
+  auto replay = std::make_unique<Replay>(recording(), ReplaySettings{});
+  for (auto _ : state) {
+    if (replay->done()) {
+      state.PauseTiming();  // construction holds the offline fits: per run, not per sample
+      replay = std::make_unique<Replay>(recording(), ReplaySettings{});
+      state.ResumeTiming();
+    }
+    replay->step();
+  }
+  benchmark::DoNotOptimize(replay->summary().heading_rmse_deg);
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_Replay);
 
 // Collects per-item times so --check can compare them with the targets.
 class CheckingReporter : public benchmark::ConsoleReporter {
