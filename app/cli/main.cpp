@@ -23,6 +23,7 @@
 #include "magcone/replay.hpp"
 #include "magcone/simulation.hpp"
 #include "magcone/tuning.hpp"
+#include "magcone/wmm.hpp"
 
 namespace fs = std::filesystem;
 using namespace magcone;
@@ -71,7 +72,12 @@ usage:
       `magcone-cli replay-settings` (e.g. earth_field.magnitude_uT=44, filter.field_aid.enabled=true).
       Formats: see README ("Recordings").
   magcone-cli replay-settings [--markdown]
-      Every replay settings key with unit, default and meaning (JSON for --settings).
+      The default replay settings as JSON (a template for --settings), or with --markdown
+      every key with unit, default, range and meaning.
+  magcone-cli wmm --lat DEG --lon DEG [--alt-m M] [--year Y | --date YYYY-MM-DD]
+      The WMM2025 field at a place and date (default date 2026-07-01, altitude 0):
+      magnitude, inclination, declination and the NED vector, as JSON. A scenario uses it
+      with earth_field.source=wmm and earth_field.latitude_deg etc.
   magcone-cli settings [--markdown]
       Every scenario key with unit, default, range and meaning.
   magcone-cli presets
@@ -411,9 +417,43 @@ int cmd_replay(int argc, char** argv) {
 }
 
 int cmd_replay_settings(int argc, char** argv) {
-  const Args a = parse_args(argc, argv, 2, {}, {"--json"});
+  const Args a = parse_args(argc, argv, 2, {}, {"--markdown"});
   if (!a.positional.empty()) throw UsageError("replay-settings takes no arguments");
-  std::cout << io::to_json(ReplaySettings{}).dump(2) << "\n";
+  if (a.has("--markdown"))
+    std::cout << replay_settings_markdown();
+  else
+    std::cout << io::to_json(ReplaySettings{}).dump(2) << "\n";
+  return 0;
+}
+
+int cmd_wmm(int argc, char** argv) {
+  const Args a = parse_args(argc, argv, 2, {"--lat", "--lon", "--alt-m", "--year", "--date"}, {});
+  if (!a.positional.empty()) throw UsageError("wmm takes options only");
+  if (!a.has("--lat") || !a.has("--lon")) throw UsageError("wmm needs --lat and --lon");
+  if (a.has("--year") && a.has("--date")) throw UsageError("give --year or --date, not both");
+  double year = 2026.5;
+  if (a.has("--year")) year = parse_double("--year", a.get("--year"));
+  if (a.has("--date")) {
+    int y = 0, m = 0, d = 0;
+    char tail = 0;
+    if (std::sscanf(a.get("--date").c_str(), "%d-%d-%d%c", &y, &m, &d, &tail) != 3 || m < 1 || m > 12 || d < 1 || d > 31)
+      throw UsageError("--date: expected YYYY-MM-DD, got '" + a.get("--date") + "'");
+    year = decimal_year(y, m, d);
+  }
+  const double lat = parse_double("--lat", a.get("--lat")), lon = parse_double("--lon", a.get("--lon"));
+  const double alt = a.has("--alt-m") ? parse_double("--alt-m", a.get("--alt-m")) : 0.0;
+  const GeomagneticField g = wmm2025(lat, lon, alt, year);  // range errors: std::invalid_argument, exit 1
+  Json j{{"model", "WMM2025"},
+         {"latitude_deg", lat},
+         {"longitude_deg", lon},
+         {"altitude_m", alt},
+         {"decimal_year", year},
+         {"magnitude_uT", g.magnitude_uT},
+         {"horizontal_uT", g.horizontal_uT},
+         {"inclination_deg", g.inclination_deg},
+         {"declination_deg", g.declination_deg},
+         {"field_ned_uT", Json::array({g.field_ned_uT.x(), g.field_ned_uT.y(), g.field_ned_uT.z()})}};
+  std::cout << j.dump(2) << "\n";
   return 0;
 }
 
@@ -472,8 +512,9 @@ int main(int argc, char** argv) {
     if (cmd == "settings") return cmd_settings(argc, argv);
     if (cmd == "replay") return cmd_replay(argc, argv);
     if (cmd == "replay-settings") return cmd_replay_settings(argc, argv);
+    if (cmd == "wmm") return cmd_wmm(argc, argv);
     if (cmd == "presets") return cmd_presets();
-    throw UsageError("unknown command '" + cmd + "' (run, replay, tune-q, tune-r, settings, replay-settings, presets, --help)");
+    throw UsageError("unknown command '" + cmd + "' (run, replay, tune-q, tune-r, wmm, settings, replay-settings, presets, --help)");
   } catch (const UsageError& e) {
     std::fprintf(stderr, "magcone-cli: %s\n(see magcone-cli --help)\n", e.what());
     return kExitUsage;

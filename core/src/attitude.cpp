@@ -3,12 +3,10 @@
 
 namespace magcone {
 
-Tilt tilt_from_gravity(const Vec3& G) {
+Tilt tilt_sincos_from_gravity(const Vec3& G) {
   Tilt t;
   const double yz = std::sqrt(G.y() * G.y() + G.z() * G.z());
   const double n = std::sqrt(yz * yz + G.x() * G.x());
-  t.pitch_rad = std::atan2(-G.x(), yz);
-  t.roll_rad = std::atan2(G.y(), G.z());
   if (n > 0.0) {
     t.sin_pitch = -G.x() / n;
     t.cos_pitch = yz / n;
@@ -17,6 +15,13 @@ Tilt tilt_from_gravity(const Vec3& G) {
     t.sin_roll = G.y() / yz;
     t.cos_roll = G.z() / yz;
   }
+  return t;
+}
+
+Tilt tilt_from_gravity(const Vec3& G) {
+  Tilt t = tilt_sincos_from_gravity(G);
+  t.pitch_rad = std::atan2(-G.x(), std::sqrt(G.y() * G.y() + G.z() * G.z()));
+  t.roll_rad = std::atan2(G.y(), G.z());
   return t;
 }
 

@@ -144,6 +144,7 @@ Replay::Prepared Replay::prepare(const Recording& rec, const ReplaySettings& in)
   if (!(in.t_to_s > in.t_from_s)) throw std::invalid_argument("replay window: t_to_s must be after t_from_s");
   Replay::Prepared p;
   p.settings = in;
+  p.settings.earth_field = resolve_earth_field(in.earth_field);
   GyroBiasReport& b = p.bias;
   b.mode = in.gyro_bias.mode;
   std::size_t from = 0, to = 0;
@@ -329,7 +330,7 @@ bool Replay::step() {
 }
 
 void Replay::score(const Mat3& C_true) {
-  const Tilt tilt = tilt_from_gravity(snapshot_.gravity_body_est_m_s2);
+  const Tilt tilt = tilt_sincos_from_gravity(snapshot_.gravity_body_est_m_s2);
   const double d = rad(settings_.earth_field.declination_deg);
   const double cd = std::cos(d), sd = std::sin(d);
   const Vec3& m = snapshot_.mag_body_uT;
@@ -383,7 +384,10 @@ ReplaySummary Replay::summary() const {
   r.filter_heading_share = truth_scored_ ? static_cast<double>(fused_from_filter_) / truth_scored_ : kNaN;
   r.hard_iron_est_uT = estimator_.mag().hard_iron_body_uT();
   r.hard_iron_3sigma_uT = estimator_.mag().hard_iron_3sigma_uT();
-  r.field_magnitude_est_uT = estimator_.mag().earth_field_body_uT().norm();
+  const Vec3 T = estimator_.mag().earth_field_body_uT();
+  const Vec3 G = estimator_.gravity().gravity_body_m_s2();
+  r.field_magnitude_est_uT = T.norm();
+  r.field_inclination_est_deg = T.norm() > 0.0 && G.norm() > 0.0 ? 90.0 - deg(angle_between(T, G)) : kNaN;
   r.r_uT_used = settings_.filter.r_uT;
   r.field_aid = settings_.filter.field_aid.enabled;
   r.observability = observability_;

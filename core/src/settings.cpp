@@ -3,7 +3,19 @@
 
 #include <cmath>
 
+#include "magcone/wmm.hpp"
+
 namespace magcone {
+
+EarthFieldSettings resolve_earth_field(const EarthFieldSettings& f) {
+  if (f.source == FieldSource::kManual) return f;
+  const GeomagneticField g = wmm2025(f.latitude_deg, f.longitude_deg, f.altitude_m, f.decimal_year);
+  EarthFieldSettings out = f;
+  out.magnitude_uT = g.magnitude_uT;
+  out.inclination_deg = g.inclination_deg;
+  out.declination_deg = g.declination_deg;
+  return out;
+}
 
 std::vector<std::string> validate(const Scenario& s) {
   std::vector<std::string> p;

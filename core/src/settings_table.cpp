@@ -3,6 +3,7 @@
 
 #include <sstream>
 
+#include "magcone/replay.hpp"
 #include "magcone/settings.hpp"
 
 namespace magcone {
@@ -92,6 +93,13 @@ std::vector<SettingRow> settings_rows() {
   return v.rows;
 }
 
+std::vector<SettingRow> replay_settings_rows() {
+  ReplaySettings s;
+  TableVisitor v;
+  describe(v, s);
+  return v.rows;
+}
+
 namespace {
 
 // A '|' inside a cell (as in "|T| = B") would end the cell.
@@ -104,15 +112,18 @@ std::string cell(const std::string& text) {
   return out;
 }
 
-}  // namespace
-
-std::string settings_markdown() {
+std::string markdown(const std::vector<SettingRow>& rows) {
   std::ostringstream os;
   os << "| key | unit | default | range | meaning |\n|---|---|---|---|---|\n";
-  for (const auto& r : settings_rows())
+  for (const auto& r : rows)
     os << "| `" << r.path << "` | " << cell(r.unit) << " | " << cell(r.default_value) << " | " << cell(r.range) << " | "
        << cell(r.doc) << " |\n";
   return os.str();
 }
+
+}  // namespace
+
+std::string settings_markdown() { return markdown(settings_rows()); }
+std::string replay_settings_markdown() { return markdown(replay_settings_rows()); }
 
 }  // namespace magcone

@@ -7,14 +7,17 @@ namespace magcone {
 
 namespace {
 
-const Scenario& checked(const Scenario& s) {
+// Validated, with the Earth field's numbers resolved (from WMM2025 when source is wmm).
+Scenario checked(const Scenario& s) {
   const auto problems = validate(s);
   if (!problems.empty()) {
     std::string msg = "invalid scenario:";
     for (const auto& p : problems) msg += "\n  " + p;
     throw std::invalid_argument(msg);
   }
-  return s;
+  Scenario out = s;
+  out.earth_field = resolve_earth_field(s.earth_field);
+  return out;
 }
 
 Vec3 field_nav(const EarthFieldSettings& f) {
@@ -29,17 +32,17 @@ double aid_weight(const Scenario& s) {
 
 Simulation::Simulation(const Scenario& scenario)
     : scenario_(checked(scenario)),
-      dt_s_(1.0 / scenario.gyro.rate_hz),
-      total_samples_(static_cast<std::size_t>(std::floor(scenario.duration_s * scenario.gyro.rate_hz + 1e-9)) + 1),
-      field_nav_uT_(field_nav(scenario.earth_field)),
-      motion_(scenario.motion),
-      sensors_(scenario.gyro, scenario.accelerometer, scenario.magnetometer, field_nav_uT_),
-      estimator_(scenario.filter, scenario.gravity_filter, rad(scenario.earth_field.declination_deg),
-                 scenario.earth_field.magnitude_uT + scenario.filter.field_aid.map_error_uT,
-                 rad(scenario.earth_field.inclination_deg)),
-      monitor_(scenario.observability, 1.0 / scenario.gyro.rate_hz, scenario.magnetometer.rate_hz,
-               scenario.filter.r_uT, rad(scenario.gyro.noise_deg_s), aid_weight(scenario)),
-      convergence_(rad(scenario.metrics.convergence_threshold_deg)) {
+      dt_s_(1.0 / scenario_.gyro.rate_hz),
+      total_samples_(static_cast<std::size_t>(std::floor(scenario_.duration_s * scenario_.gyro.rate_hz + 1e-9)) + 1),
+      field_nav_uT_(field_nav(scenario_.earth_field)),
+      motion_(scenario_.motion),
+      sensors_(scenario_.gyro, scenario_.accelerometer, scenario_.magnetometer, field_nav_uT_),
+      estimator_(scenario_.filter, scenario_.gravity_filter, rad(scenario_.earth_field.declination_deg),
+                 scenario_.earth_field.magnitude_uT + scenario_.filter.field_aid.map_error_uT,
+                 rad(scenario_.earth_field.inclination_deg)),
+      monitor_(scenario_.observability, 1.0 / scenario_.gyro.rate_hz, scenario_.magnetometer.rate_hz,
+               scenario_.filter.r_uT, rad(scenario_.gyro.noise_deg_s), aid_weight(scenario)),
+      convergence_(rad(scenario_.metrics.convergence_threshold_deg)) {
   reset();
 }
 

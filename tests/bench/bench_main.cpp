@@ -3,7 +3,8 @@
 //   BM_Pipeline          Estimator::step: transition, both channels, attitude (ns per sample)
 //   BM_ScenarioRun       a whole simulated scenario, truth + sensors + filter + monitor +
 //                        metrics (samples per second)
-// --check: after the run, fail (exit 1) unless the pipeline is under kPipelineTargetNs.
+//   BM_Replay            one replay event with every baseline and the scoring (ns per sample)
+// --check: after the run, fail (exit 1) unless each benchmark that ran meets its target.
 // Inputs are pre-generated from a tumbling scenario so only the estimator is timed.
 #include <benchmark/benchmark.h>
 
@@ -23,6 +24,7 @@ namespace {
 using namespace magcone;
 
 constexpr double kPipelineTargetNs = 250.0;
+constexpr double kReplayTargetNs = 1000.0;  // 1 million samples per second, baselines included
 
 Scenario tumble_scenario(double duration_s) {
   Scenario s;
@@ -126,11 +128,14 @@ BENCHMARK(BM_Replay);
 class CheckingReporter : public benchmark::ConsoleReporter {
  public:
   CheckingReporter() : ConsoleReporter(isatty(fileno(stdout)) ? OO_ColorTabular : OO_Tabular) {}
-  double pipeline_ns = -1.0;
+  double pipeline_ns = -1.0, replay_ns = -1.0;
   void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs)
-      if (r.benchmark_name() == "BM_Pipeline" && r.iterations > 0)
-        pipeline_ns = r.GetAdjustedRealTime() * 1e9 / benchmark::GetTimeUnitMultiplier(r.time_unit);
+    for (const Run& r : runs) {
+      if (r.iterations == 0) continue;
+      const double ns = r.GetAdjustedRealTime() * 1e9 / benchmark::GetTimeUnitMultiplier(r.time_unit);
+      if (r.benchmark_name() == "BM_Pipeline") pipeline_ns = ns;
+      if (r.benchmark_name() == "BM_Replay") replay_ns = ns;
+    }
     ConsoleReporter::ReportRuns(runs);
   }
 };
@@ -153,13 +158,21 @@ int main(int argc, char** argv) {
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   if (check) {
-    if (reporter.pipeline_ns < 0.0) {
-      std::fprintf(stderr, "magcone-bench --check: BM_Pipeline did not run\n");
+    // Each target is checked when its benchmark ran (--benchmark_filter may pick one).
+    bool ok = true, any = false;
+    auto verdict = [&](const char* what, double ns, double target_ns) {
+      if (ns < 0.0) return;
+      any = true;
+      const bool pass = ns < target_ns;
+      ok = ok && pass;
+      std::printf("check: %s %.1f ns/sample (target < %.0f ns): %s\n", what, ns, target_ns, pass ? "ok" : "FAILED");
+    };
+    verdict("full pipeline", reporter.pipeline_ns, kPipelineTargetNs);
+    verdict("replay with baselines", reporter.replay_ns, kReplayTargetNs);
+    if (!any) {
+      std::fprintf(stderr, "magcone-bench --check: neither BM_Pipeline nor BM_Replay ran\n");
       return 1;
     }
-    const bool ok = reporter.pipeline_ns < kPipelineTargetNs;
-    std::printf("check: full pipeline %.1f ns/sample (target < %.0f ns): %s\n", reporter.pipeline_ns,
-                kPipelineTargetNs, ok ? "ok" : "FAILED");
     return ok ? 0 : 1;
   }
   return 0;

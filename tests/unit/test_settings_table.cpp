@@ -106,11 +106,12 @@ TEST(SettingsTable, MarkdownHasAHeaderAndOneLinePerRow) {
   }
 }
 
-// The README's settings table is the generated one.
-TEST(SettingsTable, ReadmeTableMatchesSettingsMarkdown) {
-  const std::string kFix =
-      "run `build/release/app/magcone-cli settings --markdown` and paste its output between the lines "
-      "\"<!-- settings-table:begin -->\" and \"<!-- settings-table:end -->\" in README.md";
+// The text between "<!-- NAME:begin -->" and "<!-- NAME:end -->" in the README must equal
+// the generated table.
+void expect_readme_table(const std::string& name, const std::string& command, const std::string& generated) {
+  const std::string kFix = "run `build/release/app/magcone-cli " + command +
+                           "` and paste its output between the lines \"<!-- " + name + ":begin -->\" and \"<!-- " +
+                           name + ":end -->\" in README.md";
   const std::string path = std::string(MAGCONE_SOURCE_DIR) + "/README.md";
   std::ifstream in(path, std::ios::binary);
   ASSERT_TRUE(in) << path << " cannot be read; " << kFix;
@@ -119,14 +120,23 @@ TEST(SettingsTable, ReadmeTableMatchesSettingsMarkdown) {
   while (std::getline(in, line)) lines.push_back(line);
   std::size_t begin = lines.size(), end = lines.size();
   for (std::size_t i = 0; i < lines.size(); ++i) {
-    if (lines[i] == "<!-- settings-table:begin -->" && begin == lines.size()) begin = i;
-    else if (lines[i] == "<!-- settings-table:end -->" && begin != lines.size() && end == lines.size()) end = i;
+    if (lines[i] == "<!-- " + name + ":begin -->" && begin == lines.size()) begin = i;
+    else if (lines[i] == "<!-- " + name + ":end -->" && begin != lines.size() && end == lines.size()) end = i;
   }
   ASSERT_TRUE(begin != lines.size() && end != lines.size())
-      << path << " has no settings-table markers (or the end marker comes first); " << kFix;
+      << path << " has no " << name << " markers (or the end marker comes first); " << kFix;
   std::string table;
   for (std::size_t i = begin + 1; i < end; ++i) table += lines[i] + "\n";
-  EXPECT_EQ(table, settings_markdown()) << "the README settings table is out of date; " << kFix;
+  EXPECT_EQ(table, generated) << "the README table " << name << " is out of date; " << kFix;
+}
+
+TEST(SettingsTable, ReadmeTableMatchesSettingsMarkdown) {
+  expect_readme_table("settings-table", "settings --markdown", settings_markdown());
+}
+
+TEST(SettingsTable, ReadmeReplayTableMatchesReplaySettingsMarkdown) {
+  expect_readme_table("replay-settings-table", "replay-settings --markdown", replay_settings_markdown());
+  EXPECT_FALSE(replay_settings_rows().empty());
 }
 
 }  // namespace

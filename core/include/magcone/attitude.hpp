@@ -22,6 +22,8 @@ struct Tilt {
 };
 
 Tilt tilt_from_gravity(const Vec3& gravity_body);
+// The same without the two angles (pitch_rad, roll_rad stay 0): for rotations only.
+Tilt tilt_sincos_from_gravity(const Vec3& gravity_body);
 
 // Magnetic heading (from magnetic north) of a body-frame field reading levelled by the tilt.
 double magnetic_heading(const Vec3& field_body, const Tilt& tilt);

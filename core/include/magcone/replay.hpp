@@ -164,7 +164,8 @@ struct ReplaySummary {
   double heading_rmse_filter_deg = 0.0, filter_heading_share = 0.0;
   Vec3 hard_iron_est_uT = Vec3::Zero();
   Vec3 hard_iron_3sigma_uT = Vec3::Zero();
-  double field_magnitude_est_uT = 0.0;
+  double field_magnitude_est_uT = 0.0;     // |T| at the end
+  double field_inclination_est_deg = 0.0;  // dip of T below the estimated horizontal at the end
   double r_uT_used = 0.0;
   bool field_aid = false;
   ObservabilityResult observability;        // over the last window

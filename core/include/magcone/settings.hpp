@@ -42,20 +42,42 @@ struct Choices {
 constexpr double kBig = 1e9;
 
 // ---------------------------------------------------------------------------------------
-// Earth's magnetic field at the vehicle, from its three angles (a geomagnetic model comes
-// later). T_nav = field_nav_from_angles(magnitude, inclination, declination).
+// Earth's magnetic field at the vehicle: given by its three numbers (source manual), or
+// from the WMM2025 geomagnetic model at a place and date (source wmm, wmm.hpp), in which
+// case magnitude, inclination and declination are computed and the |T| = B aid takes B
+// from the model. T_nav = field_nav_from_angles(magnitude, inclination, declination).
+enum class FieldSource { kManual, kWmm };
+
+inline const Choices<FieldSource>& field_source_choices() {
+  static const Choices<FieldSource> c{{{FieldSource::kManual, "manual"}, {FieldSource::kWmm, "wmm"}}};
+  return c;
+}
+
 struct EarthFieldSettings {
+  FieldSource source = FieldSource::kManual;
   double magnitude_uT = 50.0;     // total intensity B
   double inclination_deg = 66.0;  // dip below the horizontal, positive down (north hemisphere)
   double declination_deg = 0.0;   // magnetic north east of true north
+  double latitude_deg = 50.45;    // geodetic (source wmm); default Kyiv
+  double longitude_deg = 30.52;
+  double altitude_m = 180.0;      // above the WGS-84 ellipsoid
+  double decimal_year = 2026.5;
 };
 
 template <class V>
 void describe(V& v, EarthFieldSettings& s) {
-  v.field("magnitude_uT", s.magnitude_uT, Meta{"uT", 1.0, 1000.0, "total intensity B of the Earth's field"});
-  v.field("inclination_deg", s.inclination_deg, Meta{"deg", -90.0, 90.0, "dip angle, positive when the field points down"});
-  v.field("declination_deg", s.declination_deg, Meta{"deg", -180.0, 180.0, "magnetic north east of true north"});
+  v.choice("source", s.source, field_source_choices(), Meta{"", 0, 0, "manual (the three numbers below) or wmm (WMM2025 at the place and date below)"});
+  v.field("magnitude_uT", s.magnitude_uT, Meta{"uT", 1.0, 1000.0, "total intensity B of the Earth's field (manual)"});
+  v.field("inclination_deg", s.inclination_deg, Meta{"deg", -90.0, 90.0, "dip angle, positive when the field points down (manual)"});
+  v.field("declination_deg", s.declination_deg, Meta{"deg", -180.0, 180.0, "magnetic north east of true north (manual)"});
+  v.field("latitude_deg", s.latitude_deg, Meta{"deg", -90.0, 90.0, "geodetic latitude (wmm)"});
+  v.field("longitude_deg", s.longitude_deg, Meta{"deg", -180.0, 360.0, "longitude, east positive (wmm)"});
+  v.field("altitude_m", s.altitude_m, Meta{"m", -1000.0, 850000.0, "altitude above the WGS-84 ellipsoid (wmm)"});
+  v.field("decimal_year", s.decimal_year, Meta{"yr", 2025.0, 2030.0, "date as a decimal year, within WMM2025's validity (wmm)"});
 }
+
+// The field's three numbers: as given, or evaluated from WMM2025 (settings.cpp).
+EarthFieldSettings resolve_earth_field(const EarthFieldSettings& field);
 
 // ---------------------------------------------------------------------------------------
 // Motion: the true attitude C_nav_body(t) and body rate w_body(t) come from a sequence of

@@ -16,7 +16,9 @@ struct SettingRow {
   std::string doc;
 };
 
-std::vector<SettingRow> settings_rows();
+std::vector<SettingRow> settings_rows();         // scenario keys
 std::string settings_markdown();
+std::vector<SettingRow> replay_settings_rows();  // replay settings keys (magcone-cli replay --settings)
+std::string replay_settings_markdown();
 
 }  // namespace magcone

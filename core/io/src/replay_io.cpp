@@ -97,6 +97,7 @@ Json replay_summary_to_json(const ReplaySummary& s) {
               {"hard_iron_est_uT", vec(s.hard_iron_est_uT)},
               {"hard_iron_3sigma_uT", vec(s.hard_iron_3sigma_uT)},
               {"field_magnitude_est_uT", s.field_magnitude_est_uT},
+              {"field_inclination_est_deg", nullable(s.field_inclination_est_deg)},
               {"r_uT_used", s.r_uT_used},
               {"field_aid", s.field_aid},
               {"observability", observability_to_json(s.observability)},
