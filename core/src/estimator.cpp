@@ -30,10 +30,8 @@ void Estimator::step(const SensorSample& s) {
   if (s.has_mag) {
     last_mag_body_uT_ = s.mag_body_uT;
     mag_.update(s.mag_body_uT);
-    if (!aid_started_ && mag_.field_aid_ready()) {
-      mag_.align_with_field_map(gravity_.gravity_body_m_s2(), aid_inclination_rad_);
-      aid_started_ = true;
-    }
+    if (!aid_started_ && mag_.field_aid_ready())
+      aid_started_ = mag_.align_with_field_map(gravity_.gravity_body_m_s2(), aid_inclination_rad_);
     if (aid_started_) aid_applied_ = mag_.update_field_magnitude();
   }
   attitude_ = attitude_from_vectors(gravity_.gravity_body_m_s2(), mag_.earth_field_body_uT(),

@@ -87,29 +87,35 @@ bool MagFilter::field_aid_ready() const {
   return eig.eigenvalues()[1] <= gate * gate;  // ascending: [1] is the second largest
 }
 
-void MagFilter::align_with_field_map(const Vec3& down_body, double inclination_rad) {
+bool MagFilter::align_with_field_map(const Vec3& down_body, double inclination_rad) {
   Eigen::SelfAdjointEigenSolver<Mat3> eig;
   eig.computeDirect(P_.block<3, 3>(kEarthField, kEarthField));
   const Vec3 u = eig.eigenvectors().col(2);  // weakest direction
+  const double sigma_perp_uT = std::sqrt(std::max(0.0, eig.eigenvalues()[1]));
   const Vec3 T = x_.segment<3>(kEarthField);
   const Vec3 T_perp = T - u * u.dot(T);
   const double c2 = aid_B_uT_ * aid_B_uT_ - T_perp.squaredNorm();
-  if (c2 < 0.0) return;
+  // T_perp longer than the map's B: not yet pinned down (or the map is wrong): wait.
+  if (c2 < 0.0) return false;
+  const bool settled = sigma_perp_uT < 0.05 * settings_.field_aid.gate_uT;
   const double c = std::sqrt(c2);
   const Vec3 down = down_body.normalized();
-  auto dip_miss = [&](double along_u) {
-    const double sin_dip = (T_perp + along_u * u).dot(down) / aid_B_uT_;
-    return std::abs(std::asin(std::max(-1.0, std::min(1.0, sin_dip))) - inclination_rad);
-  };
-  const double miss_pos = dip_miss(c), miss_neg = dip_miss(-c);
+  auto sin_dip = [&](double along_u) { return (T_perp + along_u * u).dot(down) / aid_B_uT_; };
+  const double target = std::sin(inclination_rad);
+  const double miss_pos = std::abs(sin_dip(c) - target), miss_neg = std::abs(sin_dip(-c) - target);
+  // The two roots' dips differ by 2 c |u . down| / B; each is uncertain by about
+  // sigma_perp / B. Decide when that difference stands out, or once T_perp is settled.
+  const bool decisive = std::abs(miss_pos - miss_neg) > 6.0 * sigma_perp_uT / aid_B_uT_;
+  if (!decisive && !settled) return false;
   double best_c;
-  if (std::abs(miss_pos - miss_neg) < 1e-3)  // axis near horizontal: the dip cannot decide
-    best_c = u.dot(T) >= 0.0 ? c : -c;       // keep the nearer root
+  if (!decisive || std::abs(miss_pos - miss_neg) < 1e-6)  // axis near horizontal: keep the nearer root
+    best_c = u.dot(T) >= 0.0 ? c : -c;
   else
     best_c = miss_pos < miss_neg ? c : -c;
   const double shift = best_c - u.dot(T);
   x_.segment<3>(kEarthField) += shift * u;
   x_.segment<3>(kHardIron) -= shift * u;
+  return true;
 }
 
 bool MagFilter::update_field_magnitude() {

@@ -536,7 +536,7 @@ void check_alignment(double inclination_deg, double hard_iron_z_uT) {
   const double Tz_before = filter.earth_field_body_uT().z();
   // The filter's split puts T_z on the wrong side: the nearer root would be wrong.
   ASSERT_LT(Tz_before * T_nav.z(), 0.0) << "test setup: expected the split on the wrong side";
-  filter.align_with_field_map(Vec3::UnitZ(), rad(inclination_deg));  // level: body down = z
+  EXPECT_TRUE(filter.align_with_field_map(Vec3::UnitZ(), rad(inclination_deg)));  // level: body down = z
   const Vec3 T = filter.earth_field_body_uT();
   EXPECT_LT((T + filter.hard_iron_body_uT() - sum_before).norm(), 1e-12);
   EXPECT_NEAR(T.norm(), B_uT, 1e-9);
@@ -553,7 +553,7 @@ TEST(MagFilter, AlignWithFieldMapIsNoOpWhenBTooSmall) {
   MagFilter filter(aided(1.0), 5.0);  // B below the horizontal field already in T
   drive(filter, level_spin_about_down(30.0), field_nav_uT(), MagnetometerSettings{}, noiseless_gyro(), 1500, [](int) {});
   const StateVec x = filter.x();
-  filter.align_with_field_map(Vec3::UnitZ(), rad(66.0));
+  EXPECT_FALSE(filter.align_with_field_map(Vec3::UnitZ(), rad(66.0)));  // the aid does not start
   EXPECT_EQ((filter.x() - x).norm(), 0.0);
 }
 

@@ -1,5 +1,6 @@
 // The paper's claims as behaviour tests on the preset scenarios (fixed seeds), plus the
 // stepping API's contract: reset, reproducibility, rates, propagation forms.
+#include "magcone/wmm.hpp"
 #include "test_support.hpp"
 
 namespace magcone {
@@ -215,6 +216,30 @@ TEST(Simulation, SoftIronIsOutsideTheModel) {
   sc.magnetometer.soft_iron << 1.1, 0.05, 0.0, 0.05, 0.95, 0.0, 0.0, 0.0, 1.0;
   const Summary s = run_to_end(sc);
   EXPECT_GT(s.heading_err_final_rms_deg, 1.0);  // no constant vector can absorb it
+}
+
+TEST(Simulation, EarthFieldFromTheGeomagneticModel) {
+  // A place and a date instead of field numbers: the truth, the declination and the
+  // |T| = B aid all take the model's field.
+  Scenario sc = load_preset("spin-x-field-aid");
+  sc.earth_field.source = FieldSource::kWmm;
+  sc.earth_field.latitude_deg = -33.9;  // Cape Town: strong declination, upward dip
+  sc.earth_field.longitude_deg = 18.4;
+  sc.earth_field.altitude_m = 0.0;
+  sc.earth_field.decimal_year = 2027.0;
+  const GeomagneticField g = wmm2025(-33.9, 18.4, 0.0, 2027.0);
+  Simulation sim(sc);
+  EXPECT_NEAR(sim.field_nav_uT().x(), g.field_ned_uT.x(), 1e-9);
+  EXPECT_NEAR(sim.field_nav_uT().y(), g.field_ned_uT.y(), 1e-9);
+  EXPECT_NEAR(sim.field_nav_uT().z(), g.field_ned_uT.z(), 1e-9);
+  EXPECT_LT(sim.field_nav_uT().z(), 0.0);  // southern hemisphere: the field points up
+  EXPECT_NEAR(sim.estimator().mag().field_aid_magnitude_uT(), g.magnitude_uT, 1e-9);
+  EXPECT_NEAR(sim.estimator().declination_rad(), rad(g.declination_deg), 1e-12);
+  sim.run();
+  EXPECT_LT(sim.summary().heading_err_final_rms_deg, 1.0);  // true heading, declination applied
+  EXPECT_LT(sim.summary().hard_iron_err_uT, 0.5);
+  sc.earth_field.decimal_year = 2031.0;  // outside the model's validity
+  EXPECT_THROW(Simulation{sc}, std::invalid_argument);
 }
 
 TEST(Simulation, RejectsInvalidScenarios) {

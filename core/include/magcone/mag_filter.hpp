@@ -11,7 +11,8 @@
 //             weakest direction u (second eigenvalue of P_TT <= gate^2); before that its
 //             information would land in the wrong component and stay there. At the start
 //             the component of T along u is set to the root of |T| = B whose dip best
-//             matches the known inclination (the sum T + dT along u is kept).
+//             matches the known inclination (the sum T + dT along u is kept), as soon as
+//             that choice is clear of the estimate's uncertainty.
 // Initial x_0 = 0, P_0 = p0_range^2 E. Every product uses the 3x3 block structure of Phi
 // and H; nothing 6x6 is multiplied densely.
 #pragma once
@@ -43,8 +44,11 @@ class MagFilter {
   bool field_aid_ready() const;
   // Moves T along its weakest direction u to the root of |T| = B whose dip angle, with
   // down_body the unit down direction in body axes, is nearest inclination_rad; dT moves
-  // the opposite way so the predicted reading is unchanged. No-op if |T_perp| > B.
-  void align_with_field_map(const Vec3& down_body, double inclination_rad);
+  // the opposite way so the predicted reading is unchanged. Returns false (and changes
+  // nothing) while the choice is not yet safe: |T_perp| above B (not yet pinned down, or a
+  // wrong map), or the two roots' dips closer than six times their uncertainty, unless
+  // T_perp is already known to 5 % of the gate (then the root nearer the estimate is kept).
+  bool align_with_field_map(const Vec3& down_body, double inclination_rad);
   // |T| = B pseudo-measurement (EKF step). Returns whether it was applied.
   bool update_field_magnitude();
 
