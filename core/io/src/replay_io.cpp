@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "magcone/io/scenario_io.hpp"
+#include "report_util.hpp"
 
 namespace magcone::io {
 
@@ -39,8 +40,6 @@ ReplaySettings apply_override(const ReplaySettings& s, const std::string& assign
 
 namespace {
 
-Json vec(const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
-Json nullable(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
 Json share(const std::array<double, 3>& s) {
   Json j = Json::object();
@@ -55,15 +54,15 @@ Json replay_summary_to_json(const ReplaySummary& s) {
   for (const BaselineResult& b : s.baselines) {
     Json j{{"available", b.available},
            {"note", b.note},
-           {"heading_rmse_deg", b.available ? nullable(b.heading_rmse_deg) : Json(nullptr)},
-           {"inclination_rmse_deg", b.available ? nullable(b.inclination_rmse_deg) : Json(nullptr)}};
+           {"heading_rmse_deg", b.available ? detail::nullable(b.heading_rmse_deg) : Json(nullptr)},
+           {"inclination_rmse_deg", b.available ? detail::nullable(b.inclination_rmse_deg) : Json(nullptr)}};
     if (b.name == "sphere_fit" || b.name == "ellipsoid_fit") {
-      j["offset_uT"] = b.available ? vec(b.offset_uT) : Json(nullptr);
+      j["offset_uT"] = b.available ? detail::vec_json(b.offset_uT) : Json(nullptr);
       j["radius_uT"] = b.available ? Json(b.radius_uT) : Json(nullptr);
     }
     if (b.name == "ellipsoid_fit" && b.available) {
       Json rows = Json::array();
-      for (int r = 0; r < 3; ++r) rows.push_back(vec(b.soft_iron.row(r).transpose()));
+      for (int r = 0; r < 3; ++r) rows.push_back(detail::vec_json(b.soft_iron.row(r).transpose()));
       j["soft_iron"] = rows;
     }
     baselines[b.name] = j;
@@ -71,12 +70,12 @@ Json replay_summary_to_json(const ReplaySummary& s) {
   const GyroBiasReport& g = s.gyro_bias;
   Json bias{{"mode", gyro_bias_mode_choices().name_of(g.mode)},
             {"rest_period_found", g.found},
-            {"bias_deg_s", vec(g.bias_rad_s * kDegPerRad)},
+            {"bias_deg_s", detail::vec_json(g.bias_rad_s * kDegPerRad)},
             {"note", g.note}};
   if (g.found) {
     bias["rest_from_s"] = g.from_s;
     bias["rest_to_s"] = g.to_s;
-    bias["rest_gyro_std_deg_s"] = vec(g.rest_gyro_std_rad_s * kDegPerRad);
+    bias["rest_gyro_std_deg_s"] = detail::vec_json(g.rest_gyro_std_rad_s * kDegPerRad);
     bias["rest_mag_r_uT"] = g.rest_r_uT;
   }
   return Json{{"source", s.source},
@@ -89,15 +88,15 @@ Json replay_summary_to_json(const ReplaySummary& s) {
               {"mag_samples", s.mag_samples},
               {"has_truth", s.has_truth},
               {"truth_samples_scored", s.truth_samples_scored},
-              {"heading_rmse_deg", nullable(s.heading_rmse_deg)},
-              {"inclination_rmse_deg", nullable(s.inclination_rmse_deg)},
-              {"heading_rmse_raw_deg", nullable(s.heading_rmse_raw_deg)},
-              {"heading_rmse_filter_deg", nullable(s.heading_rmse_filter_deg)},
-              {"filter_heading_share", nullable(s.filter_heading_share)},
-              {"hard_iron_est_uT", vec(s.hard_iron_est_uT)},
-              {"hard_iron_3sigma_uT", vec(s.hard_iron_3sigma_uT)},
+              {"heading_rmse_deg", detail::nullable(s.heading_rmse_deg)},
+              {"inclination_rmse_deg", detail::nullable(s.inclination_rmse_deg)},
+              {"heading_rmse_raw_deg", detail::nullable(s.heading_rmse_raw_deg)},
+              {"heading_rmse_filter_deg", detail::nullable(s.heading_rmse_filter_deg)},
+              {"filter_heading_share", detail::nullable(s.filter_heading_share)},
+              {"hard_iron_est_uT", detail::vec_json(s.hard_iron_est_uT)},
+              {"hard_iron_3sigma_uT", detail::vec_json(s.hard_iron_3sigma_uT)},
               {"field_magnitude_est_uT", s.field_magnitude_est_uT},
-              {"field_inclination_est_deg", nullable(s.field_inclination_est_deg)},
+              {"field_inclination_est_deg", detail::nullable(s.field_inclination_est_deg)},
               {"r_uT_used", s.r_uT_used},
               {"field_aid", s.field_aid},
               {"observability", observability_to_json(s.observability)},
@@ -120,39 +119,20 @@ void write_replay_csv_header(std::ostream& os) {
 }
 
 void write_replay_csv_row(std::ostream& os, const ReplaySnapshot& s, const ObservabilityResult& obs) {
-  char buf[48];
-  auto put = [&](double v) {
-    std::snprintf(buf, sizeof buf, "%.9g,", v);
-    os << buf;
-  };
-  auto put3 = [&](const Vec3& v) {
-    put(v.x());
-    put(v.y());
-    put(v.z());
-  };
   const double nan = std::nan("");
-  put(s.t_s);
-  os << (s.has_mag ? 1 : 0) << ',';
-  put(deg(s.euler_est.yaw_rad));
-  put(deg(s.euler_est.pitch_rad));
-  put(deg(s.euler_est.roll_rad));
-  put(deg(s.heading_raw_rad));
-  os << (s.has_truth ? 1 : 0) << ',';
   const EulerZYX truth = euler_from_C_nav_body(s.C_nav_body_true);
-  put(s.has_truth ? deg(truth.yaw_rad) : nan);
-  put(s.has_truth ? deg(truth.pitch_rad) : nan);
-  put(s.has_truth ? deg(truth.roll_rad) : nan);
-  put(s.has_truth ? deg(s.error.heading_rad) : nan);
-  put(s.has_truth ? deg(s.error.inclination_rad) : nan);
-  put(s.has_truth ? deg(s.error_raw.heading_rad) : nan);
-  put(s.has_truth ? deg(s.error_fused.heading_rad) : nan);
-  os << (s.fused_uses_filter ? 1 : 0) << ',';
-  put3(s.field_body_est_uT);
-  put3(s.field_3sigma_uT);
-  put3(s.hard_iron_body_est_uT);
-  put3(s.hard_iron_3sigma_uT);
-  put3(s.mag_body_uT);
-  os << obs.rank << ',' << obs.rank_aided << '\n';
+  auto if_truth = [&](double v) { return s.has_truth ? v : nan; };
+  detail::CsvRow row(os);
+  row.num(s.t_s).integer(s.has_mag ? 1 : 0);
+  row.num(deg(s.euler_est.yaw_rad)).num(deg(s.euler_est.pitch_rad)).num(deg(s.euler_est.roll_rad));
+  row.num(deg(s.heading_raw_rad)).integer(s.has_truth ? 1 : 0);
+  row.num(if_truth(deg(truth.yaw_rad))).num(if_truth(deg(truth.pitch_rad))).num(if_truth(deg(truth.roll_rad)));
+  row.num(if_truth(deg(s.error.heading_rad))).num(if_truth(deg(s.error.inclination_rad)));
+  row.num(if_truth(deg(s.error_raw.heading_rad))).num(if_truth(deg(s.error_fused.heading_rad)));
+  row.integer(s.fused_uses_filter ? 1 : 0);
+  row.vec(s.field_body_est_uT).vec(s.field_3sigma_uT).vec(s.hard_iron_body_est_uT).vec(s.hard_iron_3sigma_uT);
+  row.vec(s.mag_body_uT).integer(obs.rank).integer(obs.rank_aided);
+  row.end();
 }
 
 }  // namespace magcone::io

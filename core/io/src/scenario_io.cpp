@@ -1,6 +1,8 @@
 // Scenario files, overrides, summary JSON and CSV (scenario_io.hpp).
 #include "magcone/io/scenario_io.hpp"
 
+#include "report_util.hpp"
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -196,7 +198,6 @@ Scenario apply_override(const Scenario& s, const std::string& assignment) {
 
 namespace {
 
-Json vec(const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
 
 template <std::size_t N>
 Json arr(const std::array<double, N>& a) {
@@ -220,7 +221,6 @@ Json directions(const std::vector<StateVec>& dirs) {
   return j;
 }
 
-Json nullable(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
 }  // namespace
 
@@ -243,17 +243,17 @@ Json observability_to_json(const ObservabilityResult& r) {
 
 Json summary_to_json(const Summary& s) {
   return Json{{"final_window_s", s.final_window_s},
-              {"heading_err_final_rms_deg", nullable(s.heading_err_final_rms_deg)},
-              {"heading_err_raw_final_rms_deg", nullable(s.heading_err_raw_final_rms_deg)},
-              {"heading_err_fused_final_rms_deg", nullable(s.heading_err_fused_final_rms_deg)},
-              {"fused_filter_share", nullable(s.fused_filter_share)},
-              {"pitch_err_final_rms_deg", nullable(s.pitch_err_final_rms_deg)},
-              {"roll_err_final_rms_deg", nullable(s.roll_err_final_rms_deg)},
-              {"tilt_err_final_rms_deg", nullable(s.tilt_err_final_rms_deg)},
-              {"nees_final_mean", nullable(s.nees_final_mean)},
-              {"hard_iron_true_uT", vec(s.hard_iron_true_uT)},
-              {"hard_iron_est_uT", vec(s.hard_iron_est_uT)},
-              {"hard_iron_3sigma_uT", vec(s.hard_iron_3sigma_uT)},
+              {"heading_err_final_rms_deg", detail::nullable(s.heading_err_final_rms_deg)},
+              {"heading_err_raw_final_rms_deg", detail::nullable(s.heading_err_raw_final_rms_deg)},
+              {"heading_err_fused_final_rms_deg", detail::nullable(s.heading_err_fused_final_rms_deg)},
+              {"fused_filter_share", detail::nullable(s.fused_filter_share)},
+              {"pitch_err_final_rms_deg", detail::nullable(s.pitch_err_final_rms_deg)},
+              {"roll_err_final_rms_deg", detail::nullable(s.roll_err_final_rms_deg)},
+              {"tilt_err_final_rms_deg", detail::nullable(s.tilt_err_final_rms_deg)},
+              {"nees_final_mean", detail::nullable(s.nees_final_mean)},
+              {"hard_iron_true_uT", detail::vec_json(s.hard_iron_true_uT)},
+              {"hard_iron_est_uT", detail::vec_json(s.hard_iron_est_uT)},
+              {"hard_iron_3sigma_uT", detail::vec_json(s.hard_iron_3sigma_uT)},
               {"hard_iron_err_uT", s.hard_iron_err_uT},
               {"convergence_threshold_deg", s.convergence_threshold_deg},
               {"convergence_time_s", s.converged ? Json(s.convergence_time_s) : Json(nullptr)},
@@ -275,51 +275,21 @@ void write_csv_header(std::ostream& os) {
 }
 
 void write_csv_row(std::ostream& os, const Snapshot& s, const ObservabilityResult& obs) {
-  char buf[64];
-  auto put = [&](double v) {
-    std::snprintf(buf, sizeof buf, "%.9g,", v);
-    os << buf;
-  };
-  auto put3 = [&](const Vec3& v) {
-    put(v.x());
-    put(v.y());
-    put(v.z());
-  };
-  put(s.t_s);
-  os << s.segment << ',';
-  put(deg(s.euler_true.yaw_rad));
-  put(deg(s.euler_true.pitch_rad));
-  put(deg(s.euler_true.roll_rad));
-  put(deg(s.euler_est.yaw_rad));
-  put(deg(s.euler_est.pitch_rad));
-  put(deg(s.euler_est.roll_rad));
-  put(deg(s.heading_raw_rad));
-  put(deg(s.heading_fused_rad));
-  put(deg(s.heading_sigma_rad));
-  os << (s.fused_uses_filter ? 1 : 0) << ',';
-  put(deg(s.errors.heading_rad));
-  put(deg(s.errors.heading_raw_rad));
-  put(deg(s.heading_fused_err_rad));
-  put(deg(s.errors.pitch_rad));
-  put(deg(s.errors.roll_rad));
-  put(deg(s.errors.tilt_rad));
-  put3(s.field_body_true_uT);
-  put3(s.field_body_est_uT);
-  put3(s.field_3sigma_uT);
-  put3(s.hard_iron_body_true_uT);
-  put3(s.hard_iron_body_est_uT);
-  put3(s.hard_iron_3sigma_uT);
-  put(s.hard_iron_err_uT);
-  put3(s.mag_body_uT);
-  put3(s.innovation_uT);
-  put(s.P_trace_uT2);
-  put(s.nees);
-  os << obs.rank << ',' << obs.rank_aided << ',' << case_name(obs.observability_case) << ',';
-  for (double v : obs.singular_values) put(v);
-  for (int i = 0; i < 3; ++i) {
-    std::snprintf(buf, sizeof buf, i < 2 ? "%.9g," : "%.9g\n", obs.spread_deg[i]);
-    os << buf;
-  }
+  detail::CsvRow row(os);
+  row.num(s.t_s).integer(s.segment);
+  row.num(deg(s.euler_true.yaw_rad)).num(deg(s.euler_true.pitch_rad)).num(deg(s.euler_true.roll_rad));
+  row.num(deg(s.euler_est.yaw_rad)).num(deg(s.euler_est.pitch_rad)).num(deg(s.euler_est.roll_rad));
+  row.num(deg(s.heading_raw_rad)).num(deg(s.heading_fused_rad)).num(deg(s.heading_sigma_rad));
+  row.integer(s.fused_uses_filter ? 1 : 0);
+  row.num(deg(s.errors.heading_rad)).num(deg(s.errors.heading_raw_rad)).num(deg(s.heading_fused_err_rad));
+  row.num(deg(s.errors.pitch_rad)).num(deg(s.errors.roll_rad)).num(deg(s.errors.tilt_rad));
+  row.vec(s.field_body_true_uT).vec(s.field_body_est_uT).vec(s.field_3sigma_uT);
+  row.vec(s.hard_iron_body_true_uT).vec(s.hard_iron_body_est_uT).vec(s.hard_iron_3sigma_uT);
+  row.num(s.hard_iron_err_uT).vec(s.mag_body_uT).vec(s.innovation_uT).num(s.P_trace_uT2).num(s.nees);
+  row.integer(obs.rank).integer(obs.rank_aided).text(case_name(obs.observability_case));
+  for (double v : obs.singular_values) row.num(v);
+  for (double v : obs.spread_deg) row.num(v);
+  row.end();
 }
 
 }  // namespace magcone::io
