@@ -81,29 +81,42 @@ RestStats gyro_stats(const std::vector<ImuRecord>& imu, std::size_t a, std::size
   return s;
 }
 
-// First rest period of at least window_s: per-axis gyro std and |accel| std under their
-// limits. Prefix sums make every window O(1); a found window is extended while it holds.
-bool detect_rest(const std::vector<ImuRecord>& imu, const GyroBiasSettings& g, std::size_t& from, std::size_t& to) {
-  const std::size_t n = imu.size();
-  std::vector<Vec3> s1(n + 1, Vec3::Zero()), s2(n + 1, Vec3::Zero());
-  std::vector<double> a1(n + 1, 0.0), a2(n + 1, 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3& w = imu[i].gyro_body_rad_s;
-    const double a = imu[i].accel_body_m_s2.norm();
-    s1[i + 1] = s1[i] + w;
-    s2[i + 1] = s2[i] + w.cwiseAbs2();
-    a1[i + 1] = a1[i] + a;
-    a2[i + 1] = a2[i] + a * a;
+// Per-axis running sums of a stream, so that the mean and variance over any index range
+// cost O(1).
+struct MomentSums {
+  std::vector<Vec3> s1, s2;
+  template <class Get>
+  MomentSums(std::size_t n, Get get) : s1(n + 1, Vec3::Zero()), s2(n + 1, Vec3::Zero()) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 v = get(i);
+      s1[i + 1] = s1[i] + v;
+      s2[i + 1] = s2[i] + v.cwiseAbs2();
+    }
   }
-  const double max_var = std::pow(rad(g.detect_max_std_deg_s), 2);
-  const double max_accel_var = g.detect_max_accel_std_m_s2 * g.detect_max_accel_std_m_s2;
-  auto quiet = [&](std::size_t i, std::size_t j) {
+  double max_variance(std::size_t i, std::size_t j) const {
     const double m = static_cast<double>(j - i);
     const Vec3 mean = (s1[j] - s1[i]) / m;
-    const Vec3 var = (s2[j] - s2[i]) / m - mean.cwiseAbs2();
-    const double am = (a1[j] - a1[i]) / m;
-    const double av = (a2[j] - a2[i]) / m - am * am;
-    return var.maxCoeff() <= max_var && av <= max_accel_var;
+    return ((s2[j] - s2[i]) / m - mean.cwiseAbs2()).maxCoeff();
+  }
+};
+
+// First rest period of at least window_s: gyro, accelerometer and magnetometer all steady
+// per axis. The magnetometer is what tells rest from a steady spin about the vertical,
+// where gyro and accelerometer are both constant but the reading turns. A found window is
+// extended while it holds.
+bool detect_rest(const Recording& rec, const GyroBiasSettings& g, std::size_t& from, std::size_t& to) {
+  const auto& imu = rec.imu;
+  const std::size_t n = imu.size();
+  const MomentSums gyro(n, [&](std::size_t i) { return imu[i].gyro_body_rad_s; });
+  const MomentSums accel(n, [&](std::size_t i) { return imu[i].accel_body_m_s2; });
+  const MomentSums mag(rec.mag.size(), [&](std::size_t i) { return rec.mag[i].mag_body_uT; });
+  const double max_gyro_var = std::pow(rad(g.detect_max_std_deg_s), 2);
+  const double max_accel_var = g.detect_max_accel_std_m_s2 * g.detect_max_accel_std_m_s2;
+  const double max_mag_var = g.detect_max_mag_std_uT * g.detect_max_mag_std_uT;
+  auto quiet = [&](std::size_t i, std::size_t j) {
+    if (gyro.max_variance(i, j) > max_gyro_var || accel.max_variance(i, j) > max_accel_var) return false;
+    const std::size_t a = lower_index(rec.mag, imu[i].t_s), b = upper_index(rec.mag, imu[j - 1].t_s);
+    return b >= a + 2 && mag.max_variance(a, b) <= max_mag_var;
   };
   std::size_t j = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -165,7 +178,7 @@ Replay::Prepared Replay::prepare(const Recording& rec, const ReplaySettings& in)
       b.found = true;
       break;
     case GyroBiasMode::kDetect:
-      b.found = detect_rest(rec.imu, in.gyro_bias, from, to);
+      b.found = detect_rest(rec, in.gyro_bias, from, to);
       if (!b.found) b.note = "no rest period found: gyro bias not removed (give gyro_bias.mode value or window)";
       break;
   }

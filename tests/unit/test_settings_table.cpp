@@ -109,9 +109,9 @@ TEST(SettingsTable, MarkdownHasAHeaderAndOneLinePerRow) {
 // The text between "<!-- NAME:begin -->" and "<!-- NAME:end -->" in the README must equal
 // the generated table.
 void expect_readme_table(const std::string& name, const std::string& command, const std::string& generated) {
-  const std::string kFix = "run `build/release/app/magcone-cli " + command +
-                           "` and paste its output between the lines \"<!-- " + name + ":begin -->\" and \"<!-- " +
-                           name + ":end -->\" in README.md";
+  const std::string kFix = "run scripts/readme-tables (it pastes the output of `build/release/app/magcone-cli " +
+                           command + "` between the lines \"<!-- " + name + ":begin -->\" and \"<!-- " + name +
+                           ":end -->\" in README.md)";
   const std::string path = std::string(MAGCONE_SOURCE_DIR) + "/README.md";
   std::ifstream in(path, std::ios::binary);
   ASSERT_TRUE(in) << path << " cannot be read; " << kFix;

@@ -44,8 +44,8 @@ inline const Choices<GyroBiasMode>& gyro_bias_mode_choices() {
 // The paper's filter has no gyro-bias state, so a biased gyro turns the field in the model
 // while it stands still. The bias is removed before the replay: the mean gyro over a rest
 // period, given (window) or detected (the first stretch of detect_window_s or more where the
-// gyro's per-axis standard deviation stays under detect_max_std_deg_s and the accelerometer
-// magnitude's under detect_max_accel_std_m_s2), or a value measured elsewhere.
+// per-axis standard deviations of gyro, accelerometer and magnetometer stay under their
+// limits: the magnetometer tells rest from a steady spin), or a value measured elsewhere.
 struct GyroBiasSettings {
   GyroBiasMode mode = GyroBiasMode::kDetect;
   double window_from_s = 0.0;
@@ -54,6 +54,7 @@ struct GyroBiasSettings {
   double detect_window_s = 2.0;
   double detect_max_std_deg_s = 0.5;
   double detect_max_accel_std_m_s2 = 0.1;
+  double detect_max_mag_std_uT = 2.0;
 };
 
 template <class V>
@@ -64,7 +65,8 @@ void describe(V& v, GyroBiasSettings& s) {
   v.field("value_deg_s", s.value_deg_s, Meta{"deg/s", -1000.0, 1000.0, "bias in the core's body axes (mode value)"});
   v.field("detect_window_s", s.detect_window_s, Meta{"s", 0.1, 1e6, "shortest rest period that counts (mode detect)"});
   v.field("detect_max_std_deg_s", s.detect_max_std_deg_s, Meta{"deg/s", 0.0, 100.0, "largest per-axis gyro standard deviation at rest"});
-  v.field("detect_max_accel_std_m_s2", s.detect_max_accel_std_m_s2, Meta{"m/s^2", 0.0, 100.0, "largest standard deviation of |accel| at rest"});
+  v.field("detect_max_accel_std_m_s2", s.detect_max_accel_std_m_s2, Meta{"m/s^2", 0.0, 100.0, "largest per-axis accelerometer standard deviation at rest"});
+  v.field("detect_max_mag_std_uT", s.detect_max_mag_std_uT, Meta{"uT", 0.0, 1000.0, "largest per-axis magnetometer standard deviation at rest (a steady spin turns the reading)"});
 }
 
 struct ReplaySettings {

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
 #include <string_view>
 
 namespace magcone::io {
@@ -47,10 +48,12 @@ std::size_t for_each_cell(std::string_view line, F&& f) {
 bool parse_number(std::string_view cell, double& v) {
 #if defined(__cpp_lib_to_chars) && __cpp_lib_to_chars >= 201611L && !defined(__EMSCRIPTEN__)
   const char* first = cell.data();
-  if (*first == '+') ++first;  // from_chars does not take a leading '+'
+  if (*first == '+' && (cell.size() < 2 || cell[1] != '-')) ++first;  // from_chars does not take a leading '+' ("+-1" is no number)
   const auto [end, ec] = std::from_chars(first, cell.data() + cell.size(), v);
   if (ec == std::errc::result_out_of_range) {
-    v = std::numeric_limits<double>::infinity();  // reported as not finite
+    // Overflow or underflow: strtod gives the rounded value, +-inf (reported as not finite)
+    // or +-0 / a denormal (a number), as on the strtod path below.
+    v = std::strtod(std::string(cell).c_str(), nullptr);
     return end == cell.data() + cell.size();
   }
   return ec == std::errc() && end == cell.data() + cell.size();

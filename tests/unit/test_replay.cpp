@@ -1,0 +1,779 @@
+// Replay (replay.hpp) of recordings made in memory from the Simulation (fixed seeds): the
+// same estimator on the same inputs gives the same estimates; the BROAD-style
+// heading/inclination split; gyro-bias removal in its four modes; R from the rest period;
+// asynchronous streams; the replay window; the observability summary; the baselines; the
+// fused heading; and the settings' JSON round trip (replay_io.hpp).
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "magcone/io/replay_io.hpp"
+#include "magcone/replay.hpp"
+#include "magcone/rng.hpp"
+#include "magcone/tuning.hpp"
+#include "test_support.hpp"
+
+namespace magcone {
+namespace {
+
+using test::load_preset;
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+// What the simulation did at each step, beside the recording made from its sensors.
+struct SimRun {
+  Recording rec;
+  std::vector<Vec3> hard_iron_est;
+  std::vector<EulerZYX> euler_est;
+  Summary summary;
+  Vec3 field_nav_uT = Vec3::Zero();
+};
+
+// Sensors and truth of every step into a Recording (as tests/bench/bench_main.cpp does).
+SimRun simulate(const Scenario& sc) {
+  SimRun r;
+  r.rec.source = "simulated " + sc.name;
+  r.rec.format = "generic";
+  Simulation sim(sc);
+  while (sim.step()) {
+    const Snapshot& s = sim.snapshot();
+    EXPECT_TRUE(s.sensors.has_accel) << "accelerometer slower than the gyro at t = " << s.t_s;
+    r.rec.imu.push_back({s.t_s, s.sensors.gyro_body_rad_s, s.sensors.accel_body_m_s2});
+    if (s.sensors.has_mag) r.rec.mag.push_back({s.t_s, s.sensors.mag_body_uT});
+    r.rec.truth.push_back({s.t_s, s.C_nav_body_true, true});
+    r.hard_iron_est.push_back(s.hard_iron_body_est_uT);
+    r.euler_est.push_back(s.euler_est);
+  }
+  r.summary = sim.summary();
+  r.field_nav_uT = sim.field_nav_uT();
+  return r;
+}
+
+Scenario preset(const std::string& name, double duration_s) {
+  Scenario sc = load_preset(name);
+  sc.duration_s = duration_s;
+  return sc;
+}
+
+// The 30 s tumble that several tests replay, simulated once.
+const SimRun& tumble30() {
+  static const SimRun r = simulate(preset("tumble", 30.0));
+  return r;
+}
+
+// rest_s of rest, then a tumble, for the bias and noise tests.
+Scenario rest_then_tumble(double rest_s, double tumble_s) {
+  Scenario sc = load_preset("tumble");
+  sc.name = "rest-then-tumble";
+  MotionSegment rest;
+  rest.type = SegmentType::kStatic;
+  rest.duration_s = rest_s;
+  MotionSegment tumble = sc.motion.segments.at(0);
+  tumble.duration_s = tumble_s;
+  sc.motion.segments = {rest, tumble};
+  sc.duration_s = rest_s + tumble_s;
+  return sc;
+}
+
+ReplaySettings plain_settings() {
+  ReplaySettings s;
+  s.gyro_bias.mode = GyroBiasMode::kNone;
+  s.noise_from_rest = false;
+  return s;
+}
+
+ReplaySummary replay(const Recording& rec, const ReplaySettings& s) {
+  Replay r(rec, s);
+  r.run();
+  return r.summary();
+}
+
+const BaselineResult& baseline(const ReplaySummary& s, const std::string& name) {
+  for (const BaselineResult& b : s.baselines)
+    if (b.name == name) return b;
+  throw std::runtime_error("no baseline " + name);
+}
+
+Mat3 Rz(double a) { return Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix(); }
+Mat3 R_about(const Vec3& axis, double a) { return Eigen::AngleAxisd(a, axis.normalized()).toRotationMatrix(); }
+
+// ---------------------------------------------------------------------------------------
+// Same estimator, same inputs.
+
+TEST(ReplayVsSimulation, TumbleGivesTheSimulationsEstimatesStepByStep) {
+  const SimRun& sim = tumble30();
+  ASSERT_EQ(sim.rec.imu.size(), 3001u);
+  ASSERT_EQ(sim.rec.mag.size(), 3001u);
+  ReplaySettings settings = plain_settings();
+  settings.settle_s = 10.0;
+  Replay r(sim.rec, settings);
+  std::size_t k = 0;
+  double worst_dT = 0.0, worst_yaw = 0.0;
+  while (r.step()) {
+    ASSERT_LT(k, sim.hard_iron_est.size());
+    EXPECT_DOUBLE_EQ(r.snapshot().t_s, sim.rec.imu[k].t_s);
+    EXPECT_TRUE(r.snapshot().has_mag);
+    EXPECT_TRUE(r.snapshot().has_truth);
+    worst_dT = std::max(worst_dT, (r.snapshot().hard_iron_body_est_uT - sim.hard_iron_est[k]).norm());
+    worst_yaw = std::max(worst_yaw, std::abs(wrap_pi(r.snapshot().euler_est.yaw_rad - sim.euler_est[k].yaw_rad)));
+    ++k;
+  }
+  EXPECT_EQ(k, sim.rec.imu.size());
+  // The replay's dt = t_k - t_(k-1) differs from the simulation's 1/100 s in the last bit;
+  // the first steps (P0 = 800^2 uT^2) magnify that to 1e-7 uT, which then dies away.
+  EXPECT_LT(worst_dT, 1e-6);
+  EXPECT_LT(worst_yaw, 1e-7);
+  const ReplaySummary s = r.summary();
+  EXPECT_LT((s.hard_iron_est_uT - sim.summary.hard_iron_est_uT).norm(), 1e-9);
+  EXPECT_LT((s.hard_iron_est_uT - sim.summary.hard_iron_true_uT).norm(), 0.5);
+  EXPECT_EQ(s.samples, 3001u);
+  EXPECT_EQ(s.imu_samples, 3001u);
+  EXPECT_EQ(s.mag_samples, 3001u);
+  EXPECT_TRUE(s.has_truth);
+  EXPECT_EQ(s.truth_samples_scored, 2001u);  // [10, 30] s
+  EXPECT_LT(s.heading_rmse_filter_deg, 0.5);
+  EXPECT_LT(s.heading_rmse_deg, 0.5);
+  EXPECT_LT(s.inclination_rmse_deg, 0.5);
+  EXPECT_GT(s.heading_rmse_raw_deg, 10.0);  // the hard iron matters
+  EXPECT_DOUBLE_EQ(s.r_uT_used, ReplaySettings{}.filter.r_uT);
+  EXPECT_EQ(s.gyro_bias.mode, GyroBiasMode::kNone);
+  EXPECT_FALSE(s.gyro_bias.found);
+  EXPECT_EQ(s.gyro_bias.bias_rad_s, Vec3::Zero());
+}
+
+TEST(ReplayVsSimulation, WithExactTimeStepsTheEstimatesAreBitIdentical) {
+  Scenario sc = preset("tumble", 10.0);
+  sc.gyro.rate_hz = sc.accelerometer.rate_hz = sc.magnetometer.rate_hz = 128.0;  // dt = 2^-7 s, exact
+  const SimRun sim = simulate(sc);
+  Replay r(sim.rec, plain_settings());
+  std::size_t k = 0, differ = 0;
+  while (r.step()) {
+    differ += r.snapshot().hard_iron_body_est_uT != sim.hard_iron_est[k] ? 1 : 0;
+    differ += r.snapshot().euler_est.yaw_rad != sim.euler_est[k].yaw_rad ? 1 : 0;
+    ++k;
+  }
+  EXPECT_EQ(k, 1281u);
+  EXPECT_EQ(differ, 0u);
+  EXPECT_EQ(r.summary().hard_iron_est_uT, sim.summary.hard_iron_est_uT);
+}
+
+// ---------------------------------------------------------------------------------------
+// BROAD's split of the error rotation E = C_est C_true^T = Rz(heading) * swing.
+
+TEST(ReplaySplitError, PureYawErrorIsHeadingOnly) {
+  const Mat3 C_true = C_nav_body_from_euler({rad(30), rad(10), rad(-5)});
+  for (double d_deg : {-170.0, -45.0, -1.0, 0.0, 2.5, 90.0, 179.0}) {
+    const Mat3 C_est = Rz(rad(d_deg)) * C_true;
+    const HeadingInclination e = split_error(C_est, C_true);
+    EXPECT_NEAR(deg(e.heading_rad), d_deg, 1e-9) << d_deg;
+    EXPECT_NEAR(deg(e.inclination_rad), 0.0, 1e-6) << d_deg;
+    EXPECT_NEAR(deg(heading_error_part(C_est, C_true)), d_deg, 1e-9);
+  }
+  // Level: the heading error is the yaw difference, with the sign est - true.
+  const Mat3 a = C_nav_body_from_euler({rad(50), 0, 0}), b = C_nav_body_from_euler({rad(20), 0, 0});
+  EXPECT_NEAR(deg(heading_error_part(a, b)), 30.0, 1e-9);
+  EXPECT_NEAR(deg(heading_error_part(b, a)), -30.0, 1e-9);
+}
+
+TEST(ReplaySplitError, PureTiltErrorIsInclinationOnly) {
+  const Mat3 C_true = C_nav_body_from_euler({rad(-120), rad(25), rad(40)});
+  for (const Vec3& axis : {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, -2, 0)}) {  // horizontal nav axes
+    for (double t_deg : {0.5, 7.0, 30.0, 80.0}) {
+      const Mat3 C_est = R_about(axis, rad(t_deg)) * C_true;
+      const HeadingInclination e = split_error(C_est, C_true);
+      EXPECT_NEAR(deg(e.heading_rad), 0.0, 1e-9) << axis.transpose() << " " << t_deg;
+      EXPECT_NEAR(deg(e.inclination_rad), t_deg, 1e-9) << axis.transpose() << " " << t_deg;
+      EXPECT_NEAR(deg(inclination_error_part(C_est.row(2).transpose(), C_true.row(2).transpose())), t_deg, 1e-9);
+    }
+  }
+  // Yaw then tilt: each part reads its own angle.
+  const Mat3 C_est = Rz(rad(12)) * R_about(Vec3(0.3, 1, 0), rad(6)) * C_true;
+  const HeadingInclination e = split_error(C_est, C_true);
+  EXPECT_NEAR(deg(e.heading_rad), 12.0, 1e-9);
+  EXPECT_NEAR(deg(e.inclination_rad), 6.0, 1e-9);
+}
+
+TEST(ReplaySplitError, AgreesWithTwistAboutNavDownAndAngleBetweenOnRandomAttitudes) {
+  Rng rng(42);
+  for (int i = 0; i < 200; ++i) {
+    const Mat3 C_true = R_about(rng.normal3(1.0), rng.uniform(-kPi, kPi));
+    const Mat3 C_est = R_about(rng.normal3(1.0), rng.uniform(-kPi, kPi)) * C_true;
+    const HeadingInclination e = split_error(C_est, C_true);
+    const double twist = twist_about_nav_down(C_est * C_true.transpose());
+    EXPECT_NEAR(wrap_pi(e.heading_rad - twist), 0.0, 1e-9) << i;
+    EXPECT_NEAR(e.inclination_rad, angle_between(C_est.transpose() * Vec3::UnitZ(), C_true.transpose() * Vec3::UnitZ()), 1e-9);
+    EXPECT_GE(e.inclination_rad, 0.0);
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// Gyro bias.
+
+const Vec3 kBiasDegS(2.0, -1.5, 1.0);  // of the order of a cheap MEMS gyro's
+
+struct BiasedPair {
+  SimRun biased, clean;
+};
+
+// The simulator's first sample (t = 0, dt = 0) carries no gyro reading (zero, not bias plus
+// noise), unlike a real recording's first row: the bias tests start at the second one.
+void drop_first_sample(SimRun& r) {
+  r.rec.imu.erase(r.rec.imu.begin());
+  r.rec.mag.erase(r.rec.mag.begin());
+  r.rec.truth.erase(r.rec.truth.begin());
+}
+
+const BiasedPair& biased_pair() {
+  static const BiasedPair p = [] {
+    BiasedPair out;
+    Scenario sc = rest_then_tumble(5.0, 20.0);
+    out.clean = simulate(sc);
+    sc.gyro.bias_deg_s = kBiasDegS;
+    out.biased = simulate(sc);
+    drop_first_sample(out.clean);
+    drop_first_sample(out.biased);
+    return out;
+  }();
+  return p;
+}
+
+TEST(ReplayGyroBias, DetectFindsTheRestPeriodAndRemovesTheBias) {
+  const BiasedPair& p = biased_pair();
+  ReplaySettings s;  // defaults: detect, noise from rest
+  ASSERT_EQ(s.gyro_bias.mode, GyroBiasMode::kDetect);
+  s.settle_s = 10.0;  // score the tumble, once converged
+  const ReplaySummary r = replay(p.biased.rec, s);
+  const GyroBiasReport& g = r.gyro_bias;
+  EXPECT_EQ(g.mode, GyroBiasMode::kDetect);
+  ASSERT_TRUE(g.found) << g.note;
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(deg(g.bias_rad_s[i]), kBiasDegS[i], 0.01) << "axis " << i;
+  EXPECT_GE(g.from_s, 0.01 - 1e-9);  // the recording's first sample
+  EXPECT_LT(g.from_s, 1.0);          // the first rest period, found from its start
+  EXPECT_LE(g.to_s, 5.0 + 1e-9);     // inside the rest segment
+  EXPECT_GT(g.to_s, 4.5);            // and extended while it holds
+  EXPECT_GE(g.to_s - g.from_s, s.gyro_bias.detect_window_s - 0.011);
+  // The gyro noise there is the simulated one (0.05 deg/s per sample).
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(deg(g.rest_gyro_std_rad_s[i]), 0.05, 0.01);
+  // Removing it is worth it: against leaving it in, and close to a bias-free gyro.
+  ReplaySettings plain = plain_settings();
+  plain.settle_s = s.settle_s;
+  const ReplaySummary none = replay(p.biased.rec, plain);
+  const ReplaySummary clean = replay(p.clean.rec, plain);
+  EXPECT_LT(r.heading_rmse_filter_deg, 1.0);
+  EXPECT_LT(r.heading_rmse_filter_deg, none.heading_rmse_filter_deg);
+  EXPECT_LT((r.hard_iron_est_uT - p.biased.summary.hard_iron_true_uT).norm(), 0.5);
+  EXPECT_LT((r.hard_iron_est_uT - clean.hard_iron_est_uT).norm(), 0.5);
+}
+
+TEST(ReplayGyroBias, WindowUsesTheGivenWindow) {
+  const BiasedPair& p = biased_pair();
+  ReplaySettings s;
+  s.gyro_bias.mode = GyroBiasMode::kWindow;
+  s.gyro_bias.window_from_s = 1.0;
+  s.gyro_bias.window_to_s = 3.5;
+  const ReplaySummary r = replay(p.biased.rec, s);
+  ASSERT_TRUE(r.gyro_bias.found);
+  EXPECT_EQ(r.gyro_bias.mode, GyroBiasMode::kWindow);
+  EXPECT_NEAR(r.gyro_bias.from_s, 1.0, 1e-9);
+  EXPECT_NEAR(r.gyro_bias.to_s, 3.5, 0.0101);
+  // The bias is the plain mean of the gyro over exactly that window.
+  Vec3 mean = Vec3::Zero();
+  int n = 0;
+  for (const ImuRecord& m : p.biased.rec.imu)
+    if (m.t_s >= 1.0 && m.t_s <= 3.5) mean += m.gyro_body_rad_s, ++n;
+  mean /= n;
+  EXPECT_LT((r.gyro_bias.bias_rad_s - mean).norm(), 1e-15);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(deg(r.gyro_bias.bias_rad_s[i]), kBiasDegS[i], 0.01);
+  // A window over the tumble gives a wrong "bias" (the mean rate there): the window is used.
+  s.gyro_bias.window_from_s = 6.0;
+  s.gyro_bias.window_to_s = 8.0;
+  const ReplaySummary moving = replay(p.biased.rec, s);
+  EXPECT_GT((moving.gyro_bias.bias_rad_s * kDegPerRad - kBiasDegS).norm(), 1.0);
+  // A window with fewer than 10 gyro samples is refused.
+  s.gyro_bias.window_from_s = 100.0;
+  s.gyro_bias.window_to_s = 101.0;
+  EXPECT_THROW(Replay(p.biased.rec, s), std::invalid_argument);
+}
+
+TEST(ReplayGyroBias, ValueSubtractsTheValueAndNoneLeavesIt) {
+  const BiasedPair& p = biased_pair();
+  // The two recordings differ by the bias alone (same seed, same noise).
+  ASSERT_EQ(p.biased.rec.imu.size(), p.clean.rec.imu.size());
+  for (std::size_t i = 0; i < p.biased.rec.imu.size(); ++i)
+    ASSERT_LT((p.biased.rec.imu[i].gyro_body_rad_s - p.clean.rec.imu[i].gyro_body_rad_s - kBiasDegS * kRadPerDeg).norm(), 1e-12) << i;
+
+  ReplaySettings value = plain_settings();
+  value.settle_s = 10.0;
+  value.gyro_bias.mode = GyroBiasMode::kValue;
+  value.gyro_bias.value_deg_s = kBiasDegS;
+  const ReplaySummary v = replay(p.biased.rec, value);
+  ReplaySettings plain = plain_settings();
+  plain.settle_s = 10.0;
+  const ReplaySummary clean = replay(p.clean.rec, plain);
+  EXPECT_EQ(v.gyro_bias.mode, GyroBiasMode::kValue);
+  EXPECT_FALSE(v.gyro_bias.found);
+  EXPECT_LT((v.gyro_bias.bias_rad_s - kBiasDegS * kRadPerDeg).norm(), 1e-15);
+  // Subtracting the true bias makes the biased recording replay as the clean one.
+  EXPECT_LT((v.hard_iron_est_uT - clean.hard_iron_est_uT).norm(), 1e-6);
+  EXPECT_NEAR(v.heading_rmse_filter_deg, clean.heading_rmse_filter_deg, 1e-6);
+
+  const ReplaySummary none = replay(p.biased.rec, plain);
+  EXPECT_EQ(none.gyro_bias.mode, GyroBiasMode::kNone);
+  EXPECT_EQ(none.gyro_bias.bias_rad_s, Vec3::Zero());
+  EXPECT_GT((none.hard_iron_est_uT - clean.hard_iron_est_uT).norm(), 0.5);
+  EXPECT_GT(none.heading_rmse_filter_deg, 2.0 * clean.heading_rmse_filter_deg);
+}
+
+TEST(ReplayGyroBias, NoRestPeriodIsReportedAsNotFound) {
+  const SimRun& sim = tumble30();
+  ReplaySettings s;  // detect
+  const ReplaySummary r = replay(sim.rec, s);
+  EXPECT_EQ(r.gyro_bias.mode, GyroBiasMode::kDetect);
+  EXPECT_FALSE(r.gyro_bias.found);
+  EXPECT_TRUE(contains(r.gyro_bias.note, "no rest period")) << r.gyro_bias.note;
+  EXPECT_EQ(r.gyro_bias.bias_rad_s, Vec3::Zero());
+  EXPECT_EQ(r.gyro_bias.rest_r_uT, 0.0);
+  EXPECT_DOUBLE_EQ(r.r_uT_used, s.filter.r_uT);  // nothing to take R from
+  const io::Json j = io::replay_summary_to_json(r);
+  EXPECT_EQ(j["gyro_bias"]["rest_period_found"], false);
+  EXPECT_FALSE(j["gyro_bias"].contains("rest_from_s"));
+}
+
+// A steady spin has a gyro as quiet as a resting one (per-axis standard deviation = noise)
+// and, about the vertical, a constant accelerometer too; detect must not take it for a rest
+// period and subtract the spin rate as "bias" (that turns the spin into no rotation and
+// wrecks the estimate: dT of thousands of uT). Fails with replay.cpp's detect_rest as it is:
+// see the report.
+TEST(ReplayGyroBias, DetectDoesNotTakeASteadySpinForRest) {
+  for (const char* name : {"spin-x", "spin-z-level"}) {
+    const Scenario sc = preset(name, 20.0);
+    const ReplaySummary r = replay(simulate(sc).rec, ReplaySettings{});  // defaults: detect
+    EXPECT_LT(deg(r.gyro_bias.bias_rad_s.norm()), 1.0) << name << ": removed bias " << deg(r.gyro_bias.bias_rad_s.x()) << ", "
+                                                       << deg(r.gyro_bias.bias_rad_s.y()) << ", " << deg(r.gyro_bias.bias_rad_s.z())
+                                                       << " deg/s over [" << r.gyro_bias.from_s << ", " << r.gyro_bias.to_s << "] s";
+    EXPECT_EQ(r.dominant_case, ObservabilityCase::kSingleAxis) << name;
+    EXPECT_LT(r.hard_iron_est_uT.norm(), 100.0) << name;
+  }
+}
+
+TEST(ReplayNoise, NoiseFromRestSetsRByTheThreeSigmaRule) {
+  for (double noise_uT : {0.3, 0.8}) {
+    Scenario sc = rest_then_tumble(5.0, 5.0);
+    sc.magnetometer.noise_uT = noise_uT;
+    const SimRun sim = simulate(sc);
+    ReplaySettings s;
+    s.filter.r_uT = 5.0;  // far from either noise: the used value must come from the rest period
+    const ReplaySummary r = replay(sim.rec, s);
+    ASSERT_TRUE(r.gyro_bias.found);
+    std::vector<Vec3> rest;
+    for (const MagRecord& m : sim.rec.mag)
+      if (m.t_s >= r.gyro_bias.from_s && m.t_s <= r.gyro_bias.to_s) rest.push_back(m.mag_body_uT);
+    ASSERT_GE(rest.size(), 200u);
+    const double expected = tune_r_three_sigma(rest).r_uT;
+    EXPECT_DOUBLE_EQ(r.gyro_bias.rest_r_uT, expected);
+    EXPECT_DOUBLE_EQ(r.r_uT_used, expected);
+    EXPECT_NEAR(r.r_uT_used, noise_uT, 0.25 * noise_uT) << "simulated noise " << noise_uT;
+    // Off: the given R is used.
+    s.noise_from_rest = false;
+    EXPECT_DOUBLE_EQ(replay(sim.rec, s).r_uT_used, 5.0);
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// Asynchronous streams: magnetometer at 33 Hz between 100 Hz gyro samples.
+
+TEST(ReplayAsync, MagnetometerBetweenGyroSamplesIsMergedInTimeOrderAndConverges) {
+  const Scenario sc = preset("tumble", 30.0);
+  Simulation sim(sc);
+  Recording rec;
+  rec.source = "async";
+  rec.format = "generic";
+  while (sim.step()) {
+    const Snapshot& s = sim.snapshot();
+    rec.imu.push_back({s.t_s, s.sensors.gyro_body_rad_s, s.sensors.accel_body_m_s2});
+    rec.truth.push_back({s.t_s, s.C_nav_body_true, true});
+  }
+  Rng rng(7);
+  for (int k = 0;; ++k) {
+    const double t = 0.005 + k / 33.0;
+    if (t > sc.duration_s) break;
+    const Mat3 C = sim.motion().at(t).C_nav_body;
+    rec.mag.push_back({t, C.transpose() * sim.field_nav_uT() + sc.magnetometer.hard_iron_uT + rng.normal3(sc.magnetometer.noise_uT)});
+  }
+  ASSERT_EQ(rec.imu.size(), 3001u);
+  ASSERT_GT(rec.mag.size(), 980u);
+
+  ReplaySettings settings = plain_settings();
+  settings.settle_s = 10.0;
+  Replay r(rec, settings);
+  double t_prev = -1.0;
+  std::size_t mag_events = 0, imu_events = 0, k_mag = 0;
+  while (r.step()) {
+    const ReplaySnapshot& s = r.snapshot();
+    EXPECT_GT(s.t_s, t_prev);  // strictly in time order
+    t_prev = s.t_s;
+    if (s.has_mag) {
+      ASSERT_LT(k_mag, rec.mag.size());
+      EXPECT_DOUBLE_EQ(s.t_s, rec.mag[k_mag].t_s);
+      EXPECT_EQ(s.mag_body_uT, rec.mag[k_mag].mag_body_uT);
+      EXPECT_FALSE(s.has_truth);  // the reference is at the gyro instants
+      ++k_mag;
+      ++mag_events;
+    } else {
+      ++imu_events;
+    }
+  }
+  EXPECT_EQ(mag_events, rec.mag.size());
+  EXPECT_EQ(imu_events, rec.imu.size());
+  const ReplaySummary s = r.summary();
+  EXPECT_EQ(s.samples, rec.imu.size() + rec.mag.size());
+  EXPECT_EQ(s.mag_samples, rec.mag.size());
+  EXPECT_EQ(s.imu_samples, rec.imu.size());
+  EXPECT_LT((s.hard_iron_est_uT - sc.magnetometer.hard_iron_uT).norm(), 0.5);
+  EXPECT_LT(s.heading_rmse_filter_deg, 1.0);
+  EXPECT_GT(s.heading_rmse_raw_deg, 10.0);
+  EXPECT_EQ(s.dominant_case, ObservabilityCase::kChangingAxis);
+}
+
+// ---------------------------------------------------------------------------------------
+// Window and settle.
+
+TEST(ReplayWindow, TFromTToAndSettleRestrictTheScoredSamples) {
+  const SimRun& sim = tumble30();
+  ReplaySettings s = plain_settings();
+  s.t_from_s = 10.0;
+  s.t_to_s = 20.0;
+  s.settle_s = 2.0;
+  Replay r(sim.rec, s);
+  double first = -1.0, last = -1.0;
+  while (r.step()) {
+    if (first < 0.0) first = r.snapshot().t_s;
+    last = r.snapshot().t_s;
+  }
+  std::size_t in_window = 0, scored = 0;
+  double t_first = 1e9;
+  for (const ImuRecord& m : sim.rec.imu)
+    if (m.t_s >= 10.0 && m.t_s <= 20.0) ++in_window, t_first = std::min(t_first, m.t_s);
+  for (const TruthRecord& t : sim.rec.truth)
+    if (t.t_s >= t_first + 2.0 - 1e-9 && t.t_s <= 20.0) ++scored;
+  const ReplaySummary sum = r.summary();
+  EXPECT_NEAR(first, 10.0, 1e-9);
+  EXPECT_NEAR(last, 20.0, 1e-9);
+  EXPECT_NEAR(sum.t_from_s, 10.0, 1e-9);
+  EXPECT_NEAR(sum.t_to_s, 20.0, 1e-9);
+  EXPECT_DOUBLE_EQ(sum.settle_s, 2.0);
+  EXPECT_EQ(in_window, 1001u);
+  EXPECT_EQ(sum.imu_samples, in_window);
+  EXPECT_EQ(sum.mag_samples, in_window);
+  EXPECT_EQ(scored, 801u);
+  EXPECT_EQ(sum.truth_samples_scored, scored);
+  // Only the scored samples enter the RMS: without settle the first (unconverged) seconds
+  // count and the RMS grows.
+  s.settle_s = 0.0;
+  const ReplaySummary early = replay(sim.rec, s);
+  EXPECT_EQ(early.truth_samples_scored, in_window);
+  EXPECT_GT(early.heading_rmse_filter_deg, sum.heading_rmse_filter_deg);
+  // A window beyond the recording is clipped to it.
+  s.t_from_s = -50.0;
+  s.t_to_s = 1e6;
+  const ReplaySummary all = replay(sim.rec, s);
+  EXPECT_DOUBLE_EQ(all.t_from_s, 0.0);
+  EXPECT_NEAR(all.t_to_s, 30.0, 1e-9);
+  EXPECT_EQ(all.imu_samples, sim.rec.imu.size());
+}
+
+TEST(ReplayWindow, FewerThanTwoSamplesInTheWindowThrow) {
+  const SimRun sim = simulate(preset("tumble", 2.0));
+  ReplaySettings s = plain_settings();
+  s.t_from_s = 1.0;
+  s.t_to_s = 1.005;  // one gyro sample
+  EXPECT_THROW(Replay(sim.rec, s), std::invalid_argument);
+  s.t_from_s = 5.0;  // after the recording
+  s.t_to_s = 6.0;
+  EXPECT_THROW(Replay(sim.rec, s), std::invalid_argument);
+  s.t_from_s = 1.0;
+  s.t_to_s = 1.0;  // empty window
+  EXPECT_THROW(Replay(sim.rec, s), std::invalid_argument);
+  s.t_to_s = 1.011;  // two gyro samples: fine
+  EXPECT_NO_THROW(Replay(sim.rec, s));
+  // Two gyro samples but one magnetometer sample.
+  Recording one_mag = sim.rec;
+  one_mag.mag = {sim.rec.mag[100], sim.rec.mag[150]};
+  s.t_from_s = 0.95;
+  s.t_to_s = 1.2;
+  EXPECT_THROW(Replay(one_mag, s), std::invalid_argument);
+  // Too short a recording.
+  Recording tiny = sim.rec;
+  tiny.imu.resize(1);
+  EXPECT_THROW(Replay(tiny, ReplaySettings{}), std::invalid_argument);
+  tiny = sim.rec;
+  tiny.mag.resize(1);
+  EXPECT_THROW(Replay(tiny, ReplaySettings{}), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------------------------------
+// Observability summary.
+
+// The motion's case, with the gyro as recorded (gyro_bias.mode none: these gyros have no
+// bias, and see ReplayGyroBias.DetectDoesNotTakeASteadySpinForRest for what detect does to
+// a steady spin).
+TEST(ReplayObservability, DominantCaseOfStaticSpinXAndTumble) {
+  struct Case {
+    const char* preset;
+    ObservabilityCase want;
+  };
+  for (const Case& c : {Case{"static", ObservabilityCase::kNoRotation}, Case{"spin-x", ObservabilityCase::kSingleAxis},
+                        Case{"tumble", ObservabilityCase::kChangingAxis}}) {
+    const SimRun sim = simulate(preset(c.preset, 20.0));
+    ReplaySettings s;
+    s.gyro_bias.mode = GyroBiasMode::kNone;
+    const ReplaySummary r = replay(sim.rec, s);
+    EXPECT_EQ(r.dominant_case, c.want) << c.preset;
+    EXPECT_GT(r.case_share[static_cast<std::size_t>(c.want)], 0.9) << c.preset;
+    EXPECT_NEAR(r.case_share[0] + r.case_share[1] + r.case_share[2], 1.0, 1e-12) << c.preset;
+    EXPECT_EQ(r.observability.observability_case, c.want) << c.preset;  // the last window
+    EXPECT_EQ(r.dominant_case_aided, c.want) << c.preset;                // no aid: nothing added
+    EXPECT_FALSE(r.field_aid);
+    const io::Json j = io::replay_summary_to_json(r);
+    EXPECT_EQ(j["dominant_case"], case_name(c.want));
+    EXPECT_EQ(j["case_share"][case_name(c.want)], r.case_share[static_cast<std::size_t>(c.want)]);
+  }
+  // Static with the default (detect: the whole record is a rest period) is no rotation too.
+  EXPECT_EQ(replay(simulate(preset("static", 20.0)).rec, ReplaySettings{}).dominant_case, ObservabilityCase::kNoRotation);
+}
+
+TEST(ReplayObservability, FieldAidMakesSpinXChangingAxis) {
+  const Scenario sc = preset("spin-x", 20.0);
+  const SimRun sim = simulate(sc);
+  ReplaySettings s;
+  s.gyro_bias.mode = GyroBiasMode::kNone;
+  s.settle_s = 10.0;
+  s.filter.field_aid.enabled = true;
+  s.earth_field.magnitude_uT = sc.earth_field.magnitude_uT;
+  s.earth_field.inclination_deg = sc.earth_field.inclination_deg;
+  const ReplaySummary aided = replay(sim.rec, s);
+  EXPECT_TRUE(aided.field_aid);
+  EXPECT_EQ(aided.dominant_case, ObservabilityCase::kSingleAxis);  // the motion has not changed
+  EXPECT_EQ(aided.dominant_case_aided, ObservabilityCase::kChangingAxis);
+  EXPECT_GT(aided.case_share_aided[2], 0.9);
+  EXPECT_EQ(aided.observability.rank_aided, 6);
+  EXPECT_LT((aided.hard_iron_est_uT - sc.magnetometer.hard_iron_uT).norm(), 0.5);
+  s.filter.field_aid.enabled = false;
+  const ReplaySummary plain = replay(sim.rec, s);
+  EXPECT_EQ(plain.dominant_case_aided, ObservabilityCase::kSingleAxis);
+  EXPECT_GT(std::abs(plain.hard_iron_est_uT.x() - sc.magnetometer.hard_iron_uT.x()), 2.0);  // x stays mixed
+  EXPECT_GT(plain.heading_rmse_filter_deg, 5.0 * aided.heading_rmse_filter_deg);
+}
+
+// ---------------------------------------------------------------------------------------
+// Baselines.
+
+TEST(ReplayBaselines, SphereFitOnATumbleRecoversTheHardIron) {
+  const Scenario sc = preset("tumble", 30.0);
+  const SimRun& sim = tumble30();
+  const ReplaySummary r = replay(sim.rec, ReplaySettings{});
+  ASSERT_EQ(r.baselines.size(), 4u);
+  EXPECT_EQ(r.baselines[0].name, "uncompensated");
+  EXPECT_EQ(r.baselines[1].name, "sphere_fit");
+  EXPECT_EQ(r.baselines[2].name, "ellipsoid_fit");
+  EXPECT_EQ(r.baselines[3].name, "complementary");
+  const BaselineResult& sphere = baseline(r, "sphere_fit");
+  ASSERT_TRUE(sphere.available) << sphere.note;
+  EXPECT_LT((sphere.offset_uT - sc.magnetometer.hard_iron_uT).norm(), 0.1) << sphere.offset_uT.transpose();
+  EXPECT_NEAR(sphere.radius_uT, sc.earth_field.magnitude_uT, 0.2);
+  EXPECT_LT(sphere.heading_rmse_deg, 2.0);
+  const BaselineResult& ellipsoid = baseline(r, "ellipsoid_fit");
+  ASSERT_TRUE(ellipsoid.available) << ellipsoid.note;
+  EXPECT_LT((ellipsoid.offset_uT - sc.magnetometer.hard_iron_uT).norm(), 0.2);
+  EXPECT_LT((ellipsoid.soft_iron - Mat3::Identity()).norm(), 0.02);
+  EXPECT_LT(ellipsoid.heading_rmse_deg, 2.0);
+  // Every baseline shares the gravity channel's tilt, hence its inclination error.
+  for (const char* n : {"uncompensated", "sphere_fit", "ellipsoid_fit"})
+    EXPECT_DOUBLE_EQ(baseline(r, n).inclination_rmse_deg, r.inclination_rmse_deg) << n;
+}
+
+TEST(ReplayBaselines, UncompensatedAndComplementaryAreBiasedByTheHardIron) {
+  Scenario sc = preset("tumble", 30.0);
+  ReplaySettings s;
+  s.settle_s = 10.0;
+  const ReplaySummary with = replay(tumble30().rec, s);
+  sc.magnetometer.hard_iron_uT = Vec3::Zero();
+  const ReplaySummary without = replay(simulate(sc).rec, s);
+  const BaselineResult& raw_with = baseline(with, "uncompensated");
+  const BaselineResult& raw_without = baseline(without, "uncompensated");
+  EXPECT_TRUE(raw_with.available);
+  EXPECT_DOUBLE_EQ(raw_with.heading_rmse_deg, with.heading_rmse_raw_deg);
+  EXPECT_GT(raw_with.heading_rmse_deg, 20.0);
+  EXPECT_LT(raw_without.heading_rmse_deg, 2.0);  // the error is the hard iron's
+  const BaselineResult& cf_with = baseline(with, "complementary");
+  const BaselineResult& cf_without = baseline(without, "complementary");
+  EXPECT_TRUE(cf_with.available);
+  EXPECT_GT(cf_with.heading_rmse_deg, 10.0);
+  EXPECT_LT(cf_without.heading_rmse_deg, 3.0);
+  // The filter is not: it learns dT.
+  EXPECT_LT(with.heading_rmse_filter_deg, 1.0);
+}
+
+TEST(ReplayBaselines, SphereFitIsUnavailableOnAStaticRecordingWithANote) {
+  const SimRun sim = simulate(preset("static", 10.0));
+  const ReplaySummary r = replay(sim.rec, ReplaySettings{});
+  const BaselineResult& sphere = baseline(r, "sphere_fit");
+  EXPECT_FALSE(sphere.available);
+  EXPECT_FALSE(sphere.note.empty());
+  EXPECT_TRUE(contains(sphere.note, "directions") || contains(sphere.note, "degenerate")) << sphere.note;
+  EXPECT_FALSE(baseline(r, "ellipsoid_fit").available);
+  EXPECT_FALSE(baseline(r, "ellipsoid_fit").note.empty());
+  const io::Json j = io::replay_summary_to_json(r);
+  EXPECT_TRUE(j["baselines"]["sphere_fit"]["heading_rmse_deg"].is_null());
+  EXPECT_TRUE(j["baselines"]["sphere_fit"]["offset_uT"].is_null());
+  EXPECT_EQ(j["baselines"]["sphere_fit"]["note"], sphere.note);
+  EXPECT_TRUE(j["baselines"]["uncompensated"]["heading_rmse_deg"].is_number());
+}
+
+// ---------------------------------------------------------------------------------------
+// Fused heading: the filter's while it vouches for itself, else the uncompensated one.
+
+TEST(ReplayFused, RestThenTumbleFallsBackWhileTheFilterIsBlind) {
+  const SimRun sim = simulate(rest_then_tumble(10.0, 20.0));
+  const ReplaySummary r = replay(sim.rec, ReplaySettings{});
+  EXPECT_LT(r.filter_heading_share, 1.0);
+  EXPECT_GT(r.filter_heading_share, 0.3);
+  EXPECT_LE(r.heading_rmse_deg, r.heading_rmse_raw_deg);
+  EXPECT_LE(r.heading_rmse_deg, r.heading_rmse_filter_deg + 1e-12);
+  // During the rest the fused heading is the uncompensated one, in the tumble the filter's.
+  Replay rp(sim.rec, ReplaySettings{});
+  std::size_t rest_filter = 0, rest_n = 0, late_filter = 0, late_n = 0;
+  while (rp.step()) {
+    const ReplaySnapshot& s = rp.snapshot();
+    if (!s.has_truth) continue;
+    const double fused = s.fused_uses_filter ? s.error.heading_rad : s.error_raw.heading_rad;
+    EXPECT_EQ(s.error_fused.heading_rad, fused);
+    if (s.t_s < 9.0) rest_filter += s.fused_uses_filter, ++rest_n;
+    if (s.t_s > 20.0) late_filter += s.fused_uses_filter, ++late_n;
+  }
+  EXPECT_EQ(rest_filter, 0u) << "of " << rest_n;
+  EXPECT_EQ(late_filter, late_n);
+}
+
+// ---------------------------------------------------------------------------------------
+// Settings JSON (replay_io.hpp).
+
+ReplaySettings changed_settings() {
+  ReplaySettings s;
+  s.t_from_s = 1.5;
+  s.t_to_s = 20.25;
+  s.settle_s = 3.0;
+  s.earth_field.magnitude_uT = 44.0;
+  s.earth_field.inclination_deg = 69.0;
+  s.earth_field.declination_deg = 2.5;
+  s.noise_from_rest = false;
+  s.gyro_bias.mode = GyroBiasMode::kWindow;
+  s.gyro_bias.window_from_s = 1.0;
+  s.gyro_bias.window_to_s = 4.0;
+  s.gyro_bias.value_deg_s = Vec3(0.1, -0.2, 0.3);
+  s.gyro_bias.detect_window_s = 3.0;
+  s.gyro_bias.detect_max_std_deg_s = 0.25;
+  s.gyro_bias.detect_max_accel_std_m_s2 = 0.05;
+  s.filter.r_uT = 0.7;
+  s.filter.q_uT2 = 1e-5;
+  s.filter.field_aid.enabled = true;
+  s.gravity_filter.r_m_s2 = 0.8;
+  s.observability.window_s = 3.0;
+  s.complementary.k_mag_1_s = 0.25;
+  return s;
+}
+
+TEST(ReplaySettingsJson, RoundTripKeepsEveryChangedField) {
+  const ReplaySettings s = changed_settings();
+  const io::Json j = io::to_json(s);
+  EXPECT_EQ(j["gyro_bias"]["mode"], "window");
+  EXPECT_EQ(j["earth_field"]["magnitude_uT"], 44.0);
+  EXPECT_EQ(j["noise_from_rest"], false);
+  const ReplaySettings back = io::from_json<ReplaySettings>(io::Json::parse(j.dump()));
+  EXPECT_EQ(io::to_json(back), j);
+  EXPECT_EQ(back.t_from_s, 1.5);
+  EXPECT_EQ(back.t_to_s, 20.25);
+  EXPECT_EQ(back.settle_s, 3.0);
+  EXPECT_EQ(back.earth_field.declination_deg, 2.5);
+  EXPECT_FALSE(back.noise_from_rest);
+  EXPECT_EQ(back.gyro_bias.mode, GyroBiasMode::kWindow);
+  EXPECT_EQ(back.gyro_bias.window_to_s, 4.0);
+  EXPECT_EQ(back.gyro_bias.value_deg_s, Vec3(0.1, -0.2, 0.3));
+  EXPECT_EQ(back.gyro_bias.detect_max_accel_std_m_s2, 0.05);
+  EXPECT_EQ(back.filter.r_uT, 0.7);
+  EXPECT_TRUE(back.filter.field_aid.enabled);
+  EXPECT_EQ(back.gravity_filter.r_m_s2, 0.8);
+  EXPECT_EQ(back.observability.window_s, 3.0);
+  EXPECT_EQ(back.complementary.k_mag_1_s, 0.25);
+  // Defaults survive too, and differ from the changed settings.
+  EXPECT_EQ(io::to_json(io::from_json<ReplaySettings>(io::to_json(ReplaySettings{}))), io::to_json(ReplaySettings{}));
+  EXPECT_NE(io::to_json(ReplaySettings{}), j);
+  // A missing key keeps its default.
+  const ReplaySettings partial = io::from_json<ReplaySettings>(io::Json::parse(R"({"settle_s": 4})"));
+  EXPECT_EQ(partial.settle_s, 4.0);
+  EXPECT_EQ(partial.gyro_bias.mode, GyroBiasMode::kDetect);
+  EXPECT_TRUE(partial.noise_from_rest);
+}
+
+TEST(ReplaySettingsJson, ApplyOverrideSetsKeysAndRejectsBadOnes) {
+  ReplaySettings s;
+  s = io::apply_override(s, "gyro_bias.mode=value");
+  s = io::apply_override(s, "gyro_bias.value_deg_s=[1,2,3]");
+  s = io::apply_override(s, "earth_field.magnitude_uT=44");
+  s = io::apply_override(s, "filter.field_aid.enabled=true");
+  s = io::apply_override(s, "noise_from_rest=false");
+  s = io::apply_override(s, "t_to_s=12.5");
+  EXPECT_EQ(s.gyro_bias.mode, GyroBiasMode::kValue);
+  EXPECT_EQ(s.gyro_bias.value_deg_s, Vec3(1, 2, 3));
+  EXPECT_EQ(s.earth_field.magnitude_uT, 44.0);
+  EXPECT_TRUE(s.filter.field_aid.enabled);
+  EXPECT_FALSE(s.noise_from_rest);
+  EXPECT_EQ(s.t_to_s, 12.5);
+  EXPECT_EQ(s.filter.r_uT, ReplaySettings{}.filter.r_uT);  // the rest untouched
+  auto message = [&](const std::string& assignment) -> std::string {
+    try {
+      io::apply_override(s, assignment);
+    } catch (const io::SettingsError& e) {
+      return e.what();
+    }
+    ADD_FAILURE() << assignment << " was accepted";
+    return "";
+  };
+  EXPECT_TRUE(contains(message("gyro_bias.mode=sometimes"), "gyro_bias.mode"));
+  EXPECT_TRUE(contains(message("gyro_bias.nope=1"), "gyro_bias.nope"));
+  EXPECT_TRUE(contains(message("settle_s=-1"), "settle_s"));
+  EXPECT_TRUE(contains(message("earth_field.magnitude_uT=\"big\""), "earth_field.magnitude_uT"));
+  EXPECT_TRUE(contains(message("settle_s"), "key.path=value"));
+}
+
+TEST(ReplaySettingsJson, LoadReplaySettingsNamesTheFile) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("magcone-replay-settings-" + std::to_string(::getpid()))).string();
+  std::filesystem::create_directories(dir);
+  const std::string good = dir + "/good.json", bad = dir + "/bad.json", range = dir + "/range.json";
+  std::ofstream(good) << io::to_json(changed_settings()).dump(2);
+  std::ofstream(bad) << "{\"settle_s\": 1,";
+  std::ofstream(range) << R"({"gyro_bias": {"detect_window_s": 0}})";
+  EXPECT_EQ(io::to_json(io::load_replay_settings(good)), io::to_json(changed_settings()));
+  for (const std::string& p : {bad, range, dir + "/missing.json"}) {
+    try {
+      io::load_replay_settings(p);
+      ADD_FAILURE() << p << " loaded";
+    } catch (const io::SettingsError& e) {
+      EXPECT_TRUE(contains(e.what(), p)) << e.what();
+      if (p == range) {
+        EXPECT_TRUE(contains(e.what(), "gyro_bias.detect_window_s")) << e.what();
+      }
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace magcone
