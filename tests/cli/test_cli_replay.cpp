@@ -20,6 +20,7 @@
 
 #include "magcone/io/scenario_io.hpp"
 #include "magcone/simulation.hpp"
+#include "cli_support.hpp"
 
 namespace fs = std::filesystem;
 using magcone::io::Json;
@@ -28,40 +29,7 @@ namespace {
 
 using namespace magcone;
 
-// ---------------------------------------------------------------------------------------
-// Helpers (as in test_cli.cpp).
-
-struct Result {
-  int status = -1;  // exit code; -1 if the process did not exit normally
-  std::string out;
-  std::string err;
-};
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
-
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream is(s);
-  while (std::getline(is, cell, sep)) cells.push_back(cell);
-  if (!s.empty() && s.back() == sep && sep == ',') cells.emplace_back();
-  return cells;
-}
-
-std::string describe(const Result& r) { return "status " + std::to_string(r.status) + "\nstdout:\n" + r.out + "\nstderr:\n" + r.err; }
+using namespace magcone::test;
 
 // ---------------------------------------------------------------------------------------
 // Synthetic recordings: a simulated tumble (hard iron (15, -10, 25) uT, field 50 uT at 66 deg,
@@ -187,39 +155,8 @@ std::string generic_text(const Sim& s) {
   return t;
 }
 
-class CliReplay : public ::testing::Test {
+class CliReplay : public magcone::test::CliTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("magcone-cli-" + std::string(info->test_suite_name()) + "-" + info->name() + "-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-
-  Result cli(const std::vector<std::string>& args) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    std::string cmd = quote(MAGCONE_CLI_PATH);
-    for (const auto& a : args) cmd += " " + quote(a);
-    cmd += " </dev/null >" + quote(out.string()) + " 2>" + quote(err.string());
-    const int rc = std::system(cmd.c_str());
-    Result r;
-    r.status = (rc != -1 && WIFEXITED(rc)) ? WEXITSTATUS(rc) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-  }
-
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name, std::ios::binary) << text;
-    return path(name);
-  }
-
   std::string broad(double rest_s = 0.0) const { return write("broad.csv", broad_text(sim(rest_s))); }
   std::string xio() const { return write("sensor_data.csv", xio_text(sim(0.0))); }
   std::string sunsided() const {
@@ -242,8 +179,6 @@ class CliReplay : public ::testing::Test {
       return Json::object();
     }
   }
-
-  fs::path dir_;
 };
 
 Vec3 vec3(const Json& j) { return Vec3(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()); }
