@@ -50,21 +50,16 @@ Mat3 C_from_field(const Vec3& T, const Tilt& t, double cos_d, double sin_d) {
   return C_from(cm * cos_d - sm * sin_d, sm * cos_d + cm * sin_d, t);
 }
 
-std::size_t lower_index(const std::vector<ImuRecord>& v, double t) {
+// First record at or after t, and first record after t, in a time-ordered stream.
+template <class Record>
+std::size_t lower_index(const std::vector<Record>& v, double t) {
   return static_cast<std::size_t>(
-      std::lower_bound(v.begin(), v.end(), t, [](const ImuRecord& r, double x) { return r.t_s < x; }) - v.begin());
+      std::lower_bound(v.begin(), v.end(), t, [](const Record& r, double x) { return r.t_s < x; }) - v.begin());
 }
-std::size_t upper_index(const std::vector<ImuRecord>& v, double t) {
+template <class Record>
+std::size_t upper_index(const std::vector<Record>& v, double t) {
   return static_cast<std::size_t>(
-      std::upper_bound(v.begin(), v.end(), t, [](double x, const ImuRecord& r) { return x < r.t_s; }) - v.begin());
-}
-std::size_t lower_index(const std::vector<MagRecord>& v, double t) {
-  return static_cast<std::size_t>(
-      std::lower_bound(v.begin(), v.end(), t, [](const MagRecord& r, double x) { return r.t_s < x; }) - v.begin());
-}
-std::size_t upper_index(const std::vector<MagRecord>& v, double t) {
-  return static_cast<std::size_t>(
-      std::upper_bound(v.begin(), v.end(), t, [](double x, const MagRecord& r) { return x < r.t_s; }) - v.begin());
+      std::upper_bound(v.begin(), v.end(), t, [](double x, const Record& r) { return x < r.t_s; }) - v.begin());
 }
 
 struct RestStats {
