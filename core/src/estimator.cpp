@@ -19,6 +19,11 @@ void Estimator::reset() {
   aid_started_ = false;
 }
 
+void Estimator::set_filter_settings(const MagFilterSettings& filter, double field_aid_magnitude_uT) {
+  mag_.set_settings(filter, field_aid_magnitude_uT);
+  if (!filter.field_aid.enabled) aid_started_ = false;
+}
+
 void Estimator::step(const SensorSample& s) {
   if (s.dt_s > 0.0) {
     const Mat3 A = body_vector_transition(s.gyro_body_rad_s, s.dt_s, mag_.settings().propagation);

@@ -19,6 +19,11 @@ MagFilter::MagFilter(const MagFilterSettings& settings, double field_aid_magnitu
   reset();
 }
 
+void MagFilter::set_settings(const MagFilterSettings& settings, double field_aid_magnitude_uT) {
+  settings_ = settings;
+  aid_B_uT_ = field_aid_magnitude_uT;
+}
+
 void MagFilter::reset() {
   x_.setZero();
   P_ = StateMat::Identity() * (settings_.p0_range_uT * settings_.p0_range_uT);

@@ -39,14 +39,20 @@ ObservabilityCase case_from_rank(int rank) {
 ObservabilityMonitor::ObservabilityMonitor(const ObservabilitySettings& settings, double gyro_dt_s,
                                            double mag_rate_hz, double mag_noise_uT, double gyro_noise_rad_s,
                                            double aid_weight)
-    : settings_(settings), mag_noise_uT_(mag_noise_uT), aid_weight_(aid_weight) {
+    : settings_(settings), gyro_dt_s_(gyro_dt_s) {
   capacity_ = std::max(2, static_cast<int>(std::lround(settings.window_s * mag_rate_hz)));
-  const double gyro_steps = settings.window_s / gyro_dt_s;
-  const double faked_rad = gyro_noise_rad_s * gyro_dt_s * std::sqrt(gyro_steps) +
-                           rad(settings.residual_bias_deg_s) * settings.window_s;
-  spread_floor_deg_ = std::max(settings.min_spread_deg, deg(settings.noise_factor * faked_rad));
+  set_noise(mag_noise_uT, gyro_noise_rad_s, aid_weight);
   ring_.resize(capacity_);
   reset();
+}
+
+void ObservabilityMonitor::set_noise(double mag_noise_uT, double gyro_noise_rad_s, double aid_weight) {
+  mag_noise_uT_ = mag_noise_uT;
+  aid_weight_ = aid_weight;
+  const double gyro_steps = settings_.window_s / gyro_dt_s_;
+  const double faked_rad = gyro_noise_rad_s * gyro_dt_s_ * std::sqrt(gyro_steps) +
+                           rad(settings_.residual_bias_deg_s) * settings_.window_s;
+  spread_floor_deg_ = std::max(settings_.min_spread_deg, deg(settings_.noise_factor * faked_rad));
 }
 
 double ObservabilityMonitor::threshold_sv(int n) const {

@@ -20,6 +20,20 @@ void SensorSimulator::reset() {
   next_mag_s_ = 0.0;
 }
 
+void SensorSimulator::set_error_models(const GyroSettings& gyro, const AccelerometerSettings& accel,
+                                       const MagnetometerSettings& mag) {
+  gyro_bias_rad_s_ += (gyro.bias_deg_s - gyro_.bias_deg_s) * kRadPerDeg;
+  gyro_.bias_deg_s = gyro.bias_deg_s;
+  gyro_.noise_deg_s = gyro.noise_deg_s;
+  gyro_.bias_walk_deg_s_sqrt_s = gyro.bias_walk_deg_s_sqrt_s;
+  gyro_.scale_factor_error = gyro.scale_factor_error;
+  accel_.bias_m_s2 = accel.bias_m_s2;
+  accel_.noise_m_s2 = accel.noise_m_s2;
+  mag_.hard_iron_uT = mag.hard_iron_uT;
+  mag_.soft_iron = mag.soft_iron;
+  mag_.noise_uT = mag.noise_uT;
+}
+
 SensorSample SensorSimulator::sample(double t_s, double dt_s, const Mat3& C_prev, const Mat3& C_now, Rng& rng) {
   SensorSample s;
   s.t_s = t_s;

@@ -1,7 +1,10 @@
-// Cross-field checks of a scenario (settings.hpp).
+// Checks of a scenario (settings.hpp): every numeric field finite and within its Meta
+// range (the same ranges the JSON reader enforces, for front ends that edit structs
+// directly), then the cross-field conditions.
 #include "magcone/settings.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "magcone/wmm.hpp"
 
@@ -17,8 +20,68 @@ EarthFieldSettings resolve_earth_field(const EarthFieldSettings& f) {
   return out;
 }
 
-std::vector<std::string> validate(const Scenario& s) {
+namespace {
+
+// Walks describe() and reports numeric values outside [min, max] or not finite.
+class RangeCheck {
+ public:
+  explicit RangeCheck(std::vector<std::string>& out) : out_(out) {}
+
+  void field(const char* name, double& v, const Meta& m) { check(name, v, m); }
+  void field(const char* name, int& v, const Meta& m) { check(name, v, m); }
+  void field(const char* name, std::uint64_t& v, const Meta& m) { check(name, static_cast<double>(v), m); }
+  void field(const char*, bool&, const Meta&) {}
+  void field(const char*, std::string&, const Meta&) {}
+  void field(const char* name, Vec3& v, const Meta& m) {
+    for (int i = 0; i < 3; ++i) check((std::string(name) + "[" + std::to_string(i) + "]").c_str(), v[i], m);
+  }
+  void field(const char* name, Mat3& v, const Meta& m) {
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c)
+        check((std::string(name) + "[" + std::to_string(r) + "][" + std::to_string(c) + "]").c_str(), v(r, c), m);
+  }
+  template <class E>
+  void choice(const char*, E&, const Choices<E>&, const Meta&) {}
+  template <class S>
+  void object(const char* name, S& sub, const Meta&) {
+    const std::string saved = prefix_;
+    prefix_ += std::string(name) + ".";
+    describe(*this, sub);
+    prefix_ = saved;
+  }
+  template <class S>
+  void list(const char* name, std::vector<S>& items, const Meta&) {
+    const std::string saved = prefix_;
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      prefix_ = saved + name + "[" + std::to_string(i) + "].";
+      describe(*this, items[i]);
+    }
+    prefix_ = saved;
+  }
+
+ private:
+  void check(const char* name, double v, const Meta& m) {
+    char buf[96];
+    if (!std::isfinite(v)) {
+      out_.push_back(prefix_ + name + ": not a finite number");
+    } else if (v < m.min || v > m.max) {
+      std::snprintf(buf, sizeof buf, ": %g is outside [%g, %g]", v, m.min, m.max);
+      out_.push_back(prefix_ + name + buf + (m.unit && *m.unit ? std::string(" ") + m.unit : std::string()));
+    }
+  }
+
+  std::vector<std::string>& out_;
+  std::string prefix_;
+};
+
+}  // namespace
+
+std::vector<std::string> validate(const Scenario& scenario) {
   std::vector<std::string> p;
+  Scenario copy = scenario;  // describe() takes non-const references
+  RangeCheck check(p);
+  describe(check, copy);
+  const Scenario& s = scenario;
   if (s.accelerometer.rate_hz > s.gyro.rate_hz + 1e-9)
     p.push_back("accelerometer.rate_hz: must not exceed gyro.rate_hz (the step rate)");
   if (s.magnetometer.rate_hz > s.gyro.rate_hz + 1e-9)

@@ -30,6 +30,35 @@ double aid_weight(const Scenario& s) {
 
 }  // namespace
 
+void copy_live_settings(Scenario& dst, const Scenario& src) {
+  dst.gyro.bias_deg_s = src.gyro.bias_deg_s;
+  dst.gyro.noise_deg_s = src.gyro.noise_deg_s;
+  dst.gyro.bias_walk_deg_s_sqrt_s = src.gyro.bias_walk_deg_s_sqrt_s;
+  dst.gyro.scale_factor_error = src.gyro.scale_factor_error;
+  dst.accelerometer.bias_m_s2 = src.accelerometer.bias_m_s2;
+  dst.accelerometer.noise_m_s2 = src.accelerometer.noise_m_s2;
+  dst.magnetometer.hard_iron_uT = src.magnetometer.hard_iron_uT;
+  dst.magnetometer.soft_iron = src.magnetometer.soft_iron;
+  dst.magnetometer.noise_uT = src.magnetometer.noise_uT;
+  const double p0 = dst.filter.p0_range_uT;
+  dst.filter = src.filter;
+  dst.filter.p0_range_uT = p0;
+  dst.name = src.name;
+  dst.description = src.description;
+  dst.lesson = src.lesson;
+}
+
+void Simulation::apply_live(const Scenario& edited) {
+  Scenario next = scenario_;
+  copy_live_settings(next, edited);
+  next = checked(next);
+  scenario_ = next;
+  sensors_.set_error_models(scenario_.gyro, scenario_.accelerometer, scenario_.magnetometer);
+  estimator_.set_filter_settings(scenario_.filter,
+                                 scenario_.earth_field.magnitude_uT + scenario_.filter.field_aid.map_error_uT);
+  monitor_.set_noise(scenario_.filter.r_uT, rad(scenario_.gyro.noise_deg_s), aid_weight(scenario_));
+}
+
 Simulation::Simulation(const Scenario& scenario)
     : scenario_(checked(scenario)),
       dt_s_(1.0 / scenario_.gyro.rate_hz),

@@ -24,6 +24,9 @@ class Estimator {
 
   void reset();
   void step(const SensorSample& sample);
+  // Live retuning (state kept). Switching the aid off forgets that it had started, so
+  // switching it on again re-runs the gate and the alignment with the map.
+  void set_filter_settings(const MagFilterSettings& filter, double field_aid_magnitude_uT);
 
   const MagFilter& mag() const { return mag_; }
   const GravityFilter& gravity() const { return gravity_; }

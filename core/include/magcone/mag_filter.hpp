@@ -70,6 +70,9 @@ class MagFilter {
 
   const MagFilterSettings& settings() const { return settings_; }
   double field_aid_magnitude_uT() const { return aid_B_uT_; }
+  // A change of tuning mid-run (the GUI's live settings): x and P are kept, later steps use
+  // the new Q, R, propagation form and aid settings. p0_range_uT only matters at reset().
+  void set_settings(const MagFilterSettings& settings, double field_aid_magnitude_uT);
 
  private:
   MagFilterSettings settings_;

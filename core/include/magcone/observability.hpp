@@ -64,6 +64,8 @@ class ObservabilityMonitor {
                        double mag_noise_uT, double gyro_noise_rad_s, double aid_weight);
 
   void reset();
+  // Live change of the noise levels and the aid's weight (window kept).
+  void set_noise(double mag_noise_uT, double gyro_noise_rad_s, double aid_weight);
   // One gyro step. The exact rotation is used whatever the filter's propagation form, so
   // that the first-order form's growth of |T| does not pose as rotation.
   void push_gyro(const Vec3& gyro_body_rad_s, double dt_s);
@@ -80,6 +82,7 @@ class ObservabilityMonitor {
 
  private:
   ObservabilitySettings settings_;
+  double gyro_dt_s_;
   double mag_noise_uT_;
   double aid_weight_;
   double spread_floor_deg_;

@@ -36,6 +36,9 @@ class SensorSimulator {
   SensorSample sample(double t_s, double dt_s, const Mat3& C_prev, const Mat3& C_now, Rng& rng);
 
   void reset();
+  // Live change of the error models (rates and ranges stay; the walked part of the gyro
+  // bias is kept and the constant part replaced).
+  void set_error_models(const GyroSettings& gyro, const AccelerometerSettings& accel, const MagnetometerSettings& mag);
   const Vec3& gyro_bias_rad_s() const { return gyro_bias_rad_s_; }
   const Vec3& field_nav_uT() const { return field_nav_uT_; }
 

@@ -365,8 +365,9 @@ void describe(V& v, Scenario& s) {
   v.object("tuning", s.tuning, Meta{"", 0, 0, "Q Monte Carlo (tune-q)"});
 }
 
-// Cross-field checks that a per-field range cannot express. Returns one message per
-// problem, each naming the key path; empty when the scenario is usable.
+// Every numeric field finite and within its Meta range, then the cross-field checks that
+// a per-field range cannot express. Returns one message per problem, each naming the key
+// path; empty when the scenario is usable.
 std::vector<std::string> validate(const Scenario& s);
 
 }  // namespace magcone

@@ -5,7 +5,8 @@
 //   filter:  Estimator.step(sample)  (both channels, attitude);
 //   monitor: ObservabilityMonitor, evaluated every eval_interval_s and at the last sample;
 //   metrics: errors against truth, online RMS over the final window and convergence time.
-// No globals: everything lives in the Simulation, and reset() replays the same run.
+// No globals: everything lives in the Simulation, and reset() replays the same run
+// (with the settings in force at that moment, live changes included).
 #pragma once
 
 #include <cstddef>
@@ -82,12 +83,25 @@ struct Summary {
 // with the estimated hard iron removed (m - dT_est).
 enum class ConeReading { kRaw, kCompensated };
 
+// The settings a running simulation can take on the fly (Simulation::apply_live): the
+// sensors' error models (gyro bias, noise, bias walk, scale factor; accelerometer bias and
+// noise; hard iron, soft iron, magnetometer noise) and the filter's tuning (propagation
+// form, q, r, heading fallback, the whole |T| = B aid). Copies exactly those fields from
+// src into dst. Everything else (motion, Earth field, rates, ranges, duration, seed, P0,
+// the gravity channel, observability window, metrics) changes the run from t = 0: a
+// front end compares copy_live_settings(running, edited) with edited to know which.
+void copy_live_settings(Scenario& dst, const Scenario& src);
+
 class Simulation {
  public:
   // Throws std::invalid_argument naming every problem validate() finds.
   explicit Simulation(const Scenario& scenario);
 
   void reset();
+  // Takes the live fields of `edited` (copy_live_settings) from the next step on; the
+  // truth, filter state and history so far are kept. Throws std::invalid_argument when the
+  // result does not validate (the simulation is then unchanged).
+  void apply_live(const Scenario& edited);
   bool step();       // one sample; false (and nothing done) once the run is complete
   void run();        // step to the end
   bool done() const { return samples_ >= total_samples_; }
