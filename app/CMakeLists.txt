@@ -4,3 +4,37 @@ if(MAGCONE_BUILD_CLI)
   target_compile_definitions(magcone-cli PRIVATE
     MAGCONE_ASSETS_DIR="${MAGCONE_ASSETS_DIR}" MAGCONE_VERSION="${PROJECT_VERSION}")
 endif()
+
+# The app-state layer (no GL, no ImGui): Lab, History, the embedded presets.
+set(MAGCONE_PRESET_ORDER static spin-z-level spin-x spin-x-field-aid tumble rest-spin-tumble)
+set(MAGCONE_PRESETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/presets.cpp)
+file(GLOB MAGCONE_PRESET_FILES CONFIGURE_DEPENDS ${MAGCONE_ASSETS_DIR}/scenarios/*.json)
+add_custom_command(
+  OUTPUT ${MAGCONE_PRESETS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${MAGCONE_PRESETS_CPP} "-DORDER=${MAGCONE_PRESET_ORDER}"
+          -DDIR=${MAGCONE_ASSETS_DIR}/scenarios -P ${CMAKE_CURRENT_SOURCE_DIR}/lab/cmake/embed_presets.cmake
+  DEPENDS ${MAGCONE_PRESET_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/lab/cmake/embed_presets.cmake
+  COMMENT "Embedding the preset scenarios"
+  VERBATIM)
+add_library(magcone_lab lab/src/lab.cpp lab/src/history.cpp ${MAGCONE_PRESETS_CPP})
+target_include_directories(magcone_lab PUBLIC lab/include)
+target_link_libraries(magcone_lab PUBLIC magcone_io)
+
+option(MAGCONE_BUILD_APP "Build the GUI app magcone (Dear ImGui, GLFW, OpenGL)" ON)
+if(MAGCONE_BUILD_APP)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+  find_package(glfw3 3.3 REQUIRED)
+  find_package(OpenGL REQUIRED)
+
+  # The panels: ImGui only (no GLFW, no GL), so tests drive them with synthetic input.
+  file(GLOB MAGCONE_GUI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gui/src/*.cpp)
+  add_library(magcone_gui ${MAGCONE_GUI_SOURCES})
+  target_include_directories(magcone_gui PUBLIC gui/include)
+  target_link_libraries(magcone_gui PUBLIC magcone_lab PkgConfig::IMGUI)
+
+  add_executable(magcone main.cpp platform/platform_glfw.cpp platform/png.cpp)
+  target_include_directories(magcone PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} /usr/include/imgui/backends)
+  target_link_libraries(magcone PRIVATE magcone_gui glfw OpenGL::GL)
+  target_compile_definitions(magcone PRIVATE MAGCONE_VERSION="${PROJECT_VERSION}")
+endif()

@@ -1,0 +1,27 @@
+// The panels: free functions that draw from the Lab (simulation, history, edited scenario)
+// and the UiState, and edit those two only. draw_app lays them out for the window size.
+#pragma once
+
+#include "magcone/gui/ui_state.hpp"
+#include "magcone/lab/lab.hpp"
+
+namespace magcone::gui {
+
+// One frame of the whole app: layout, panels, keyboard shortcuts. Call between
+// ImGui::NewFrame() and ImGui::Render().
+void draw_app(lab::Lab& lab, UiState& ui);
+
+void draw_controls(lab::Lab& lab, UiState& ui);       // presets, run, settings
+void draw_view3d(const lab::Lab& lab, UiState& ui);   // axes, fields, cone, uncertainty
+void draw_plots(const lab::Lab& lab, UiState& ui);    // time plots from the history
+void draw_observability(const lab::Lab& lab, UiState& ui);
+void draw_inside_filter(lab::Lab& lab, UiState& ui);  // Phi, K, P heat map
+void draw_lesson(const lab::Lab& lab, UiState& ui);
+void draw_status_bar(const lab::Lab& lab, const UiState& ui);
+void handle_shortcuts(lab::Lab& lab, UiState& ui);
+
+// Words for the observability case of the latest window, e.g. "Rotation about one axis:
+// only T_x + dT_x is seen along x".
+std::string observability_sentence(const ObservabilityResult& r);
+
+}  // namespace magcone::gui

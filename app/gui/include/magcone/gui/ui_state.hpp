@@ -1,0 +1,53 @@
+// The GUI's own small state: how things are shown, never what the estimator knows (that
+// lives in the Lab's Simulation). Panels read the Lab and this struct, and edit both.
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "magcone/simulation.hpp"
+
+namespace magcone::gui {
+
+// Orbit camera of the 3D view, looking at the origin of the NED frame.
+struct Camera {
+  float azimuth_deg = 210.0f;    // where the camera stands, clockwise from north
+  float elevation_deg = 25.0f;   // above the horizontal
+  float distance = 4.2f;         // scene units (the Earth field arrow is 1.4 long)
+};
+
+enum class RightTab { kLesson, kObservability, kInsideFilter };
+
+// Screen rectangle of a widget, recorded by label when a test asks for it.
+struct ItemRect {
+  float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
+struct UiState {
+  Camera camera;
+  ConeReading cone_reading = ConeReading::kCompensated;
+  bool show_cone = true;
+  bool show_true_axes = true;
+  bool show_est_axes = true;
+  bool show_fields = true;
+  bool show_uncertainty = true;
+  bool show_unobservable = true;
+  float plot_window_s = 30.0f;     // time span shown by every plot
+  bool plot_follow = true;         // window ends at the current time
+  RightTab right_tab = RightTab::kLesson;
+  bool tab_request = false;        // select right_tab on the next frame (shortcut, tests)
+  bool p_as_correlation = true;    // P heat map: correlation (else log10 |P|)
+  float dpi_scale = 1.0f;          // from the platform (monitor content scale)
+  float user_scale = 1.0f;         // Ctrl + / Ctrl - for projectors
+  bool font_rebuild_requested = false;
+  bool show_help = false;
+  bool quit_requested = false;
+  std::string file_path = "scenario.json";
+  std::string notice;              // a transient line from the platform (e.g. file dropped)
+  // Test seam: when non-null, labelled widgets record their rectangles here.
+  std::map<std::string, ItemRect>* item_rects = nullptr;
+
+  float scale() const { return dpi_scale * user_scale; }
+};
+
+}  // namespace magcone::gui

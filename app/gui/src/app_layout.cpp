@@ -1,0 +1,179 @@
+// The app's frame: the window is split into the controls column (left), the 3D view and
+// the tabbed side panel (top), the plots (bottom) and a status bar; sizes follow the window
+// and the UI scale. Keyboard shortcuts act unless a text field has the keyboard.
+#include <algorithm>
+#include <cstdio>
+
+#include "magcone/gui/panels.hpp"
+#include "magcone/lab/presets.hpp"
+#include "widgets.hpp"
+
+namespace magcone::gui {
+
+namespace {
+
+constexpr ImGuiWindowFlags kPanel = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
+                                    ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings |
+                                    ImGuiWindowFlags_NoBringToFrontOnFocus;
+
+void place(float x, float y, float w, float h) {
+  ImGui::SetNextWindowPos(ImVec2(x, y), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(w, h), ImGuiCond_Always);
+}
+
+const char* kShortcuts =
+    "Space      play / pause\n"
+    "S, Right   one step\n"
+    "R          reset to t = 0\n"
+    "+ / -      speed x2 / x0.5\n"
+    "1 ... 6    presets in order\n"
+    "C          cone: raw / compensated\n"
+    "Tab        next side tab\n"
+    "Ctrl + / - bigger / smaller UI\n"
+    "Ctrl S     save scenario JSON\n"
+    "Ctrl O     load scenario JSON\n"
+    "F1         this help";
+
+}  // namespace
+
+void draw_lesson(const lab::Lab& lab, UiState& ui) {
+  const Scenario& s = lab.running();
+  ImGui::Text("%s", s.name.c_str());
+  if (!s.description.empty()) wrapped_coloured(IM_COL32(200, 200, 120, 255), s.description.c_str());
+  ImGui::Spacing();
+  if (!s.lesson.empty())
+    ImGui::TextWrapped("%s", s.lesson.c_str());
+  else
+    ImGui::TextDisabled("This scenario has no lesson text (an edited or loaded scenario).");
+  ImGui::Spacing();
+  ImGui::Separator();
+  ImGui::TextDisabled("How to read the app");
+  ImGui::TextWrapped(
+      "3D view: the cone holds every nose direction that fits the magnetometer reading; the "
+      "yellow circle is the estimated pitch, cutting the cone in two candidates; gravity picks "
+      "the unique one (white). Toggle the raw cone to see how the hard iron moves it.");
+  ImGui::TextWrapped(
+      "Plots: heading error of the filter, the uncompensated magnetometer and the fused heading; "
+      "dT per axis against the truth with the filter's 3-sigma band.");
+  ImGui::TextWrapped("Observability: which combinations of T and dT the motion lets the filter see.");
+  (void)ui;
+}
+
+void draw_status_bar(const lab::Lab& lab, const UiState& ui) {
+  const Simulation& sim = lab.sim();
+  ImGui::Text("t %.2f / %.0f s | %s | %.1fx | %.0f fps", sim.time_s(), sim.scenario().duration_s,
+              lab.playing() ? "playing" : (sim.done() ? "finished" : "paused"), lab.speed(),
+              ImGui::GetIO().Framerate);
+  ImGui::SameLine();
+  const std::string& msg = ui.notice.empty() ? lab.message() : ui.notice;
+  if (!msg.empty()) {
+    ImGui::SameLine();
+    ImGui::TextColored(to_vec4(lab.message_is_error() && ui.notice.empty() ? colour::kWarn : colour::kLive), "| %s",
+                       msg.c_str());
+  }
+  ImGui::SameLine(ImGui::GetWindowWidth() - ImGui::CalcTextSize("F1: help").x - ImGui::GetStyle().WindowPadding.x);
+  ImGui::TextDisabled("F1: help");
+}
+
+void handle_shortcuts(lab::Lab& lab, UiState& ui) {
+  const ImGuiIO& io = ImGui::GetIO();
+  if (io.WantTextInput) return;
+  const bool ctrl = io.KeyCtrl;
+  auto pressed = [](ImGuiKey k) { return ImGui::IsKeyPressed(ImGui::GetKeyIndex(k), false); };
+  auto pressed_char = [](int c) { return ImGui::IsKeyPressed(c, false); };
+  if (ctrl) {
+    if (pressed_char(key::kEqual) || pressed_char(key::kKpAdd)) {
+      ui.user_scale = std::min(2.5f, ui.user_scale * 1.15f);
+      ui.font_rebuild_requested = true;
+    }
+    if (pressed_char(key::kMinus) || pressed_char(key::kKpSubtract)) {
+      ui.user_scale = std::max(0.6f, ui.user_scale / 1.15f);
+      ui.font_rebuild_requested = true;
+    }
+    if (pressed_char('S')) lab.save_file(ui.file_path);
+    if (pressed_char('O')) lab.load_file(ui.file_path);
+    return;
+  }
+  if (pressed(ImGuiKey_Space)) lab.toggle_playing();
+  if (pressed(ImGuiKey_RightArrow) || pressed_char('S')) lab.step_once();
+  if (pressed_char('R')) lab.restart();
+  if (pressed_char(key::kEqual) || pressed_char(key::kKpAdd)) lab.set_speed(lab.speed() * 2.0);
+  if (pressed_char(key::kMinus) || pressed_char(key::kKpSubtract)) lab.set_speed(lab.speed() * 0.5);
+  if (pressed_char('C'))
+    ui.cone_reading = ui.cone_reading == ConeReading::kRaw ? ConeReading::kCompensated : ConeReading::kRaw;
+  if (pressed(ImGuiKey_Tab)) {
+    ui.right_tab = static_cast<RightTab>((static_cast<int>(ui.right_tab) + 1) % 3);
+    ui.tab_request = true;
+  }
+  if (pressed_char(key::kF1)) ui.show_help = !ui.show_help;
+  const auto& presets = lab::embedded_presets();
+  for (int i = 0; i < static_cast<int>(presets.size()) && i < 9; ++i)
+    if (pressed_char('1' + i)) lab.load_preset(presets[i].name);
+}
+
+void draw_app(lab::Lab& lab, UiState& ui) {
+  handle_shortcuts(lab, ui);
+  const ImGuiIO& io = ImGui::GetIO();
+  const float W = io.DisplaySize.x, H = io.DisplaySize.y, s = ui.scale();
+  const float status_h = ImGui::GetFrameHeight() + 2.0f * ImGui::GetStyle().WindowPadding.y;
+  const float left = std::clamp(W * 0.27f, 300.0f * s, 460.0f * s);
+  const float right = std::clamp(W * 0.30f, 320.0f * s, 560.0f * s);
+  const float body_h = H - status_h;
+  const float top_h = std::round(body_h * 0.56f);
+  const float mid_w = W - left - right;
+
+  place(0, 0, left, body_h);
+  ImGui::Begin("Controls", nullptr, kPanel);
+  draw_controls(lab, ui);
+  ImGui::End();
+
+  place(left, 0, mid_w, top_h);
+  ImGui::Begin("3D view", nullptr, kPanel | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
+  draw_view3d(lab, ui);
+  ImGui::End();
+
+  place(left + mid_w, 0, right, top_h);
+  ImGui::Begin("Side", nullptr, kPanel | ImGuiWindowFlags_NoTitleBar);
+  if (ImGui::BeginTabBar("side")) {
+    const RightTab tabs[3] = {RightTab::kLesson, RightTab::kObservability, RightTab::kInsideFilter};
+    const char* names[3] = {"Lesson", "Observability", "Inside the filter"};
+    for (int i = 0; i < 3; ++i) {
+      const ImGuiTabItemFlags flags = ui.right_tab == tabs[i] && ui.tab_request ? ImGuiTabItemFlags_SetSelected : 0;
+      if (ImGui::BeginTabItem(names[i], nullptr, flags)) {
+        if (!ui.tab_request) ui.right_tab = tabs[i];
+        if (tabs[i] == RightTab::kLesson) draw_lesson(lab, ui);
+        if (tabs[i] == RightTab::kObservability) draw_observability(lab, ui);
+        if (tabs[i] == RightTab::kInsideFilter) draw_inside_filter(lab, ui);
+        ImGui::EndTabItem();
+      }
+      if (ui.item_rects) {
+        const std::string key = std::string("tab ") + names[i];
+        record_item(ui, key.c_str());
+      }
+    }
+    ui.tab_request = false;
+    ImGui::EndTabBar();
+  }
+  ImGui::End();
+
+  place(left, top_h, W - left, body_h - top_h);
+  ImGui::Begin("Plots", nullptr, kPanel | ImGuiWindowFlags_NoScrollbar);
+  draw_plots(lab, ui);
+  ImGui::End();
+
+  place(0, body_h, W, status_h);
+  ImGui::Begin("Status", nullptr, kPanel | ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar);
+  draw_status_bar(lab, ui);
+  ImGui::End();
+
+  if (ui.show_help) {
+    ImGui::SetNextWindowPos(ImVec2(W * 0.5f, H * 0.5f), ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+    ImGui::Begin("Help", &ui.show_help, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings);
+    ImGui::TextUnformatted("Keyboard shortcuts");
+    ImGui::Separator();
+    ImGui::TextUnformatted(kShortcuts);
+    ImGui::End();
+  }
+}
+
+}  // namespace magcone::gui

@@ -1,0 +1,284 @@
+// Controls panel: presets and files, run control, and the scenario's settings. Every widget
+// edits lab.edited(); a change is handed to Lab::edited_changed(), which applies it on the
+// fly or restarts the run (tags "live" / "restart" say which, before the user tries).
+#include <cstdio>
+#include <string>
+
+#include "magcone/gui/panels.hpp"
+#include "magcone/lab/presets.hpp"
+#include "widgets.hpp"
+
+namespace magcone::gui {
+
+namespace {
+
+bool vec3_sliders(UiState& ui, const char* what, Vec3& v, double lo, double hi, const char* fmt, Apply a,
+                  const char* tooltip = nullptr) {
+  bool changed = false;
+  static const char* axis[3] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) {
+    char label[96];
+    std::snprintf(label, sizeof label, "%s %s", what, axis[i]);
+    double c = v[i];
+    if (slider(ui, label, c, lo, hi, fmt, a, false, tooltip)) {
+      v[i] = c;
+      changed = true;
+    }
+  }
+  return changed;
+}
+
+bool harmonic_angle(UiState& ui, const char* name, HarmonicAngle& h) {
+  bool changed = false;
+  char label[96];
+  ImGui::PushID(name);
+  ImGui::TextDisabled("%s", name);
+  std::snprintf(label, sizeof label, "amplitude##%s", name);
+  changed |= slider(ui, label, h.amplitude_deg, 0.0, 180.0, "%.0f deg", Apply::kRestart);
+  std::snprintf(label, sizeof label, "frequency##%s", name);
+  changed |= slider(ui, label, h.frequency_hz, 0.0, 2.0, "%.2f Hz", Apply::kRestart);
+  std::snprintf(label, sizeof label, "rate##%s", name);
+  changed |= slider(ui, label, h.rate_deg_s, -180.0, 180.0, "%.0f deg/s", Apply::kRestart);
+  ImGui::PopID();
+  return changed;
+}
+
+bool motion_section(UiState& ui, MotionSettings& m) {
+  bool changed = false;
+  static const char* initial[3] = {"initial yaw", "initial pitch", "initial roll"};
+  for (int i = 0; i < 3; ++i) {
+    double a = m.initial_euler_deg[i];
+    if (slider(ui, initial[i], a, i == 1 ? -90.0 : -180.0, i == 1 ? 90.0 : 180.0, "%.0f deg", Apply::kRestart,
+               false, "attitude at t = 0 (ZYX Euler angles)")) {
+      m.initial_euler_deg[i] = a;
+      changed = true;
+    }
+  }
+  int remove = -1;
+  for (std::size_t i = 0; i < m.segments.size(); ++i) {
+    MotionSegment& seg = m.segments[i];
+    ImGui::PushID(static_cast<int>(i));
+    ImGui::Separator();
+    ImGui::Text("Segment %zu", i + 1);
+    ImGui::SameLine();
+    if (m.segments.size() > 1 && ImGui::SmallButton("remove")) remove = static_cast<int>(i);
+    int type = static_cast<int>(seg.type);
+    const char* types[] = {"static", "spin (fixed axis)", "tumble (axis changes)", "harmonic (Euler sines)"};
+    ImGui::SetNextItemWidth(value_width());
+    if (ImGui::Combo("##type", &type, types, 4)) {
+      seg.type = static_cast<SegmentType>(type);
+      changed = true;
+    }
+    record_item(ui, "type");
+    apply_tag(Apply::kRestart);
+    ImGui::SameLine();
+    ImGui::TextUnformatted("motion");
+    const bool last = i + 1 == m.segments.size();
+    changed |= slider(ui, "duration", seg.duration_s, 0.0, 120.0, "%.1f s", Apply::kRestart, false,
+                      last ? "the last segment runs on to the end of the run" : "length of this segment");
+    switch (seg.type) {
+      case SegmentType::kStatic:
+        break;
+      case SegmentType::kSpin:
+        changed |= vec3_sliders(ui, "spin axis", seg.axis_body, -1.0, 1.0, "%.2f", Apply::kRestart,
+                                "body axis of the spin (normalised)");
+        changed |= slider(ui, "spin rate", seg.rate_deg_s, -360.0, 360.0, "%.0f deg/s", Apply::kRestart);
+        break;
+      case SegmentType::kTumble:
+        changed |= vec3_sliders(ui, "axis 1", seg.axis_body, -1.0, 1.0, "%.2f", Apply::kRestart,
+                                "primary spin axis in body axes");
+        changed |= slider(ui, "rate 1", seg.rate_deg_s, -360.0, 360.0, "%.0f deg/s", Apply::kRestart);
+        changed |= vec3_sliders(ui, "axis 2", seg.axis2_body, -1.0, 1.0, "%.2f", Apply::kRestart,
+                                "axis that carries the primary spin round, so the rotation axis changes");
+        changed |= slider(ui, "rate 2", seg.rate2_deg_s, -360.0, 360.0, "%.0f deg/s", Apply::kRestart);
+        break;
+      case SegmentType::kHarmonic:
+        changed |= harmonic_angle(ui, "yaw", seg.yaw);
+        changed |= harmonic_angle(ui, "pitch", seg.pitch);
+        changed |= harmonic_angle(ui, "roll", seg.roll);
+        break;
+    }
+    ImGui::PopID();
+  }
+  if (remove >= 0) {
+    m.segments.erase(m.segments.begin() + remove);
+    changed = true;
+  }
+  if (m.segments.size() < 8 && ImGui::Button("add segment")) {
+    m.segments.push_back(m.segments.back());
+    changed = true;
+  }
+  return changed;
+}
+
+bool earth_section(UiState& ui, EarthFieldSettings& f) {
+  bool changed = false;
+  int src = f.source == FieldSource::kManual ? 0 : 1;
+  if (ImGui::RadioButton("manual", &src, 0)) changed = true;
+  ImGui::SameLine();
+  if (ImGui::RadioButton("WMM2025 at a place", &src, 1)) changed = true;
+  apply_tag(Apply::kRestart);
+  f.source = src == 0 ? FieldSource::kManual : FieldSource::kWmm;
+  if (f.source == FieldSource::kManual) {
+    changed |= slider(ui, "magnitude B", f.magnitude_uT, 20.0, 70.0, "%.1f uT", Apply::kRestart);
+    changed |= slider(ui, "inclination", f.inclination_deg, -90.0, 90.0, "%.1f deg", Apply::kRestart,
+                      "dip below the horizontal, positive down");
+    changed |= slider(ui, "declination", f.declination_deg, -180.0, 180.0, "%.1f deg", Apply::kRestart,
+                      "magnetic north east of true north");
+  } else {
+    changed |= slider(ui, "latitude", f.latitude_deg, -90.0, 90.0, "%.2f deg", Apply::kRestart);
+    changed |= slider(ui, "longitude", f.longitude_deg, -180.0, 180.0, "%.2f deg", Apply::kRestart);
+    changed |= slider(ui, "altitude", f.altitude_m, -1000.0, 20000.0, "%.0f m", Apply::kRestart);
+    changed |= slider(ui, "date", f.decimal_year, 2025.0, 2030.0, "%.2f yr", Apply::kRestart);
+  }
+  return changed;
+}
+
+}  // namespace
+
+void draw_controls(lab::Lab& lab, UiState& ui) {
+  Scenario& s = lab.edited();
+  bool changed = false;
+
+  // Presets and files.
+  const auto& presets = lab::embedded_presets();
+  const std::string current = lab.preset_name().empty() ? std::string("(edited)") : lab.preset_name();
+  ImGui::SetNextItemWidth(-1.0f);
+  if (ImGui::BeginCombo("##preset", ("preset: " + current).c_str())) {
+    for (const auto& p : presets) {
+      const bool selected = lab.preset_name() == p.name;
+      if (ImGui::Selectable(p.name, selected)) lab.load_preset(p.name);
+    }
+    ImGui::EndCombo();
+  }
+  record_item(ui, "preset");
+  if (!lab.running().description.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+    ImGui::TextWrapped("%s", lab.running().description.c_str());
+    ImGui::PopStyleColor();
+  }
+
+  // Run control.
+  const bool playing = lab.playing();
+  if (ImGui::Button(playing ? "Pause" : "Play", ImVec2(ImGui::GetFontSize() * 4.0f, 0))) lab.toggle_playing();
+  record_item(ui, "play");
+  ImGui::SameLine();
+  if (ImGui::Button("Step")) lab.step_once();
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("One sample (pauses). Shortcut: S or Right arrow");
+  ImGui::SameLine();
+  if (ImGui::Button("Reset")) lab.restart();
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Back to t = 0 with the same settings and seed. Shortcut: R");
+  ImGui::SameLine();
+  const Simulation& sim = lab.sim();
+  const float frac = static_cast<float>(sim.samples()) / static_cast<float>(sim.total_samples());
+  char prog[64];
+  std::snprintf(prog, sizeof prog, "%.1f / %.0f s", sim.time_s(), sim.scenario().duration_s);
+  ImGui::ProgressBar(frac, ImVec2(-1.0f, 0), prog);
+  double speed = lab.speed();
+  ImGui::SetNextItemWidth(value_width());
+  const double smin = lab.settings().min_speed, smax = lab.settings().max_speed;
+  if (ImGui::SliderScalar("##speed", ImGuiDataType_Double, &speed, &smin, &smax, "%.1fx", ImGuiSliderFlags_Logarithmic))
+    lab.set_speed(speed);
+  record_item(ui, "speed");
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Simulated seconds per wall-clock second. Shortcuts: + and -");
+  ImGui::SameLine();
+  ImGui::TextUnformatted("speed");
+
+  ImGui::AlignTextToFramePadding();
+  ImGui::TextUnformatted("Marks:");
+  apply_tag(Apply::kLive);
+  ImGui::SameLine(0, 2);
+  ImGui::TextDisabled("live (applies on the fly)");
+  apply_tag(Apply::kRestart);
+  ImGui::SameLine(0, 2);
+  ImGui::TextDisabled("restarts");
+
+  ImGui::BeginChild("settings", ImVec2(0, 0), false);
+  if (ImGui::CollapsingHeader("Run", ImGuiTreeNodeFlags_DefaultOpen)) {
+    changed |= slider(ui, "duration", s.duration_s, 5.0, 300.0, "%.0f s", Apply::kRestart);
+    int seed = static_cast<int>(s.seed % 100000);
+    if (slider_int(ui, "seed", seed, 0, 99999, Apply::kRestart, "random seed of the sensor noise")) {
+      s.seed = static_cast<std::uint64_t>(seed);
+      changed = true;
+    }
+  }
+  if (ImGui::CollapsingHeader("Hard and soft iron", ImGuiTreeNodeFlags_DefaultOpen)) {
+    changed |= vec3_sliders(ui, "hard iron", s.magnetometer.hard_iron_uT, -100.0, 100.0, "%.1f uT", Apply::kLive,
+                            "the vehicle's own constant field dT in body axes (FRD)");
+    if (ImGui::TreeNode("soft iron W (rows)")) {
+      for (int r = 0; r < 3; ++r) {
+        ImGui::PushID(r);
+        float row[3] = {static_cast<float>(s.magnetometer.soft_iron(r, 0)), static_cast<float>(s.magnetometer.soft_iron(r, 1)),
+                        static_cast<float>(s.magnetometer.soft_iron(r, 2))};
+        ImGui::SetNextItemWidth(value_width());
+        if (ImGui::DragFloat3("##row", row, 0.002f, -2.0f, 2.0f, "%.3f")) {
+          for (int c = 0; c < 3; ++c) s.magnetometer.soft_iron(r, c) = row[c];
+          changed = true;
+        }
+        apply_tag(Apply::kLive);
+        ImGui::PopID();
+      }
+      if (ImGui::SmallButton("identity (no soft iron)")) {
+        s.magnetometer.soft_iron = Mat3::Identity();
+        changed = true;
+      }
+      ImGui::TextDisabled("The filter does not model soft iron:\nwatch what it does to the estimate.");
+      ImGui::TreePop();
+    }
+  }
+  if (ImGui::CollapsingHeader("Motion", ImGuiTreeNodeFlags_DefaultOpen)) changed |= motion_section(ui, s.motion);
+  if (ImGui::CollapsingHeader("Sensor noise")) {
+    changed |= slider(ui, "mag noise", s.magnetometer.noise_uT, 0.0, 5.0, "%.2f uT", Apply::kLive,
+                      "magnetometer white noise sigma per axis");
+    changed |= slider(ui, "gyro noise", s.gyro.noise_deg_s, 0.0, 2.0, "%.3f deg/s", Apply::kLive,
+                      "gyro white noise sigma per sample");
+    changed |= vec3_sliders(ui, "gyro bias", s.gyro.bias_deg_s, -5.0, 5.0, "%.2f deg/s", Apply::kLive,
+                            "constant gyro bias; the paper's filter does not estimate it");
+    changed |= slider(ui, "bias walk", s.gyro.bias_walk_deg_s_sqrt_s, 0.0, 0.5, "%.3f deg/s/rt s", Apply::kLive);
+    changed |= slider(ui, "accel noise", s.accelerometer.noise_m_s2, 0.0, 2.0, "%.2f m/s2", Apply::kLive);
+    changed |= slider(ui, "gyro rate", s.gyro.rate_hz, 10.0, 1000.0, "%.0f Hz", Apply::kRestart, true,
+                      "gyro sample rate = filter step rate");
+    changed |= slider(ui, "mag rate", s.magnetometer.rate_hz, 1.0, s.gyro.rate_hz, "%.0f Hz", Apply::kRestart, true);
+  }
+  if (ImGui::CollapsingHeader("Earth field")) changed |= earth_section(ui, s.earth_field);
+  if (ImGui::CollapsingHeader("Filter", ImGuiTreeNodeFlags_DefaultOpen)) {
+    MagFilterSettings& f = s.filter;
+    int prop = f.propagation == Propagation::kExact ? 0 : 1;
+    if (ImGui::RadioButton("exact Phi", &prop, 0)) changed = true;
+    ImGui::SameLine();
+    if (ImGui::RadioButton("first order (paper)", &prop, 1)) changed = true;
+    record_item(ui, "propagation");
+    apply_tag(Apply::kLive);
+    f.propagation = prop == 0 ? Propagation::kExact : Propagation::kFirstOrder;
+    changed |= slider(ui, "Q (q)", f.q_uT2, 1e-8, 1.0, "%.2e uT2", Apply::kLive, true,
+                      "Q = q E on the T block: one-step prediction error variance (magcone-cli tune-q)");
+    changed |= slider(ui, "R (sigma)", f.r_uT, 0.01, 10.0, "%.3f uT", Apply::kLive, true,
+                      "R = sigma^2 E: the magnetometer noise the filter assumes");
+    changed |= slider(ui, "P0 range", f.p0_range_uT, 1.0, 2000.0, "%.0f uT", Apply::kRestart, true,
+                      "P0 = range^2 E with x0 = 0");
+    changed |= checkbox(ui, "|T| = B aid", f.field_aid.enabled, Apply::kLive,
+                        "magnetic-map aid: the filter also knows the field magnitude B here");
+    if (f.field_aid.enabled) {
+      changed |= slider(ui, "aid sigma", f.field_aid.sigma_uT, 0.01, 10.0, "%.2f uT", Apply::kLive, true);
+      changed |= slider(ui, "map error", f.field_aid.map_error_uT, -10.0, 10.0, "%.1f uT", Apply::kLive, false,
+                        "the map's B minus the true B");
+    }
+    changed |= slider(ui, "fallback at", f.heading_fallback_sigma_deg, 0.1, 20.0, "%.1f deg", Apply::kLive, true,
+                      "the fused heading uses the filter while its own 1-sigma is below this");
+  }
+  if (ImGui::CollapsingHeader("File")) {
+    char buf[512];
+    std::snprintf(buf, sizeof buf, "%s", ui.file_path.c_str());
+    ImGui::SetNextItemWidth(-1.0f);
+    if (ImGui::InputText("##path", buf, sizeof buf)) ui.file_path = buf;
+    if (ImGui::Button("Load JSON")) lab.load_file(ui.file_path);
+    ImGui::SameLine();
+    if (ImGui::Button("Save JSON")) lab.save_file(ui.file_path);
+    ImGui::TextDisabled("Ctrl+O / Ctrl+S; or drop a .json on the window");
+  }
+  ImGui::EndChild();
+
+  if (changed) lab.edited_changed();
+}
+
+}  // namespace magcone::gui

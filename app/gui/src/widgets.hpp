@@ -1,0 +1,63 @@
+// Small widget helpers shared by the panels: sliders on double settings that mark whether
+// a change applies on the fly or restarts the run, and record their rectangles for tests.
+#pragma once
+
+#include <imgui.h>
+
+#include "magcone/gui/ui_state.hpp"
+
+namespace magcone::gui {
+
+enum class Apply { kLive, kRestart };
+
+// ImGui 1.86 indexes io.KeysDown by the platform's key codes; both platforms (GLFW native,
+// Emscripten's GLFW) use GLFW's, which are ASCII for letters and digits.
+namespace key {
+constexpr int kMinus = 45;
+constexpr int kEqual = 61;
+constexpr int kF1 = 290;
+constexpr int kKpSubtract = 333;
+constexpr int kKpAdd = 334;
+}  // namespace key
+
+// Colours used throughout (colour-blind friendly pairs for truth / estimate).
+namespace colour {
+constexpr ImU32 kTruth = IM_COL32(90, 200, 90, 255);
+constexpr ImU32 kFilter = IM_COL32(70, 150, 255, 255);
+constexpr ImU32 kRaw = IM_COL32(240, 120, 60, 255);
+constexpr ImU32 kFused = IM_COL32(230, 230, 230, 255);
+constexpr ImU32 kAxisX = IM_COL32(235, 80, 80, 255);
+constexpr ImU32 kAxisY = IM_COL32(90, 210, 90, 255);
+constexpr ImU32 kAxisZ = IM_COL32(90, 140, 255, 255);
+constexpr ImU32 kEarth = IM_COL32(220, 90, 230, 255);
+constexpr ImU32 kReading = IM_COL32(250, 170, 40, 255);
+constexpr ImU32 kHardIron = IM_COL32(250, 230, 60, 255);
+constexpr ImU32 kCone = IM_COL32(80, 200, 230, 255);
+constexpr ImU32 kLive = IM_COL32(90, 200, 120, 255);
+constexpr ImU32 kRestart = IM_COL32(240, 150, 60, 255);
+constexpr ImU32 kWarn = IM_COL32(255, 110, 90, 255);
+}  // namespace colour
+
+inline ImU32 with_alpha(ImU32 c, int a) { return (c & 0x00FFFFFFu) | (static_cast<ImU32>(a) << 24); }
+inline ImVec4 to_vec4(ImU32 c) { return ImGui::ColorConvertU32ToFloat4(c); }
+
+// Records the last item's rectangle under `label` when the UI state asks for it.
+void record_item(UiState& ui, const char* label);
+
+// A small coloured mark after a widget: a green dot (live) or an orange triangle (restart).
+void apply_tag(Apply a);
+// Width of a value widget that leaves room for the mark and a short label.
+float value_width();
+
+// Slider on a double with a unit; returns true when the value changed. log: logarithmic.
+// The label is shown after the mark; "text##key" shows text and records under the label.
+bool slider(UiState& ui, const char* label, double& v, double lo, double hi, const char* fmt, Apply a,
+            bool log = false, const char* tooltip = nullptr);
+bool slider_int(UiState& ui, const char* label, int& v, int lo, int hi, Apply a, const char* tooltip = nullptr);
+bool checkbox(UiState& ui, const char* label, bool& v, Apply a, const char* tooltip = nullptr);
+
+// Text in a colour, wrapped to the window.
+void wrapped_coloured(ImU32 c, const char* text);
+void help_marker(const char* text);
+
+}  // namespace magcone::gui

@@ -1,0 +1,102 @@
+// The app-state layer between the panels and the core: the scenario the panels edit, the
+// running Simulation (the only copy of estimator state), the plot History and the run
+// controls. No GL, no ImGui: tests drive it directly.
+//
+// Editing: panels change edited() and call edited_changed(). The change is classified
+// against the running scenario with copy_live_settings (simulation.hpp):
+//   kLive     only live fields differ: Simulation::apply_live, the run goes on;
+//   kRestart  anything else differs: a new Simulation from t = 0, history cleared;
+// an edit that does not validate leaves the running simulation untouched, keeps the edit
+// for the user to fix, and sets an error message naming the problem.
+// Time: advance(wall_dt) steps speed * wall_dt seconds of simulated time while playing
+// (fractional steps carried over), at most max_steps_per_advance steps per call.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <string>
+
+#include "magcone/lab/history.hpp"
+#include "magcone/settings.hpp"
+#include "magcone/simulation.hpp"
+
+namespace magcone::lab {
+
+enum class ChangeKind { kNone, kLive, kRestart };
+
+struct LabSettings {
+  std::string default_preset = "rest-spin-tumble";
+  double min_speed = 0.1;       // x real time
+  double max_speed = 50.0;
+  std::size_t max_steps_per_advance = 20000;
+  HistorySettings history;
+};
+
+class Lab {
+ public:
+  explicit Lab(const LabSettings& settings = LabSettings{});  // starts the default preset, paused
+  explicit Lab(const Scenario& scenario, const LabSettings& settings = LabSettings{});
+
+  // --- Editing --------------------------------------------------------------------------
+  Scenario& edited() { return edited_; }
+  const Scenario& edited() const { return edited_; }
+  const Scenario& running() const { return sim_->scenario(); }
+  // What applying edited() would do.
+  ChangeKind classify() const;
+  // Applies edited() (see above); returns what it did (kNone also when it was rejected).
+  ChangeKind edited_changed();
+  // Throws the edit away: edited() becomes the running scenario again.
+  void revert_edit();
+
+  // --- Scenarios ------------------------------------------------------------------------
+  // Each returns true on success; on failure the running scenario is untouched and
+  // message() says why, naming the source.
+  bool load_preset(const std::string& name);
+  bool load_json(const std::string& text, const std::string& source);
+  bool load_file(const std::string& path);
+  bool save_file(const std::string& path);
+  std::string scenario_json() const;  // the running scenario as JSON
+  const std::string& preset_name() const { return preset_name_; }  // "" when not a preset
+
+  // --- Run control ----------------------------------------------------------------------
+  bool playing() const { return playing_; }
+  void set_playing(bool on);
+  void toggle_playing() { set_playing(!playing_); }
+  double speed() const { return speed_; }
+  void set_speed(double x);  // clamped to [min_speed, max_speed]
+  // Advances simulated time by speed * wall_dt_s while playing; returns the steps taken.
+  std::size_t advance(double wall_dt_s);
+  // Exactly one sample (also while paused); pauses the run.
+  bool step_once();
+  // Runs until t >= t_s (or the end), whatever playing says: for tests and --advance.
+  void run_until(double t_s);
+  void restart();  // t = 0 with the running scenario (live changes included)
+
+  const Simulation& sim() const { return *sim_; }
+  const History& history() const { return history_; }
+  const LabSettings& settings() const { return settings_; }
+  // Status line: the last load/save/apply outcome.
+  const std::string& message() const { return message_; }
+  bool message_is_error() const { return message_is_error_; }
+  // Incremented whenever the run restarts (views reset their caches on change).
+  unsigned run_id() const { return run_id_; }
+
+ private:
+  bool start(const Scenario& scenario, const std::string& source);
+  void do_step();
+  void set_message(std::string text, bool error);
+
+  LabSettings settings_;
+  Scenario edited_;
+  std::unique_ptr<Simulation> sim_;
+  History history_;
+  std::string preset_name_;
+  bool playing_ = false;
+  double speed_ = 1.0;
+  double carry_steps_ = 0.0;
+  std::string message_;
+  bool message_is_error_ = false;
+  unsigned run_id_ = 0;
+};
+
+}  // namespace magcone::lab

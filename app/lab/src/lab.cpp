@@ -1,0 +1,207 @@
+// App-state layer (lab.hpp).
+#include "magcone/lab/lab.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "magcone/io/scenario_io.hpp"
+#include "magcone/lab/presets.hpp"
+
+namespace magcone::lab {
+
+namespace {
+
+const EmbeddedPreset* find_preset(const std::string& name) {
+  for (const auto& p : embedded_presets())
+    if (name == p.name) return &p;
+  return nullptr;
+}
+
+Scenario preset_scenario(const std::string& name) {
+  const EmbeddedPreset* p = find_preset(name);
+  if (!p) throw std::invalid_argument("unknown preset '" + name + "'");
+  return io::parse_scenario(p->json, std::string("preset ") + p->name);
+}
+
+}  // namespace
+
+Lab::Lab(const LabSettings& settings) : Lab(preset_scenario(settings.default_preset), settings) {
+  preset_name_ = settings.default_preset;
+}
+
+Lab::Lab(const Scenario& scenario, const LabSettings& settings)
+    : settings_(settings),
+      edited_(scenario),
+      sim_(std::make_unique<Simulation>(scenario)),
+      history_(sim_->scenario().gyro.rate_hz, settings.history) {
+  edited_ = sim_->scenario();
+  do_step();  // t = 0: the first sample, so every view has something to show
+}
+
+ChangeKind Lab::classify() const {
+  Scenario live = running();
+  copy_live_settings(live, edited_);
+  const std::string want = io::scenario_to_string(edited_);
+  if (want == io::scenario_to_string(running())) return ChangeKind::kNone;
+  return want == io::scenario_to_string(live) ? ChangeKind::kLive : ChangeKind::kRestart;
+}
+
+ChangeKind Lab::edited_changed() {
+  const auto problems = validate(edited_);
+  if (!problems.empty()) {
+    std::string text = "not applied:";
+    for (const auto& p : problems) text += " " + p + ";";
+    text.pop_back();
+    set_message(text, true);
+    return ChangeKind::kNone;
+  }
+  const ChangeKind kind = classify();
+  try {
+    if (kind == ChangeKind::kLive) {
+      sim_->apply_live(edited_);
+      set_message("applied on the fly at t = " + std::to_string(sim_->time_s()).substr(0, 6) + " s", false);
+    } else if (kind == ChangeKind::kRestart) {
+      const bool was_playing = playing_;
+      if (!start(edited_, "edit")) return ChangeKind::kNone;
+      playing_ = was_playing;
+      set_message("run restarted from t = 0", false);
+    }
+  } catch (const std::exception& e) {
+    set_message(std::string("not applied: ") + e.what(), true);
+    return ChangeKind::kNone;
+  }
+  if (kind != ChangeKind::kNone) preset_name_.clear();
+  return kind;
+}
+
+void Lab::revert_edit() {
+  edited_ = running();
+  set_message("edit reverted", false);
+}
+
+bool Lab::start(const Scenario& scenario, const std::string& source) {
+  std::unique_ptr<Simulation> next;
+  try {
+    next = std::make_unique<Simulation>(scenario);
+  } catch (const std::exception& e) {
+    set_message(source + ": " + e.what(), true);
+    return false;
+  }
+  sim_ = std::move(next);
+  history_ = History(sim_->scenario().gyro.rate_hz, settings_.history);
+  edited_ = sim_->scenario();
+  carry_steps_ = 0.0;
+  playing_ = false;
+  ++run_id_;
+  do_step();
+  return true;
+}
+
+bool Lab::load_preset(const std::string& name) {
+  Scenario s;
+  try {
+    s = preset_scenario(name);
+  } catch (const std::exception& e) {
+    set_message(e.what(), true);
+    return false;
+  }
+  if (!start(s, "preset " + name)) return false;
+  preset_name_ = name;
+  set_message("loaded preset " + name, false);
+  return true;
+}
+
+bool Lab::load_json(const std::string& text, const std::string& source) {
+  Scenario s;
+  try {
+    s = io::parse_scenario(text, source);
+  } catch (const std::exception& e) {
+    set_message(e.what(), true);
+    return false;
+  }
+  if (!start(s, source)) return false;
+  preset_name_.clear();
+  set_message("loaded " + source, false);
+  return true;
+}
+
+bool Lab::load_file(const std::string& path) {
+  Scenario s;
+  try {
+    s = io::load_scenario(path);
+  } catch (const std::exception& e) {
+    set_message(e.what(), true);
+    return false;
+  }
+  if (!start(s, path)) return false;
+  preset_name_.clear();
+  set_message("loaded " + path, false);
+  return true;
+}
+
+bool Lab::save_file(const std::string& path) {
+  try {
+    io::save_scenario(running(), path);
+  } catch (const std::exception& e) {
+    set_message(e.what(), true);
+    return false;
+  }
+  set_message("saved " + path, false);
+  return true;
+}
+
+std::string Lab::scenario_json() const { return io::scenario_to_string(running()); }
+
+void Lab::set_playing(bool on) {
+  if (on && sim_->done()) restart();
+  playing_ = on;
+  carry_steps_ = 0.0;
+}
+
+void Lab::set_speed(double x) {
+  if (!std::isfinite(x)) return;
+  speed_ = std::clamp(x, settings_.min_speed, settings_.max_speed);
+}
+
+void Lab::do_step() {
+  if (sim_->step()) history_.on_step(sim_->snapshot(), sim_->observability(), running().filter.field_aid.enabled);
+}
+
+std::size_t Lab::advance(double wall_dt_s) {
+  if (!playing_ || !(wall_dt_s > 0.0)) return 0;
+  carry_steps_ += std::min(wall_dt_s, 0.25) * speed_ * running().gyro.rate_hz;
+  const auto want = static_cast<std::size_t>(carry_steps_);
+  const std::size_t n = std::min(want, settings_.max_steps_per_advance);
+  carry_steps_ -= static_cast<double>(want);
+  std::size_t taken = 0;
+  for (; taken < n && !sim_->done(); ++taken) do_step();
+  if (sim_->done()) playing_ = false;
+  return taken;
+}
+
+bool Lab::step_once() {
+  playing_ = false;
+  if (sim_->done()) return false;
+  do_step();
+  return true;
+}
+
+void Lab::run_until(double t_s) {
+  while (!sim_->done() && sim_->time_s() + 0.5 * sim_->dt_s() < t_s) do_step();
+}
+
+void Lab::restart() {
+  sim_->reset();
+  history_.clear();
+  carry_steps_ = 0.0;
+  ++run_id_;
+  do_step();
+}
+
+void Lab::set_message(std::string text, bool error) {
+  message_ = std::move(text);
+  message_is_error_ = error;
+}
+
+}  // namespace magcone::lab

@@ -1,0 +1,296 @@
+// magcone: the interactive lab (window), or --headless for tests and docs: renders N
+// frames offscreen, writes a PNG and prints frame-time statistics. Exit codes: 0 success,
+// 1 bad input (scenario, preset, --set), 2 bad command line, 3 output not writable,
+// 4 no GL context or GL errors while rendering.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <time.h>
+
+#include <imgui.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
+#include "magcone/gui/panels.hpp"
+#include "magcone/io/scenario_io.hpp"
+#include "magcone/lab/lab.hpp"
+#include "magcone/lab/presets.hpp"
+#include "platform/platform.hpp"
+#include "platform/png.hpp"
+
+namespace {
+
+struct Options {
+  std::string preset;
+  std::string scenario_file;
+  std::vector<std::string> sets;
+  bool headless = false;
+  int frames = 60;
+  std::string screenshot;
+  bool stats = false;
+  double advance_s = 0.0;
+  int width = 1280, height = 720;
+  double speed = 1.0;
+  bool paused = false;
+  std::string tab = "lesson";
+  std::string cone = "compensated";
+  float ui_scale = 1.0f;
+};
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+const char* kUsage = R"(magcone: the interactive lab of the [T; dT] magnetometer Kalman filter
+
+usage:
+  magcone [--preset NAME | --scenario FILE] [--set key=value ...]
+  magcone --headless --frames N --screenshot OUT.png [--stats] [options as above]
+
+options:
+  --preset NAME       a built-in scenario (default rest-spin-tumble; see --list-presets)
+  --scenario FILE     a scenario JSON file
+  --set key=value     override one setting (e.g. magnetometer.hard_iron_uT=[0,30,0])
+  --speed X           playback speed, 0.1 to 50 (default 1)
+  --paused            start paused (the window starts paused anyway; headless plays)
+  --advance S         run S simulated seconds before the first frame
+  --tab NAME          side panel: lesson, observability or filter
+  --cone READING      cone from the raw or the compensated reading
+  --ui-scale F        UI zoom, 0.6 to 2.5 (Ctrl + and Ctrl - in the app)
+  --size WxH          window size (default 1280x720)
+  --headless          render offscreen (needs a display: run under xvfb-run)
+  --frames N          headless: frames to render (each 1/60 s of wall time x speed)
+  --screenshot FILE   headless: write the last frame as PNG
+  --stats             headless: print "frame time: mean X ms, max Y ms" (CPU time)
+  --list-presets      print the built-in presets
+  --help, --version
+)";
+
+double number(const std::string& opt, const std::string& v, double lo, double hi) {
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || !(x >= lo && x <= hi))
+    throw UsageError(opt + ": expected a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + v + "'");
+  return x;
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw UsageError(a + ": missing value");
+      return argv[++i];
+    };
+    if (a == "--preset") o.preset = value();
+    else if (a == "--scenario") o.scenario_file = value();
+    else if (a == "--set") o.sets.push_back(value());
+    else if (a == "--headless") o.headless = true;
+    else if (a == "--frames") o.frames = static_cast<int>(number(a, value(), 1, 1e6));
+    else if (a == "--screenshot") o.screenshot = value();
+    else if (a == "--stats") o.stats = true;
+    else if (a == "--advance") o.advance_s = number(a, value(), 0, 1e7);
+    else if (a == "--speed") o.speed = number(a, value(), 0.1, 50);
+    else if (a == "--paused") o.paused = true;
+    else if (a == "--ui-scale") o.ui_scale = static_cast<float>(number(a, value(), 0.6, 2.5));
+    else if (a == "--tab") {
+      o.tab = value();
+      if (o.tab != "lesson" && o.tab != "observability" && o.tab != "filter")
+        throw UsageError("--tab: expected lesson, observability or filter, got '" + o.tab + "'");
+    } else if (a == "--cone") {
+      o.cone = value();
+      if (o.cone != "raw" && o.cone != "compensated")
+        throw UsageError("--cone: expected raw or compensated, got '" + o.cone + "'");
+    } else if (a == "--size") {
+      const std::string v = value();
+      int w = 0, h = 0;
+      char tail = 0;
+      if (std::sscanf(v.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 320 || h < 240 || w > 8192 || h > 8192)
+        throw UsageError("--size: expected WxH between 320x240 and 8192x8192, got '" + v + "'");
+      o.width = w;
+      o.height = h;
+    } else {
+      throw UsageError("unknown option '" + a + "' (see --help)");
+    }
+  }
+  if (!o.preset.empty() && !o.scenario_file.empty()) throw UsageError("--preset and --scenario exclude each other");
+  if (!o.headless && (!o.screenshot.empty() || o.stats)) throw UsageError("--screenshot and --stats need --headless");
+  return o;
+}
+
+// The scenario to start: preset or file, then the --set overrides.
+magcone::Scenario initial_scenario(const Options& o) {
+  using namespace magcone;
+  Scenario s;
+  if (!o.scenario_file.empty()) {
+    s = io::load_scenario(o.scenario_file);
+  } else {
+    const std::string name = o.preset.empty() ? lab::LabSettings{}.default_preset : o.preset;
+    const lab::EmbeddedPreset* found = nullptr;
+    std::string names;
+    for (const auto& p : lab::embedded_presets()) {
+      names += std::string(" ") + p.name;
+      if (name == p.name) found = &p;
+    }
+    if (!found) throw std::invalid_argument("unknown preset '" + name + "' (presets:" + names + ")");
+    s = io::parse_scenario(found->json, std::string("preset ") + found->name);
+  }
+  for (const auto& a : o.sets) s = io::apply_override(s, a);
+  return s;
+}
+
+}  // namespace
+
+namespace {
+// CPU time of the calling thread (the app's own work per frame: UI, draw lists, GL command
+// submission); llvmpipe's raster threads are counted apart, as the process total.
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace magcone;
+#if defined(__GLIBC__)
+  // The GL driver reallocates its vertex buffers every frame; keeping freed memory in the
+  // heap instead of returning it to the kernel avoids a page fault storm per frame.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  mallopt(M_TOP_PAD, 64 << 20);
+#endif
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::cout << kUsage;
+      return 0;
+    }
+    if (a == "--version") {
+      std::cout << "magcone " << MAGCONE_VERSION << "\n";
+      return 0;
+    }
+    if (a == "--list-presets") {
+      for (const auto& p : lab::embedded_presets()) std::cout << p.name << "\n";
+      return 0;
+    }
+  }
+  Options opt;
+  try {
+    opt = parse(argc, argv);
+  } catch (const UsageError& e) {
+    std::cerr << "magcone: " << e.what() << "\n";
+    return 2;
+  }
+  std::unique_ptr<lab::Lab> lab_ptr;
+  try {
+    lab_ptr = std::make_unique<lab::Lab>(initial_scenario(opt));
+  } catch (const std::exception& e) {
+    std::cerr << "magcone: " << e.what() << "\n";
+    return 1;
+  }
+  lab::Lab& lab = *lab_ptr;
+  if (opt.preset.empty() && opt.scenario_file.empty() && opt.sets.empty()) lab.load_preset(lab::LabSettings{}.default_preset);
+  else if (!opt.preset.empty() && opt.sets.empty()) lab.load_preset(opt.preset);
+  lab.set_speed(opt.speed);
+  if (opt.advance_s > 0.0) lab.run_until(opt.advance_s);
+  if (opt.headless && !opt.paused) lab.set_playing(true);
+  if (!opt.screenshot.empty() && !platform::png_writable(opt.screenshot)) {
+    std::cerr << "magcone: cannot write " << opt.screenshot << "\n";
+    return 3;
+  }
+
+  platform::Platform plat;
+  platform::WindowOptions wo;
+  wo.width = opt.width;
+  wo.height = opt.height;
+  wo.visible = !opt.headless;
+  wo.vsync = !opt.headless;
+  if (!plat.init(wo)) {
+    std::cerr << "magcone: " << plat.error() << "\n";
+    return 4;
+  }
+  gui::UiState ui;
+  ui.dpi_scale = plat.content_scale();
+  ui.user_scale = opt.ui_scale;
+  plat.set_ui_scale(ui.scale());
+  ui.right_tab = opt.tab == "observability" ? gui::RightTab::kObservability
+                 : opt.tab == "filter"      ? gui::RightTab::kInsideFilter
+                                            : gui::RightTab::kLesson;
+  ui.tab_request = true;
+  ui.cone_reading = opt.cone == "raw" ? ConeReading::kRaw : ConeReading::kCompensated;
+
+  int frame = 0, gl_errors = 0;
+  std::vector<double> cpu_ms, proc_ms, wall_ms;
+  platform::Image shot;
+  auto last = std::chrono::steady_clock::now();
+  platform::Platform::run([&]() -> bool {
+    if (!opt.headless && plat.should_close()) return false;
+    const std::clock_t c0 = std::clock();
+    const double t0 = thread_cpu_ms();
+    const auto w0 = std::chrono::steady_clock::now();
+    for (const auto& path : plat.take_dropped_files()) lab.load_file(path);
+    if (ui.font_rebuild_requested) {
+      plat.set_ui_scale(ui.scale());
+      ui.font_rebuild_requested = false;
+    }
+    const double dt = opt.headless ? 1.0 / 60.0 : std::chrono::duration<double>(w0 - last).count();
+    last = w0;
+    lab.advance(dt);
+    plat.begin_frame();
+    gui::draw_app(lab, ui);
+    const bool last_frame = opt.headless && frame + 1 >= opt.frames;
+    plat.end_frame(last_frame && !opt.screenshot.empty() ? &shot : nullptr, opt.headless);
+    if (opt.headless) gl_errors += plat.gl_errors();
+    cpu_ms.push_back(thread_cpu_ms() - t0);
+    proc_ms.push_back(1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC);
+    wall_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count());
+    ++frame;
+    if (ui.quit_requested) return false;
+    return !last_frame;
+  });
+
+  if (opt.headless) {
+    if (gl_errors > 0) {
+      std::cerr << "magcone: " << gl_errors << " OpenGL errors while rendering\n";
+      return 4;
+    }
+    if (!opt.screenshot.empty()) {
+      if (!platform::write_png(opt.screenshot, shot)) {
+        std::cerr << "magcone: cannot write " << opt.screenshot << "\n";
+        return 3;
+      }
+    }
+    if (opt.stats) {
+      // The first frames build the font atlas and shaders: left out of the statistics.
+      const std::size_t skip = cpu_ms.size() > 4 ? 2 : 0;
+      auto stat = [&](const std::vector<double>& v, double& mean, double& mx) {
+        mean = 0.0;
+        mx = 0.0;
+        for (std::size_t i = skip; i < v.size(); ++i) {
+          mean += v[i];
+          mx = std::max(mx, v[i]);
+        }
+        mean /= static_cast<double>(v.size() - skip);
+      };
+      double cm, cx, pm, px, wm, wx;
+      stat(cpu_ms, cm, cx);
+      stat(proc_ms, pm, px);
+      stat(wall_ms, wm, wx);
+      std::printf("frame time: mean %.2f ms, max %.2f ms\n", cm, cx);
+      std::printf("  (CPU time of the app's thread; %zu frames after %zu warm-up at %dx%d, %zu history points per series)\n",
+                  cpu_ms.size() - skip, skip, opt.width, opt.height, lab.history().size());
+      std::printf("process CPU time per frame (with the GL driver's raster threads): mean %.2f ms, max %.2f ms\n", pm, px);
+      std::printf("wall time per frame (glFinish included): mean %.2f ms, max %.2f ms\n", wm, wx);
+    }
+    if (!lab.message().empty() && lab.message_is_error()) std::cerr << "magcone: " << lab.message() << "\n";
+  }
+  return 0;
+}

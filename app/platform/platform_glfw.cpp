@@ -1,0 +1,207 @@
+// GLFW + OpenGL 3 platform (platform.hpp).
+#include "platform.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <mutex>
+
+#ifdef __EMSCRIPTEN__
+#include <emscripten.h>
+#define GLFW_INCLUDE_ES3
+#endif
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+namespace magcone::platform {
+
+namespace {
+
+constexpr const char* kFontPath = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+constexpr float kBaseFontPx = 15.0f;
+
+std::vector<std::string> g_dropped;
+std::string g_glfw_error;
+
+void on_glfw_error(int code, const char* text) {
+  g_glfw_error = "GLFW error " + std::to_string(code) + ": " + (text ? text : "");
+}
+
+void on_drop(GLFWwindow*, int count, const char** paths) {
+  for (int i = 0; i < count; ++i) g_dropped.emplace_back(paths[i]);
+}
+
+void apply_style(float scale) {
+  ImGuiStyle style;
+  ImGui::StyleColorsDark(&style);
+  style.WindowRounding = 0.0f;
+  style.FrameRounding = 3.0f;
+  style.GrabRounding = 3.0f;
+  style.WindowPadding = ImVec2(6, 6);
+  style.ItemSpacing = ImVec2(6, 4);
+  style.Colors[ImGuiCol_WindowBg] = ImVec4(0.09f, 0.10f, 0.12f, 1.0f);
+  style.ScaleAllSizes(scale);
+  ImGui::GetStyle() = style;
+}
+
+}  // namespace
+
+bool have_ui_font() {
+  std::ifstream f(kFontPath, std::ios::binary);
+  return static_cast<bool>(f);
+}
+
+Platform::~Platform() {
+  if (imgui_ready_) {
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+  }
+  if (window_) glfwDestroyWindow(static_cast<GLFWwindow*>(window_));
+  if (window_ || imgui_ready_) glfwTerminate();
+}
+
+bool Platform::init(const WindowOptions& o) {
+  glfwSetErrorCallback(on_glfw_error);
+  if (!glfwInit()) {
+    error_ = "cannot initialise GLFW (no display? run under xvfb-run): " + g_glfw_error;
+    return false;
+  }
+#ifdef __EMSCRIPTEN__
+  glfwWindowHint(GLFW_CLIENT_API, GLFW_OPENGL_ES_API);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 0);
+  const char* glsl = "#version 300 es";
+#else
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_VISIBLE, o.visible ? GLFW_TRUE : GLFW_FALSE);
+  const char* glsl = "#version 330 core";
+#endif
+  GLFWwindow* w = glfwCreateWindow(o.width, o.height, o.title, nullptr, nullptr);
+  if (!w) {
+    error_ = "cannot create a window with an OpenGL 3.3 context: " + g_glfw_error;
+    glfwTerminate();
+    return false;
+  }
+  window_ = w;
+  glfwMakeContextCurrent(w);
+  glfwSwapInterval(o.vsync ? 1 : 0);
+  glfwSetDropCallback(w, on_drop);
+
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;  // the layout is computed, nothing to remember
+  if (!ImGui_ImplGlfw_InitForOpenGL(w, true) || !ImGui_ImplOpenGL3_Init(glsl)) {
+    error_ = "cannot initialise the ImGui OpenGL 3 backend";
+    return false;
+  }
+  imgui_ready_ = true;
+  set_ui_scale(content_scale());
+  return true;
+}
+
+float Platform::content_scale() const {
+  float x = 1.0f, y = 1.0f;
+#ifndef __EMSCRIPTEN__
+  if (window_) glfwGetWindowContentScale(static_cast<GLFWwindow*>(window_), &x, &y);
+#endif
+  return std::max(0.5f, std::min(4.0f, std::max(x, y)));
+}
+
+void Platform::set_ui_scale(float scale) {
+  if (std::abs(scale - font_scale_) < 1e-3f) return;
+  font_scale_ = scale;
+  ImGuiIO& io = ImGui::GetIO();
+  io.Fonts->Clear();
+  static const ImWchar ranges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x2010, 0x2027, 0x2190, 0x21FF,
+                                   0x2200, 0x22FF, 0};
+  ImFont* font = nullptr;
+  if (have_ui_font()) {
+    ImFontConfig cfg;
+    cfg.OversampleH = 2;
+    font = io.Fonts->AddFontFromFileTTF(kFontPath, std::round(kBaseFontPx * scale), &cfg, ranges);
+  }
+  if (!font) {
+    ImFontConfig cfg;
+    cfg.SizePixels = std::round(13.0f * scale);
+    io.Fonts->AddFontDefault(&cfg);
+  }
+  if (imgui_ready_) {
+    ImGui_ImplOpenGL3_DestroyFontsTexture();
+    ImGui_ImplOpenGL3_CreateFontsTexture();
+  }
+  apply_style(scale);
+}
+
+bool Platform::should_close() const { return glfwWindowShouldClose(static_cast<GLFWwindow*>(window_)) != 0; }
+
+void Platform::begin_frame() {
+  glfwPollEvents();
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui_ImplGlfw_NewFrame();
+  ImGui::NewFrame();
+}
+
+void Platform::end_frame(Image* capture, bool finish) {
+  ImGui::Render();
+  int w = 0, h = 0;
+  glfwGetFramebufferSize(static_cast<GLFWwindow*>(window_), &w, &h);
+  glViewport(0, 0, w, h);
+  glClearColor(0.05f, 0.05f, 0.06f, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT);
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  if (capture) *capture = read_pixels();
+  if (finish) glFinish();
+  glfwSwapBuffers(static_cast<GLFWwindow*>(window_));
+}
+
+Image Platform::read_pixels() const {
+  Image img;
+  glfwGetFramebufferSize(static_cast<GLFWwindow*>(window_), &img.width, &img.height);
+  std::vector<std::uint8_t> raw(static_cast<std::size_t>(img.width) * img.height * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, img.width, img.height, GL_RGBA, GL_UNSIGNED_BYTE, raw.data());
+  img.rgb.resize(static_cast<std::size_t>(img.width) * img.height * 3);
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x)
+      for (int c = 0; c < 3; ++c)
+        img.rgb[(static_cast<std::size_t>(y) * img.width + x) * 3 + c] =
+            raw[(static_cast<std::size_t>(img.height - 1 - y) * img.width + x) * 4 + c];
+  return img;
+}
+
+int Platform::gl_errors() const {
+  int n = 0;
+  while (glGetError() != GL_NO_ERROR && n < 1000) ++n;
+  return n;
+}
+
+std::vector<std::string> Platform::take_dropped_files() {
+  std::vector<std::string> out;
+  out.swap(g_dropped);
+  return out;
+}
+
+#ifdef __EMSCRIPTEN__
+namespace {
+std::function<bool()> g_frame;
+void em_frame() {
+  if (!g_frame()) emscripten_cancel_main_loop();
+}
+}  // namespace
+void Platform::run(const std::function<bool()>& frame) {
+  g_frame = frame;
+  emscripten_set_main_loop(em_frame, 0, true);
+}
+#else
+void Platform::run(const std::function<bool()>& frame) {
+  while (frame()) {
+  }
+}
+#endif
+
+}  // namespace magcone::platform

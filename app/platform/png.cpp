@@ -1,0 +1,22 @@
+// PNG output (png.hpp).
+#include "png.hpp"
+
+#include <cstdio>
+
+#include <stb/stb_image_write.h>
+
+namespace magcone::platform {
+
+bool png_writable(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "ab");
+  if (!f) return false;
+  std::fclose(f);
+  return true;
+}
+
+bool write_png(const std::string& path, const Image& image) {
+  if (image.width <= 0 || image.height <= 0) return false;
+  return stbi_write_png(path.c_str(), image.width, image.height, 3, image.rgb.data(), image.width * 3) != 0;
+}
+
+}  // namespace magcone::platform
