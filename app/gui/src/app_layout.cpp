@@ -157,7 +157,7 @@ void draw_app(lab::Lab& lab, UiState& ui) {
   ImGui::End();
 
   place(left, top_h, W - left, body_h - top_h);
-  ImGui::Begin("Plots", nullptr, kPanel | ImGuiWindowFlags_NoScrollbar);
+  ImGui::Begin("Plots", nullptr, kPanel);
   draw_plots(lab, ui);
   ImGui::End();
 

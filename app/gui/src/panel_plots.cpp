@@ -55,11 +55,17 @@ void draw_plots(const lab::Lab& lab, UiState& ui) {
   const PlotSpec* grid[8] = {&specs_static[0], &hard_iron[0], &hard_iron[1], &hard_iron[2],
                              &specs_static[1], &specs_static[2], &specs_static[3], &specs_static[4]};
 
+  // Two rows of four when wide, or when four rows of two would be too flat to read; never
+  // flatter than min_h (the panel scrolls then).
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const float gap = 4.0f * ui.scale();
-  const int cols = avail.x > 900.0f * ui.scale() ? 4 : 2;
+  const float fs = ImGui::GetFontSize();
+  const float min_h = 5.5f * fs;
+  const bool wide = avail.x > 900.0f * ui.scale();
+  const bool flat_in_four_rows = (avail.y - 3.0f * gap) / 4.0f < 7.0f * fs;
+  const int cols = wide || (flat_in_four_rows && avail.x / 4.0f > 11.0f * fs) ? 4 : 2;
   const int rows = 8 / cols;
-  const ImVec2 cell((avail.x - gap * (cols - 1)) / cols, std::max(60.0f, (avail.y - gap * (rows - 1)) / rows));
+  const ImVec2 cell((avail.x - gap * (cols - 1)) / cols, std::max(min_h, (avail.y - gap * (rows - 1)) / rows));
   const float t_now = static_cast<float>(lab.sim().time_s());
   ImGui::PushStyleVar(ImGuiStyleVar_ItemSpacing, ImVec2(gap, gap));
   for (int i = 0; i < 8; ++i) {

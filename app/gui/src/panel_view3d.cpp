@@ -88,12 +88,16 @@ void polyline(ImDrawList* dl, const Projector& pr, const std::vector<Vec3>& pts,
   if (sp.size() >= 2) dl->AddPolyline(sp.data(), static_cast<int>(sp.size()), c, closed ? ImDrawFlags_Closed : 0, w);
 }
 
-void dot(ImDrawList* dl, const Projector& pr, const Vec3& p, ImU32 c, float r, const char* label = nullptr) {
+// A dot with an optional label to its right; below: the label hangs under the dot (so it
+// does not sit on an arrow label ending at the same point).
+void dot(ImDrawList* dl, const Projector& pr, const Vec3& p, ImU32 c, float r, const char* label = nullptr,
+         bool below = false) {
   ImVec2 s;
   if (!pr.project(p, s)) return;
   dl->AddCircleFilled(s, r, c);
   dl->AddCircle(s, r, IM_COL32(0, 0, 0, 200), 0, 1.0f);
-  if (label) dl->AddText(ImVec2(s.x + r + 3, s.y - ImGui::GetFontSize() * 0.5f), c, label);
+  if (label && below) dl->AddText(ImVec2(s.x + r, s.y + r + 1), c, label);
+  else if (label) dl->AddText(ImVec2(s.x + r + 3, s.y - ImGui::GetFontSize() * 0.5f), c, label);
 }
 
 // Ellipse centred at c with semi-axes a and b (scene units).
@@ -106,14 +110,24 @@ std::vector<Vec3> ellipse(const Vec3& c, const Vec3& a, const Vec3& b, int n = 4
   return pts;
 }
 
-void legend(ImDrawList* dl, ImVec2 at, float s) {
-  struct Item { ImU32 c; const char* text; };
-  const Item items[] = {{colour::kEarth, "T: Earth field"}, {colour::kReading, "m: reading"},
+struct LegendItem {
+  ImU32 c;
+  const char* text;
+};
+const LegendItem kLegend[] = {{colour::kEarth, "T: Earth field"}, {colour::kReading, "m: reading"},
                         {colour::kHardIron, "dT: hard iron (true)"}, {colour::kFilter, "dT est. + 3-sigma"},
                         {colour::kCone, "cone of noses"}, {IM_COL32(200, 200, 120, 255), "circle of the pitch"},
                         {IM_COL32(250, 220, 80, 255), "1, 2: candidates"}, {IM_COL32(255, 255, 255, 255), "unique nose (gravity)"}};
+
+float legend_width(float s) {
+  float w = 0.0f;
+  for (const auto& it : kLegend) w = std::max(w, ImGui::CalcTextSize(it.text).x);
+  return w + 30.0f * s;
+}
+
+void legend(ImDrawList* dl, ImVec2 at, float s) {
   float y = at.y;
-  for (const auto& it : items) {
+  for (const auto& it : kLegend) {
     dl->AddRectFilled(ImVec2(at.x, y + 3 * s), ImVec2(at.x + 10 * s, y + 13 * s), it.c);
     dl->AddText(ImVec2(at.x + 14 * s, y), IM_COL32(220, 220, 220, 255), it.text);
     y += ImGui::GetFontSize() + 2 * s;
@@ -133,21 +147,20 @@ void draw_view3d(const lab::Lab& lab, UiState& ui) {
   ImGui::SameLine();
   ImGui::RadioButton("raw reading m", &reading, 0);
   record_item(ui, "cone raw");
-  ImGui::SameLine();
+  same_line_if_fits("compensated m - dT est.");
   ImGui::RadioButton("compensated m - dT est.", &reading, 1);
   record_item(ui, "cone compensated");
+  same_line_if_fits("legend");
+  ImGui::Checkbox("legend", &ui.show_legend);
   ui.cone_reading = reading == 0 ? ConeReading::kRaw : ConeReading::kCompensated;
-  ImGui::Checkbox("cone", &ui.show_cone);
-  ImGui::SameLine();
-  ImGui::Checkbox("body axes", &ui.show_true_axes);
-  ImGui::SameLine();
-  ImGui::Checkbox("estimate", &ui.show_est_axes);
-  ImGui::SameLine();
-  ImGui::Checkbox("fields", &ui.show_fields);
-  ImGui::SameLine();
-  ImGui::Checkbox("3-sigma", &ui.show_uncertainty);
-  ImGui::SameLine();
-  ImGui::Checkbox("unobservable", &ui.show_unobservable);
+  struct Toggle { const char* label; bool* on; };
+  const Toggle toggles[] = {{"cone", &ui.show_cone},           {"body axes", &ui.show_true_axes},
+                            {"estimate", &ui.show_est_axes},   {"fields", &ui.show_fields},
+                            {"3-sigma", &ui.show_uncertainty}, {"unobservable", &ui.show_unobservable}};
+  for (std::size_t i = 0; i < std::size(toggles); ++i) {
+    if (i > 0) same_line_if_fits(toggles[i].label);
+    ImGui::Checkbox(toggles[i].label, toggles[i].on);
+  }
 
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   ImVec2 size = ImGui::GetContentRegionAvail();
@@ -166,7 +179,15 @@ void draw_view3d(const lab::Lab& lab, UiState& ui) {
 
   ImDrawList* dl = ImGui::GetWindowDrawList();
   dl->PushClipRect(origin, ImVec2(origin.x + size.x, origin.y + size.y), true);
-  const Projector pr(ui.camera, origin, size);
+  // The scene keeps clear of the legend column (when there is room) and of the info line.
+  const float legend_w = legend_width(s);
+  ImVec2 scene_origin = origin, scene_size(size.x, size.y - ImGui::GetFontSize() - 8 * s);
+  if (ui.show_legend && size.x > 2.4f * legend_w) {
+    scene_origin.x += legend_w;
+    scene_size.x -= legend_w;
+  }
+  scene_size.y = std::max(scene_size.y, 40.0f);
+  const Projector pr(ui.camera, scene_origin, scene_size);
   const float w = 2.0f * s;
 
   // Horizontal reference: ring and grid in the N-E plane.
@@ -196,7 +217,7 @@ void draw_view3d(const lab::Lab& lab, UiState& ui) {
       }
       std::vector<Vec3> rim;
       for (const auto& n : noses) rim.push_back(L * n);
-      polyline(dl, pr, rim, with_alpha(colour::kCone, 220), 1.5f * s, true);
+      polyline(dl, pr, rim, colour::kCone, 1.5f * s, true);
       for (std::size_t i = 0; i < noses.size(); i += 12) line(dl, pr, Vec3::Zero(), L * noses[i], with_alpha(colour::kCone, 90), 1.0f);
     }
     // The circle of noses with the estimated pitch, and its cut points with the cone.
@@ -210,7 +231,8 @@ void draw_view3d(const lab::Lab& lab, UiState& ui) {
     for (int i = 0; i < ca.candidates.count; ++i)
       dot(dl, pr, L * ca.candidates.C_nav_body[i].col(0), IM_COL32(250, 220, 80, 255), 5.0f * s,
           i == 0 ? "1" : "2");
-    dot(dl, pr, L * ca.unique_C_nav_body.col(0), IM_COL32(255, 255, 255, 255), 6.5f * s, "unique");
+    // Unlabelled: the true nose arrow ends beside it; the legend names the white dot.
+    dot(dl, pr, L * ca.unique_C_nav_body.col(0), IM_COL32(255, 255, 255, 255), 6.5f * s);
   }
 
   // Body axes: truth solid, estimate dashed.
@@ -232,7 +254,7 @@ void draw_view3d(const lab::Lab& lab, UiState& ui) {
     arrow(dl, pr, Vec3::Zero(), T_tip, colour::kEarth, w, "T");
     arrow(dl, pr, Vec3::Zero(), m_tip, colour::kReading, w, "m");
     arrow(dl, pr, T_tip, T_tip + dT_true_nav, colour::kHardIron, w, "dT");
-    dot(dl, pr, dT_est_tip, colour::kFilter, 4.5f * s, "dT est.");
+    dot(dl, pr, dT_est_tip, colour::kFilter, 4.5f * s, "dT est.", true);
   }
   // 3-sigma ellipsoid of dT: principal axes of P_dTdT, shown through the true attitude.
   if (ui.show_uncertainty) {
@@ -268,7 +290,9 @@ void draw_view3d(const lab::Lab& lab, UiState& ui) {
     }
   }
 
-  legend(dl, ImVec2(origin.x + 8 * s, origin.y + 6 * s), s);
+  // The legend only where it fits above the info line (small or scaled-up windows skip it).
+  const float legend_h = std::size(kLegend) * (ImGui::GetFontSize() + 2 * s) + 6 * s;
+  if (ui.show_legend && legend_h <= scene_size.y) legend(dl, ImVec2(origin.x + 8 * s, origin.y + 6 * s), s);
   char info[160];
   std::snprintf(info, sizeof info, "t = %.2f s   heading: true %.1f, est. %.1f deg   drag: orbit, wheel: zoom",
                 sim.time_s(), deg(snap.euler_true.yaw_rad), deg(snap.euler_est.yaw_rad));

@@ -124,7 +124,8 @@ void draw_plot(const lab::History& h, const PlotSpec& spec, UiState& ui, ImVec2 
     dl->AddLine(ImVec2(px, a0.y), ImVec2(px, a1.y), grid);
     char buf[32];
     std::snprintf(buf, sizeof buf, "%gs", tv);
-    dl->AddText(ImVec2(px - 0.5f * ImGui::CalcTextSize(buf).x, a1.y + 1), label, buf);
+    const float tw = ImGui::CalcTextSize(buf).x;
+    dl->AddText(ImVec2(std::min(px - 0.5f * tw, p1.x - tw), a1.y + 1), label, buf);  // last one stays inside
   }
   dl->PushClipRect(a0, a1, true);
   // Bands as column rectangles, then lines as min/max polylines.

@@ -29,6 +29,13 @@ void apply_tag(Apply a) {
                                         : "restart: the run starts again from t = 0");
 }
 
+void same_line_if_fits(const char* next_label) {
+  const ImGuiStyle& st = ImGui::GetStyle();
+  const float need = ImGui::GetFrameHeight() + st.ItemInnerSpacing.x + ImGui::CalcTextSize(next_label, nullptr, true).x;
+  const float right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
+  if (ImGui::GetItemRectMax().x + st.ItemSpacing.x + need <= right) ImGui::SameLine();
+}
+
 float value_width() { return ImGui::GetContentRegionAvail().x - ImGui::GetFontSize() * 8.2f; }
 
 namespace {

@@ -56,6 +56,10 @@ bool slider(UiState& ui, const char* label, double& v, double lo, double hi, con
 bool slider_int(UiState& ui, const char* label, int& v, int lo, int hi, Apply a, const char* tooltip = nullptr);
 bool checkbox(UiState& ui, const char* label, bool& v, Apply a, const char* tooltip = nullptr);
 
+// SameLine() when a checkbox or radio button labelled `next_label` still fits on the current
+// line, so toolbars wrap instead of running off a narrow (or scaled-up) window.
+void same_line_if_fits(const char* next_label);
+
 // Text in a colour, wrapped to the window.
 void wrapped_coloured(ImU32 c, const char* text);
 void help_marker(const char* text);

@@ -32,6 +32,7 @@ struct UiState {
   bool show_fields = true;
   bool show_uncertainty = true;
   bool show_unobservable = true;
+  bool show_legend = true;
   float plot_window_s = 30.0f;     // time span shown by every plot
   bool plot_follow = true;         // window ends at the current time
   RightTab right_tab = RightTab::kLesson;
