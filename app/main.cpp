@@ -8,6 +8,7 @@
 #include <ctime>
 #include <iostream>
 #include <stdexcept>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,7 @@ struct Options {
   std::string tab = "lesson";
   std::string cone = "compensated";
   float ui_scale = 1.0f;
+  float window_s = 30.0f;
 };
 
 struct UsageError : std::runtime_error {
@@ -59,10 +61,11 @@ options:
   --scenario FILE     a scenario JSON file
   --set key=value     override one setting (e.g. magnetometer.hard_iron_uT=[0,30,0])
   --speed X           playback speed, 0.1 to 50 (default 1)
-  --paused            start paused (the window starts paused anyway; headless plays)
+  --paused            start paused (by default the run plays from the first frame)
   --advance S         run S simulated seconds before the first frame
   --tab NAME          side panel: lesson, observability or filter
   --cone READING      cone from the raw or the compensated reading
+  --window S          time window of the plots, 1 to 120 s (default 30)
   --ui-scale F        UI zoom, 0.6 to 2.5 (Ctrl + and Ctrl - in the app)
   --size WxH          window size (default 1280x720)
   --headless          render offscreen (needs a display: run under xvfb-run)
@@ -77,7 +80,11 @@ double number(const std::string& opt, const std::string& v, double lo, double hi
   char* end = nullptr;
   const double x = std::strtod(v.c_str(), &end);
   if (v.empty() || *end != '\0' || !(x >= lo && x <= hi))
-    throw UsageError(opt + ": expected a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + v + "'");
+  {
+    std::ostringstream os;
+    os << opt << ": expected a number in [" << lo << ", " << hi << "], got '" << v << "'";
+    throw UsageError(os.str());
+  }
   return x;
 }
 
@@ -99,6 +106,7 @@ Options parse(int argc, char** argv) {
     else if (a == "--advance") o.advance_s = number(a, value(), 0, 1e7);
     else if (a == "--speed") o.speed = number(a, value(), 0.1, 50);
     else if (a == "--paused") o.paused = true;
+    else if (a == "--window") o.window_s = static_cast<float>(number(a, value(), 1, 120));
     else if (a == "--ui-scale") o.ui_scale = static_cast<float>(number(a, value(), 0.6, 2.5));
     else if (a == "--tab") {
       o.tab = value();
@@ -201,7 +209,7 @@ int main(int argc, char** argv) {
   else if (!opt.preset.empty() && opt.sets.empty()) lab.load_preset(opt.preset);
   lab.set_speed(opt.speed);
   if (opt.advance_s > 0.0) lab.run_until(opt.advance_s);
-  if (opt.headless && !opt.paused) lab.set_playing(true);
+  if (!opt.paused) lab.set_playing(true);
   if (!opt.screenshot.empty() && !platform::png_writable(opt.screenshot)) {
     std::cerr << "magcone: cannot write " << opt.screenshot << "\n";
     return 3;
@@ -226,6 +234,7 @@ int main(int argc, char** argv) {
                                             : gui::RightTab::kLesson;
   ui.tab_request = true;
   ui.cone_reading = opt.cone == "raw" ? ConeReading::kRaw : ConeReading::kCompensated;
+  ui.plot_window_s = opt.window_s;
 
   int frame = 0, gl_errors = 0;
   std::vector<double> cpu_ms, proc_ms, wall_ms;
