@@ -6,7 +6,6 @@ if(MAGCONE_BUILD_CLI)
 endif()
 
 # The app-state layer (no GL, no ImGui): Lab, History, the embedded presets.
-set(MAGCONE_PRESET_ORDER static spin-z-level spin-x spin-x-field-aid tumble rest-spin-tumble)
 set(MAGCONE_PRESETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/presets.cpp)
 file(GLOB MAGCONE_PRESET_FILES CONFIGURE_DEPENDS ${MAGCONE_ASSETS_DIR}/scenarios/*.json)
 add_custom_command(

@@ -20,6 +20,20 @@ TEST(PaperClaims, AtRestOnlyTheSumIsSeenAndTheHardIronIsNotRecovered) {
   EXPECT_FALSE(s.converged);
 }
 
+// What the "Inside the filter" heat map shows: along the spin axis the filter knows only
+// T_x + dT_x, so P correlates T_x and dT_x almost perfectly negatively; across the axis
+// the two separate and the correlation is far weaker.
+TEST(PaperClaims, SpinAboutBodyXCorrelatesTxAndDTxNegatively) {
+  Simulation sim(load_preset("spin-x"));
+  while (sim.time_s() < 20.0 && sim.step()) {
+  }
+  const StateMat& P = sim.estimator().mag().P();
+  auto corr = [&P](int i, int j) { return P(i, j) / std::sqrt(P(i, i) * P(j, j)); };
+  EXPECT_LT(corr(state::kEarthField + 0, state::kHardIron + 0), -0.99);
+  EXPECT_GT(corr(state::kEarthField + 1, state::kHardIron + 1), -0.9);
+  EXPECT_GT(corr(state::kEarthField + 2, state::kHardIron + 2), -0.9);
+}
+
 TEST(PaperClaims, SpinAboutBodyXIsRankFiveWithDirectionXMinusX) {
   const Scenario sc = load_preset("spin-x");
   Simulation sim(sc);

@@ -1,0 +1,202 @@
+// Synthetic mouse and keyboard on the real ImGui widgets of the app (gui::draw_app), with
+// no GL: a slider dragged with the mouse changes the Lab's edited and running scenario
+// (live, time kept), a restart slider restarts the run, the play button and the space key
+// toggle playing, a drag in the 3D view orbits the camera, a tab click switches the tab.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "imgui_harness.hpp"
+
+namespace {
+
+using magcone::test::describe;
+using magcone::test::ImGuiApp;
+using magcone::test::glfw_key::kSpace;
+using magcone::test::glfw_key::kTab;
+
+float cx(const magcone::gui::ItemRect& r) { return 0.5f * (r.x0 + r.x1); }
+float cy(const magcone::gui::ItemRect& r) { return 0.5f * (r.y0 + r.y1); }
+
+// A usable, on-screen rectangle inside the given horizontal band of the 1280x720 display.
+void expect_on_screen(const magcone::gui::ItemRect& r, float x_lo, float x_hi) {
+  EXPECT_GT(r.x1 - r.x0, 20.0f) << describe(r);
+  EXPECT_GT(r.y1 - r.y0, 5.0f) << describe(r);
+  EXPECT_GE(r.x0, x_lo) << describe(r);
+  EXPECT_LE(r.x1, x_hi) << describe(r);
+  EXPECT_GE(r.y0, 0.0f) << describe(r);
+  EXPECT_LE(r.y1, 720.0f) << describe(r);
+}
+
+TEST(GuiMouse, DraggingHardIronXSliderAppliesLive) {
+  ImGuiApp app;
+  ASSERT_TRUE(app.lab.load_preset("spin-x"));
+  app.lab.run_until(2.0);
+  const double t_before = app.lab.sim().time_s();
+  const unsigned run_before = app.lab.run_id();
+  const magcone::Vec3 hi_before = app.lab.running().magnetometer.hard_iron_uT;
+  ASSERT_LT(hi_before.x(), 50.0);
+  app.frames(2);
+  const auto r = app.rect("hard iron x");
+  expect_on_screen(r, 0.0f, 0.27f * 1280.0f + 1.0f);  // in the controls column
+  const float y = cy(r);
+
+  // Press at the left part: the value jumps to the left of the range (-100 .. 100 uT).
+  app.mouse_to(r.x0 + 0.1f * (r.x1 - r.x0), y);
+  app.mouse_down(true);
+  EXPECT_LT(app.lab.edited().magnetometer.hard_iron_uT.x(), -50.0) << "press at 10% of " << describe(r);
+  // Drag to near the right end over a few frames, then release.
+  for (int i = 1; i <= 5; ++i) app.mouse_to(r.x0 + (0.1f + 0.178f * i) * (r.x1 - r.x0), y);
+  app.mouse_to(r.x1 - 2.0f, y);
+  app.mouse_down(false);
+  app.frames(2);
+
+  const double x_edit = app.lab.edited().magnetometer.hard_iron_uT.x();
+  const double x_run = app.lab.running().magnetometer.hard_iron_uT.x();
+  EXPECT_GT(x_edit, 90.0);
+  EXPECT_LE(x_edit, 100.0);
+  EXPECT_DOUBLE_EQ(x_run, x_edit) << "the drag must reach the running scenario";
+  EXPECT_DOUBLE_EQ(app.lab.running().magnetometer.hard_iron_uT.y(), hi_before.y());
+  EXPECT_DOUBLE_EQ(app.lab.running().magnetometer.hard_iron_uT.z(), hi_before.z());
+  EXPECT_DOUBLE_EQ(app.lab.sim().time_s(), t_before) << "hard iron is live: no restart";
+  EXPECT_EQ(app.lab.run_id(), run_before);
+  EXPECT_FALSE(app.lab.message_is_error()) << app.lab.message();
+  EXPECT_NE(app.lab.message().find("on the fly"), std::string::npos) << app.lab.message();
+  // The simulated truth follows on the next step.
+  ASSERT_TRUE(app.lab.step_once());
+  EXPECT_NEAR(app.lab.sim().snapshot().hard_iron_body_true_uT.x(), x_run, 1e-9);
+}
+
+TEST(GuiMouse, DraggingInitialYawRestartsTheRun) {
+  ImGuiApp app;
+  ASSERT_TRUE(app.lab.load_preset("spin-x"));
+  app.lab.run_until(3.0);
+  const unsigned run_before = app.lab.run_id();
+  const double yaw_before = app.lab.running().motion.initial_euler_deg[0];
+  app.frames(2);
+  const auto r = app.rect("initial yaw");
+  expect_on_screen(r, 0.0f, 0.27f * 1280.0f + 1.0f);
+  app.drag(cx(r), cy(r), r.x0 + 0.9f * (r.x1 - r.x0), cy(r));
+  const double yaw = app.lab.running().motion.initial_euler_deg[0];
+  EXPECT_GT(yaw, yaw_before + 60.0) << "dragged right on " << describe(r);
+  EXPECT_GT(app.lab.run_id(), run_before);
+  EXPECT_LT(app.lab.sim().time_s(), 0.5) << "restart: back to t = 0";
+}
+
+TEST(GuiMouse, AidCheckboxTogglesTheFilterLive) {
+  ImGuiApp app;
+  ASSERT_TRUE(app.lab.load_preset("spin-x"));
+  app.lab.run_until(1.0);
+  const double t_before = app.lab.sim().time_s();
+  app.frames(2);
+  // The checkbox is below the fold of the controls column at 1280x720: scroll to it.
+  const auto hi = app.rect("hard iron x");
+  const auto r = app.scroll_to("|T| = B aid", cx(hi), cy(hi));
+  ASSERT_FALSE(app.lab.sim().estimator().mag().settings().field_aid.enabled);
+  app.click(r.x0 + 6.0f, cy(r));
+  EXPECT_TRUE(app.lab.edited().filter.field_aid.enabled) << "clicked at " << describe(r);
+  EXPECT_TRUE(app.lab.running().filter.field_aid.enabled);
+  EXPECT_TRUE(app.lab.sim().estimator().mag().settings().field_aid.enabled);
+  EXPECT_DOUBLE_EQ(app.lab.sim().time_s(), t_before);
+}
+
+TEST(GuiMouse, PlayButtonTogglesPlaying) {
+  ImGuiApp app;
+  app.frames(2);
+  ASSERT_FALSE(app.lab.playing());
+  const auto r = app.rect("play");
+  expect_on_screen(r, 0.0f, 0.27f * 1280.0f + 1.0f);
+  app.click(cx(r), cy(r));
+  EXPECT_TRUE(app.lab.playing()) << "clicked at " << describe(r);
+  const std::size_t s0 = app.lab.sim().samples();
+  for (int i = 0; i < 6; ++i) app.frame(true);  // 6 frames at 1/60 s, 1x, 100 Hz: 10 steps
+  EXPECT_EQ(app.lab.sim().samples(), s0 + 10);
+  app.click(cx(r), cy(r));
+  EXPECT_FALSE(app.lab.playing());
+  // A click beside the button does nothing.
+  app.click(cx(r), r.y1 + 60.0f);
+  EXPECT_FALSE(app.lab.playing());
+}
+
+TEST(GuiMouse, DraggingThe3DViewOrbitsTheCamera) {
+  ImGuiApp app;
+  app.frames(2);
+  const auto r = app.rect("view3d");
+  expect_on_screen(r, 0.27f * 1280.0f - 1.0f, 0.70f * 1280.0f + 1.0f);
+  const float az0 = app.ui.camera.azimuth_deg, el0 = app.ui.camera.elevation_deg;
+  const auto scenario_before = app.lab.scenario_json();
+  app.drag(cx(r), cy(r), cx(r) + 100.0f, cy(r) + 20.0f, 5);
+  // 0.4 deg per pixel: +100 px right -> azimuth -40 deg; +20 px down -> elevation +8 deg.
+  EXPECT_NEAR(app.ui.camera.azimuth_deg, az0 - 40.0f, 0.5f);
+  EXPECT_NEAR(app.ui.camera.elevation_deg, el0 + 8.0f, 0.5f);
+  EXPECT_EQ(app.lab.scenario_json(), scenario_before) << "the camera is UI state only";
+  // Moving without the button pressed does not orbit.
+  app.mouse_to(cx(r) - 80.0f, cy(r));
+  app.mouse_to(cx(r) + 80.0f, cy(r));
+  EXPECT_NEAR(app.ui.camera.azimuth_deg, az0 - 40.0f, 0.5f);
+}
+
+TEST(GuiMouse, ClickingATabSelectsIt) {
+  ImGuiApp app;
+  app.frames(2);
+  ASSERT_EQ(app.ui.right_tab, magcone::gui::RightTab::kLesson);
+  const auto obs = app.rect("tab Observability");
+  expect_on_screen(obs, 0.70f * 1280.0f - 1.0f, 1280.0f);
+  app.click(cx(obs), cy(obs));
+  app.frame();
+  EXPECT_EQ(app.ui.right_tab, magcone::gui::RightTab::kObservability) << describe(obs);
+  const auto filt = app.rect("tab Inside the filter");
+  app.click(cx(filt), cy(filt));
+  app.frame();
+  EXPECT_EQ(app.ui.right_tab, magcone::gui::RightTab::kInsideFilter) << describe(filt);
+}
+
+TEST(GuiKeyboard, SpaceTogglesPlaying) {
+  ImGuiApp app;
+  app.frames(2);
+  ASSERT_FALSE(app.lab.playing());
+  app.key_press(kSpace);
+  EXPECT_TRUE(app.lab.playing());
+  app.frames(3);  // holding nothing: no repeat
+  EXPECT_TRUE(app.lab.playing());
+  app.key_press(kSpace);
+  EXPECT_FALSE(app.lab.playing());
+}
+
+TEST(GuiKeyboard, DigitLoadsPresetAndTabCyclesTheSidePanel) {
+  ImGuiApp app;
+  app.frames(2);
+  app.key_press('3');
+  EXPECT_EQ(app.lab.preset_name(), "spin-x");
+  app.key_press('1');
+  EXPECT_EQ(app.lab.preset_name(), "static");
+  ASSERT_EQ(app.ui.right_tab, magcone::gui::RightTab::kLesson);
+  app.key_press(kTab);
+  app.frame();
+  EXPECT_EQ(app.ui.right_tab, magcone::gui::RightTab::kObservability);
+}
+
+TEST(GuiFrame, EveryPresetAndTabDrawsWithoutErrors) {
+  // draw_app on every preset and tab, with the history of a few seconds: ImGui asserts
+  // (begin/end mismatches, ID stack) would abort here; the widgets the tests aim at exist.
+  ImGuiApp app;
+  for (const char* preset : {"static", "spin-z-level", "spin-x", "spin-x-field-aid", "tumble", "rest-spin-tumble"}) {
+    SCOPED_TRACE(preset);
+    ASSERT_TRUE(app.lab.load_preset(preset));
+    app.lab.run_until(3.0);
+    for (auto tab : {magcone::gui::RightTab::kLesson, magcone::gui::RightTab::kObservability,
+                     magcone::gui::RightTab::kInsideFilter}) {
+      app.ui.right_tab = tab;
+      app.ui.tab_request = true;
+      app.rects.clear();
+      app.frames(2);
+      EXPECT_EQ(app.ui.right_tab, tab);
+      for (const char* label : {"hard iron x", "play", "speed", "view3d", "time window", "Q (q)", "R (sigma)",
+                                "|T| = B aid", "tab Lesson", "tab Observability", "tab Inside the filter"})
+        EXPECT_TRUE(app.rects.count(label)) << label;
+    }
+  }
+  EXPECT_GT(ImGui::GetDrawData()->TotalVtxCount, 1000);
+}
+
+}  // namespace

@@ -1,0 +1,356 @@
+// The app-state layer (magcone::lab::Lab) without pixels: an edit of edited() reaches the
+// core scenario the running Simulation uses, live or by a restart as classified; invalid
+// edits, bad JSON, unknown presets and unwritable files leave the run untouched; the run
+// controls (speed, play, advance) and the plot history behave as documented.
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "magcone/io/scenario_io.hpp"
+#include "magcone/lab/lab.hpp"
+#include "magcone/lab/presets.hpp"
+
+namespace {
+
+using magcone::lab::ChangeKind;
+using magcone::lab::Lab;
+using magcone::lab::Series;
+namespace fs = std::filesystem;
+
+std::string json_of(const magcone::Scenario& s) { return magcone::io::scenario_to_string(s); }
+
+// A lab on a named preset, paused at t = 0 (Lab starts on the first sample).
+Lab lab_on(const std::string& preset) {
+  Lab lab;
+  EXPECT_TRUE(lab.load_preset(preset)) << lab.message();
+  return lab;
+}
+
+TEST(LabEdit, HardIronIsLiveAndReachesTheSimulation) {
+  Lab lab = lab_on("spin-x");
+  lab.run_until(2.0);
+  const double t_before = lab.sim().time_s();
+  const unsigned run_before = lab.run_id();
+  const std::size_t hist_before = lab.history().size();
+  ASSERT_NEAR(t_before, 2.0, 0.02);
+  const double x_before = lab.running().magnetometer.hard_iron_uT.x();
+
+  lab.edited().magnetometer.hard_iron_uT.x() = x_before + 40.0;
+  EXPECT_EQ(lab.classify(), ChangeKind::kLive);
+  EXPECT_EQ(lab.edited_changed(), ChangeKind::kLive) << lab.message();
+  EXPECT_FALSE(lab.message_is_error()) << lab.message();
+  EXPECT_DOUBLE_EQ(lab.running().magnetometer.hard_iron_uT.x(), x_before + 40.0);
+  EXPECT_DOUBLE_EQ(lab.sim().time_s(), t_before) << "a live change must not reset the time";
+  EXPECT_EQ(lab.run_id(), run_before);
+  EXPECT_EQ(lab.history().size(), hist_before) << "a live change must keep the history";
+  EXPECT_EQ(lab.classify(), ChangeKind::kNone);
+
+  // The truth the sensors use follows from the next step on.
+  ASSERT_TRUE(lab.step_once());
+  EXPECT_NEAR(lab.sim().snapshot().hard_iron_body_true_uT.x(), x_before + 40.0, 1e-9);
+  EXPECT_GT(lab.sim().time_s(), t_before);
+  EXPECT_NEAR(lab.history().series(Series::kHardIronTrueXuT).back(), x_before + 40.0, 1e-3);
+}
+
+TEST(LabEdit, MotionRateRestartsTheRun) {
+  Lab lab = lab_on("spin-x");
+  lab.run_until(3.0);
+  ASSERT_GT(lab.history().size(), 100u);
+  const unsigned run_before = lab.run_id();
+  auto& seg = lab.edited().motion.segments.at(0);
+  const double rate_before = seg.rate_deg_s;
+  seg.rate_deg_s = rate_before + 45.0;
+  EXPECT_EQ(lab.classify(), ChangeKind::kRestart);
+  EXPECT_EQ(lab.edited_changed(), ChangeKind::kRestart) << lab.message();
+  EXPECT_DOUBLE_EQ(lab.running().motion.segments.at(0).rate_deg_s, rate_before + 45.0);
+  EXPECT_DOUBLE_EQ(lab.sim().time_s(), 0.0) << "restart: back to the first sample";
+  EXPECT_EQ(lab.sim().samples(), 1u);
+  EXPECT_EQ(lab.history().size(), 1u) << "restart: the history holds only the first sample";
+  EXPECT_EQ(lab.run_id(), run_before + 1);
+  EXPECT_EQ(lab.preset_name(), "") << "an edited run is no longer the preset";
+  // The new motion is what the truth follows: 1 s at 75 deg/s about x.
+  lab.run_until(1.0);
+  EXPECT_NEAR(std::abs(lab.sim().snapshot().rate_body_true_rad_s.x()) * 180.0 / M_PI, rate_before + 45.0, 0.5);
+}
+
+TEST(LabEdit, RestartKeepsPlaying) {
+  Lab lab = lab_on("static");
+  lab.set_playing(true);
+  lab.edited().seed = 4242;
+  EXPECT_EQ(lab.edited_changed(), ChangeKind::kRestart);
+  EXPECT_TRUE(lab.playing());
+  EXPECT_EQ(lab.running().seed, 4242u);
+}
+
+class LabInvalidEdit : public ::testing::TestWithParam<int> {};
+
+TEST_P(LabInvalidEdit, IsRejectedAndTheRunGoesOn) {
+  Lab lab = lab_on("spin-x");
+  lab.run_until(1.0);
+  const std::string running_before = json_of(lab.running());
+  const double t_before = lab.sim().time_s();
+  const unsigned run_before = lab.run_id();
+  std::string field;
+  switch (GetParam()) {
+    case 0: lab.edited().duration_s = -1.0; field = "duration_s"; break;
+    case 1: lab.edited().gyro.rate_hz = 0.0; field = "rate_hz"; break;
+    case 2: lab.edited().magnetometer.noise_uT = -0.5; field = "noise_uT"; break;  // a live field
+  }
+  EXPECT_EQ(lab.edited_changed(), ChangeKind::kNone);
+  EXPECT_TRUE(lab.message_is_error());
+  EXPECT_NE(lab.message().find(field), std::string::npos) << "message: " << lab.message();
+  EXPECT_EQ(json_of(lab.running()), running_before);
+  EXPECT_DOUBLE_EQ(lab.sim().time_s(), t_before);
+  EXPECT_EQ(lab.run_id(), run_before);
+  EXPECT_NE(json_of(lab.edited()), running_before) << "the bad edit is kept for the user to fix";
+  lab.revert_edit();
+  EXPECT_EQ(json_of(lab.edited()), running_before);
+}
+INSTANTIATE_TEST_SUITE_P(Fields, LabInvalidEdit, ::testing::Values(0, 1, 2));
+
+TEST(LabEdit, FieldAidToggledLiveRaisesTheAidedRankOnSpinX) {
+  Lab lab = lab_on("spin-x");
+  ASSERT_FALSE(lab.running().filter.field_aid.enabled);
+  lab.run_until(5.0);
+  const auto& obs0 = lab.sim().observability();
+  ASSERT_TRUE(obs0.valid);
+  EXPECT_EQ(obs0.rank, 5) << "spin about one axis: one weak direction unobservable";
+  EXPECT_EQ(obs0.rank_aided, 5) << "without the aid the aided rank is the plain one";
+  EXPECT_FALSE(lab.sim().estimator().mag().settings().field_aid.enabled);
+  EXPECT_EQ(lab.history().series(Series::kRankAided).back(), 5.0f);
+
+  const double t_before = lab.sim().time_s();
+  lab.edited().filter.field_aid.enabled = true;
+  EXPECT_EQ(lab.edited_changed(), ChangeKind::kLive) << lab.message();
+  EXPECT_DOUBLE_EQ(lab.sim().time_s(), t_before);
+  EXPECT_TRUE(lab.sim().estimator().mag().settings().field_aid.enabled);
+  lab.run_until(t_before + 1.0);  // several observability evaluations (every 0.1 s)
+  const auto& obs1 = lab.sim().observability();
+  EXPECT_EQ(obs1.rank, 5) << "the motion's rank does not change";
+  EXPECT_EQ(obs1.rank_aided, 6) << "|T| = B closes the last direction";
+  EXPECT_EQ(lab.history().series(Series::kRankAided).back(), 6.0f);
+  EXPECT_EQ(lab.history().series(Series::kRank).back(), 5.0f);
+
+  lab.edited().filter.field_aid.enabled = false;
+  EXPECT_EQ(lab.edited_changed(), ChangeKind::kLive);
+  lab.run_until(t_before + 2.0);
+  EXPECT_FALSE(lab.sim().estimator().mag().settings().field_aid.enabled);
+  EXPECT_EQ(lab.sim().observability().rank_aided, 5);
+}
+
+TEST(LabLoad, MalformedJsonIsRejectedNamingTheSource) {
+  Lab lab = lab_on("tumble");
+  lab.run_until(1.0);
+  const std::string before = json_of(lab.running());
+  const double t_before = lab.sim().time_s();
+  EXPECT_FALSE(lab.load_json("{\"duration_s\": 10,,", "my-broken-file.json"));
+  EXPECT_TRUE(lab.message_is_error());
+  EXPECT_NE(lab.message().find("my-broken-file.json"), std::string::npos) << lab.message();
+  EXPECT_EQ(json_of(lab.running()), before);
+  EXPECT_DOUBLE_EQ(lab.sim().time_s(), t_before);
+  EXPECT_EQ(lab.preset_name(), "tumble");
+}
+
+TEST(LabLoad, InvalidScenarioJsonIsRejected) {
+  Lab lab = lab_on("tumble");
+  const std::string before = json_of(lab.running());
+  EXPECT_FALSE(lab.load_json(R"({"duration_s": -5})", "negative.json"));
+  EXPECT_TRUE(lab.message_is_error());
+  EXPECT_NE(lab.message().find("negative.json"), std::string::npos) << lab.message();
+  EXPECT_EQ(json_of(lab.running()), before);
+}
+
+TEST(LabLoad, ValidJsonStartsANewRun) {
+  Lab lab = lab_on("tumble");
+  const unsigned run_before = lab.run_id();
+  EXPECT_TRUE(lab.load_json(R"({"name": "short", "duration_s": 7, "seed": 99})", "short.json")) << lab.message();
+  EXPECT_FALSE(lab.message_is_error());
+  EXPECT_EQ(lab.running().name, "short");
+  EXPECT_DOUBLE_EQ(lab.running().duration_s, 7.0);
+  EXPECT_EQ(lab.running().seed, 99u);
+  EXPECT_EQ(lab.run_id(), run_before + 1);
+  EXPECT_EQ(lab.preset_name(), "");
+}
+
+TEST(LabLoad, UnknownPresetIsRejected) {
+  Lab lab = lab_on("static");
+  const std::string before = json_of(lab.running());
+  EXPECT_FALSE(lab.load_preset("no-such-preset"));
+  EXPECT_TRUE(lab.message_is_error());
+  EXPECT_NE(lab.message().find("no-such-preset"), std::string::npos) << lab.message();
+  EXPECT_EQ(json_of(lab.running()), before);
+  EXPECT_EQ(lab.preset_name(), "static");
+}
+
+TEST(LabLoad, MissingFileIsRejectedNamingIt) {
+  Lab lab = lab_on("static");
+  const std::string before = json_of(lab.running());
+  EXPECT_FALSE(lab.load_file("/nonexistent-dir/scenario-xyz.json"));
+  EXPECT_TRUE(lab.message_is_error());
+  EXPECT_NE(lab.message().find("scenario-xyz.json"), std::string::npos) << lab.message();
+  EXPECT_EQ(json_of(lab.running()), before);
+}
+
+TEST(LabFile, SaveToUnwritablePathFails) {
+  Lab lab = lab_on("static");
+  EXPECT_FALSE(lab.save_file("/nonexistent-dir/sub/out.json"));
+  EXPECT_TRUE(lab.message_is_error());
+  EXPECT_NE(lab.message().find("out.json"), std::string::npos) << lab.message();
+}
+
+TEST(LabFile, SaveThenLoadRoundTrip) {
+  const fs::path path = fs::temp_directory_path() / ("magcone-app-roundtrip-" + std::to_string(::getpid()) + ".json");
+  Lab lab = lab_on("spin-x");
+  // Live and restart edits, so the saved scenario is not just a preset.
+  lab.edited().magnetometer.hard_iron_uT = magcone::Vec3(12.5, -33.0, 7.25);
+  lab.edited().filter.field_aid.enabled = true;
+  ASSERT_EQ(lab.edited_changed(), ChangeKind::kLive);
+  lab.edited().seed = 777;
+  lab.edited().motion.segments.at(0).rate_deg_s = 55.0;
+  ASSERT_EQ(lab.edited_changed(), ChangeKind::kRestart);
+  const std::string saved = lab.scenario_json();
+  ASSERT_TRUE(lab.save_file(path.string())) << lab.message();
+  EXPECT_FALSE(lab.message_is_error());
+
+  Lab other = lab_on("static");
+  ASSERT_NE(other.scenario_json(), saved);
+  ASSERT_TRUE(other.load_file(path.string())) << other.message();
+  EXPECT_EQ(other.scenario_json(), saved);
+  EXPECT_EQ(other.running().seed, 777u);
+  EXPECT_TRUE(other.running().filter.field_aid.enabled);
+  fs::remove(path);
+}
+
+TEST(LabRun, SpeedIsClamped) {
+  Lab lab = lab_on("static");
+  EXPECT_DOUBLE_EQ(lab.speed(), 1.0);
+  lab.set_speed(1000.0);
+  EXPECT_DOUBLE_EQ(lab.speed(), 50.0);
+  lab.set_speed(0.001);
+  EXPECT_DOUBLE_EQ(lab.speed(), 0.1);
+  lab.set_speed(-3.0);
+  EXPECT_DOUBLE_EQ(lab.speed(), 0.1);
+  lab.set_speed(2.5);
+  EXPECT_DOUBLE_EQ(lab.speed(), 2.5);
+  lab.set_speed(std::nan(""));
+  EXPECT_DOUBLE_EQ(lab.speed(), 2.5) << "NaN is ignored";
+}
+
+TEST(LabRun, AdvanceStepsOnlyWhilePlaying) {
+  Lab lab = lab_on("spin-x");  // 100 Hz gyro
+  const double rate = lab.running().gyro.rate_hz;
+  ASSERT_DOUBLE_EQ(rate, 100.0);
+  const std::size_t s0 = lab.sim().samples();
+  EXPECT_FALSE(lab.playing());
+  EXPECT_EQ(lab.advance(0.1), 0u);
+  EXPECT_EQ(lab.sim().samples(), s0);
+
+  lab.set_playing(true);
+  lab.set_speed(2.0);
+  EXPECT_EQ(lab.advance(0.1), static_cast<std::size_t>(std::lround(2.0 * 0.1 * rate)));  // 20
+  EXPECT_EQ(lab.sim().samples(), s0 + 20);
+  lab.set_speed(0.5);
+  // 0.5 * (1/60) * 100 = 0.833 steps a frame: the fraction carries over, 60 frames = 50 steps.
+  std::size_t total = 0;
+  for (int i = 0; i < 60; ++i) total += lab.advance(1.0 / 60.0);
+  EXPECT_NEAR(static_cast<double>(total), 50.0, 1.0);
+  lab.set_speed(10.0);
+  EXPECT_EQ(lab.advance(0.05), 50u);
+
+  lab.toggle_playing();
+  EXPECT_FALSE(lab.playing());
+  const std::size_t s1 = lab.sim().samples();
+  EXPECT_EQ(lab.advance(1.0), 0u);
+  EXPECT_EQ(lab.sim().samples(), s1);
+  EXPECT_EQ(lab.advance(-1.0), 0u);
+}
+
+TEST(LabRun, PlayingStopsAtTheEndAndRestartsOnPlay) {
+  Lab lab;
+  ASSERT_TRUE(lab.load_json(R"({"duration_s": 5, "seed": 3})", "five.json")) << lab.message();
+  lab.set_playing(true);
+  lab.set_speed(50.0);
+  std::size_t total = 0;
+  for (int i = 0; i < 20; ++i) total += lab.advance(0.25);
+  EXPECT_TRUE(lab.sim().done());
+  EXPECT_FALSE(lab.playing()) << "the run pauses at its end";
+  EXPECT_EQ(lab.sim().samples(), lab.sim().total_samples());
+  EXPECT_EQ(total + 1, lab.sim().total_samples());
+  const unsigned run = lab.run_id();
+  lab.set_playing(true);
+  EXPECT_TRUE(lab.playing());
+  EXPECT_EQ(lab.run_id(), run + 1) << "play at the end restarts";
+  EXPECT_DOUBLE_EQ(lab.sim().time_s(), 0.0);
+}
+
+TEST(LabRun, StepOncePausesAndRestartGoesBackToZero) {
+  Lab lab = lab_on("tumble");
+  lab.set_playing(true);
+  const std::size_t s0 = lab.sim().samples();
+  EXPECT_TRUE(lab.step_once());
+  EXPECT_FALSE(lab.playing());
+  EXPECT_EQ(lab.sim().samples(), s0 + 1);
+  lab.run_until(2.0);
+  const unsigned run = lab.run_id();
+  lab.restart();
+  EXPECT_DOUBLE_EQ(lab.sim().time_s(), 0.0);
+  EXPECT_EQ(lab.history().size(), 1u);
+  EXPECT_EQ(lab.run_id(), run + 1);
+}
+
+TEST(LabHistory, GrowsWithNonDecreasingTime) {
+  Lab lab = lab_on("rest-spin-tumble");
+  EXPECT_EQ(lab.history().size(), 1u);
+  std::size_t last = lab.history().size();
+  for (double t = 1.0; t <= 10.0; t += 1.0) {
+    lab.run_until(t);
+    EXPECT_GT(lab.history().size(), last) << "at t = " << t;
+    last = lab.history().size();
+  }
+  const auto& ts = lab.history().t_s();
+  ASSERT_EQ(ts.size(), lab.history().size());
+  for (std::size_t i = 1; i < ts.size(); ++i) ASSERT_LE(ts[i - 1], ts[i]) << "at " << i;
+  EXPECT_NEAR(ts.back(), lab.sim().time_s(), 1e-3);
+  EXPECT_FLOAT_EQ(ts[0], 0.0f);
+  for (int k = 0; k < magcone::lab::kSeriesCount; ++k)
+    EXPECT_EQ(lab.history().series(static_cast<Series>(k)).size(), ts.size()) << "series " << k;
+}
+
+TEST(LabHistory, RingKeepsTheLastSpan) {
+  magcone::lab::LabSettings settings;
+  settings.history.span_s = 5.0;
+  Lab lab(settings);
+  ASSERT_TRUE(lab.load_preset("spin-x"));
+  lab.run_until(12.0);
+  const auto& ts = lab.history().t_s();
+  EXPECT_EQ(ts.size(), ts.capacity());
+  EXPECT_NEAR(ts.back() - ts[0], 5.0, 0.02);
+  for (std::size_t i = 1; i < ts.size(); ++i) ASSERT_LE(ts[i - 1], ts[i]);
+}
+
+TEST(LabPresets, EveryPresetLoadsAndRuns) {
+  const auto& presets = magcone::lab::embedded_presets();
+  ASSERT_EQ(presets.size(), 6u);
+  const char* expected[] = {"static", "spin-z-level", "spin-x", "spin-x-field-aid", "tumble", "rest-spin-tumble"};
+  Lab lab;
+  EXPECT_EQ(lab.preset_name(), "rest-spin-tumble") << "the default preset";
+  for (std::size_t i = 0; i < presets.size(); ++i) {
+    SCOPED_TRACE(presets[i].name);
+    EXPECT_STREQ(presets[i].name, expected[i]);
+    ASSERT_TRUE(lab.load_preset(presets[i].name)) << lab.message();
+    EXPECT_FALSE(lab.message_is_error());
+    EXPECT_EQ(lab.preset_name(), presets[i].name);
+    EXPECT_EQ(lab.running().name, presets[i].name);
+    EXPECT_EQ(json_of(lab.edited()), json_of(lab.running()));
+    EXPECT_EQ(lab.classify(), ChangeKind::kNone);
+    lab.run_until(1.0);
+    EXPECT_NEAR(lab.sim().time_s(), 1.0, lab.sim().dt_s());
+    EXPECT_TRUE(std::isfinite(lab.sim().snapshot().P_trace_uT2));
+  }
+}
+
+}  // namespace
