@@ -62,8 +62,12 @@ void draw_observability(const lab::Lab& lab, UiState& ui) {
   ImGui::TextWrapped("%s", observability_sentence(r).c_str());
   if (aided && r.rank_aided > r.rank)
     wrapped_coloured(colour::kFilter, "The aid adds the field magnitude: the direction along T becomes observable.");
-  ImGui::TextDisabled("Window: %d instants; threshold s_th = %.3g (%.2f deg of turn)", r.window_samples,
-                      r.threshold_sv, r.threshold_deg);
+  {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "Window: %d instants; threshold s_th = %.3g (%.2f deg of turn)", r.window_samples,
+                  r.threshold_sv, r.threshold_deg);
+    wrapped_coloured(ImGui::GetColorU32(ImGuiCol_TextDisabled), buf);
+  }
 
   // Singular values on a log axis, with the threshold line.
   const ImVec2 p0 = ImGui::GetCursorScreenPos();

@@ -102,7 +102,10 @@ void draw_plot(const lab::History& h, const PlotSpec& spec, UiState& ui, ImVec2 
     y_lo = mid - 0.55f * span;
     y_hi = mid + 0.55f * span;
   }
-  auto y_of = [&](float v) { return a1.y - (std::clamp(v, y_lo, y_hi) - y_lo) / (y_hi - y_lo) * ah; };
+  // The data keep below the legend's band at the top, so the legend never hides a line.
+  const float legend_h = fs + 4 * s;
+  const float ah_data = ah > 3.0f * legend_h ? ah - legend_h : ah;
+  auto y_of = [&](float v) { return a1.y - (std::clamp(v, y_lo, y_hi) - y_lo) / (y_hi - y_lo) * ah_data; };
 
   // Grid and tick labels.
   const ImU32 grid = IM_COL32(50, 54, 64, 255), label = IM_COL32(160, 160, 170, 255);
