@@ -8,9 +8,14 @@
 namespace magcone::platform {
 
 bool png_writable(const std::string& path) {
+  // Probe by opening for append; a file the probe created is removed again, so a run that
+  // fails later (no display) leaves no empty PNG behind.
+  std::FILE* existing = std::fopen(path.c_str(), "rb");
+  if (existing) std::fclose(existing);
   std::FILE* f = std::fopen(path.c_str(), "ab");
   if (!f) return false;
   std::fclose(f);
+  if (!existing) std::remove(path.c_str());
   return true;
 }
 
