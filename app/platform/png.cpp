@@ -21,7 +21,6 @@ bool png_writable(const std::string& path) {
 
 bool write_png(const std::string& path, const Image& image) {
   if (image.width <= 0 || image.height <= 0) return false;
-  stbi_write_png_compression_level = 9;
   return stbi_write_png(path.c_str(), image.width, image.height, 3, image.rgb.data(), image.width * 3) != 0;
 }
 

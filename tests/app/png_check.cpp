@@ -83,7 +83,8 @@ int main(int argc, char** argv) {
   }
   for (const auto& c : colours)
     if (!regions.count(c.region) && c.region != "all") return usage("--colour " + c.name + ": unknown region " + c.region);
-  regions["all"] = Region{0, 0, 1, 1, 0};
+  regions["all"] = Region{0, 0, 1, 1, 64};  // the whole image: never near-uniform
+  region_order.insert(region_order.begin(), "all");
 
   int w = 0, h = 0, n = 0;
   unsigned char* px = stbi_load(path.c_str(), &w, &h, &n, 3);
@@ -98,8 +99,6 @@ int main(int argc, char** argv) {
     *x0 = static_cast<int>(r.x0 * w), *x1 = static_cast<int>(r.x1 * w);
     *y0 = static_cast<int>(r.y0 * h), *y1 = static_cast<int>(r.y1 * h);
   };
-  region_order.insert(region_order.begin(), "all");
-  regions["all"].min_colours = 64;
   for (const auto& name : region_order) {
     const Region& r = regions[name];
     int x0, y0, x1, y1;

@@ -1,7 +1,6 @@
 // Controls panel: presets and files, run control, and the scenario's settings. Every widget
 // edits lab.edited(); a change is handed to Lab::edited_changed(), which applies it on the
 // fly or restarts the run (tags "live" / "restart" say which, before the user tries).
-#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -112,8 +111,8 @@ bool motion_section(UiState& ui, MotionSettings& m) {
   return changed;
 }
 
-// field_nav_uT: the running simulation's T_nav (from the numbers or from WMM2025).
-bool earth_section(UiState& ui, EarthFieldSettings& f, const Vec3& field_nav_uT) {
+// in_use: the running scenario's field, already resolved by the Simulation (numbers or WMM2025).
+bool earth_section(UiState& ui, EarthFieldSettings& f, const EarthFieldSettings& in_use) {
   bool changed = false;
   int src = f.source == FieldSource::kManual ? 0 : 1;
   if (ImGui::RadioButton("manual", &src, 0)) changed = true;
@@ -133,11 +132,10 @@ bool earth_section(UiState& ui, EarthFieldSettings& f, const Vec3& field_nav_uT)
     changed |= slider(ui, "altitude", f.altitude_m, -1000.0, 20000.0, "%.0f m", Apply::kRestart);
     changed |= slider(ui, "date", f.decimal_year, 2025.0, 2030.0, "%.2f yr", Apply::kRestart);
   }
-  const Vec3& T = field_nav_uT;
-  ImGui::TextDisabled("in use: B %.1f uT, I %.1f deg, D %.1f deg", T.norm(),
-                      deg(std::atan2(T.z(), std::hypot(T.x(), T.y()))), deg(std::atan2(T.y(), T.x())));
+  ImGui::TextDisabled("in use: B %.1f uT, I %.1f deg, D %.1f deg", in_use.magnitude_uT, in_use.inclination_deg,
+                      in_use.declination_deg);
   if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("the running field T_nav: magnitude, inclination (down) and declination (east)");
+    ImGui::SetTooltip("the running field: magnitude, inclination (down) and declination (east)");
   return changed;
 }
 
@@ -247,7 +245,7 @@ void draw_controls(lab::Lab& lab, UiState& ui) {
                       "gyro sample rate = filter step rate");
     changed |= slider(ui, "mag rate", s.magnetometer.rate_hz, 1.0, s.gyro.rate_hz, "%.0f Hz", Apply::kRestart, true);
   }
-  if (ImGui::CollapsingHeader("Earth field")) changed |= earth_section(ui, s.earth_field, lab.sim().field_nav_uT());
+  if (ImGui::CollapsingHeader("Earth field")) changed |= earth_section(ui, s.earth_field, lab.running().earth_field);
   if (ImGui::CollapsingHeader("Filter", ImGuiTreeNodeFlags_DefaultOpen)) {
     MagFilterSettings& f = s.filter;
     int prop = f.propagation == Propagation::kExact ? 0 : 1;
