@@ -203,8 +203,10 @@ TEST(ReplaySplitError, PureTiltErrorIsInclinationOnly) {
 TEST(ReplaySplitError, AgreesWithTwistAboutNavDownAndAngleBetweenOnRandomAttitudes) {
   Rng rng(42);
   for (int i = 0; i < 200; ++i) {
-    const Mat3 C_true = R_about(rng.normal3(1.0), rng.uniform(-kPi, kPi));
-    const Mat3 C_est = R_about(rng.normal3(1.0), rng.uniform(-kPi, kPi)) * C_true;
+    const Vec3 axis_true = rng.normal3(1.0);
+    const Mat3 C_true = R_about(axis_true, rng.uniform(-kPi, kPi));
+    const Vec3 axis_err = rng.normal3(1.0);
+    const Mat3 C_est = R_about(axis_err, rng.uniform(-kPi, kPi)) * C_true;
     const HeadingInclination e = split_error(C_est, C_true);
     const double twist = twist_about_nav_down(C_est * C_true.transpose());
     EXPECT_NEAR(wrap_pi(e.heading_rad - twist), 0.0, 1e-9) << i;
@@ -359,7 +361,12 @@ TEST(ReplayGyroBias, DetectDoesNotTakeASteadySpinForRest) {
                                                        << deg(r.gyro_bias.bias_rad_s.y()) << ", " << deg(r.gyro_bias.bias_rad_s.z())
                                                        << " deg/s over [" << r.gyro_bias.from_s << ", " << r.gyro_bias.to_s << "] s";
     EXPECT_EQ(r.dominant_case, ObservabilityCase::kSingleAxis) << name;
-    EXPECT_LT(r.hard_iron_est_uT.norm(), 100.0) << name;
+    // Across the spin axis dT is observable and right; along it only T + dT is seen, so
+    // that part wanders with the noise, but it is not blown up to thousands of uT.
+    const Vec3 axis = std::string(name) == "spin-x" ? Vec3::UnitX() : Vec3::UnitZ();
+    const Vec3 err = r.hard_iron_est_uT - sc.magnetometer.hard_iron_uT;
+    EXPECT_LT((err - err.dot(axis) * axis).norm(), 3.0) << name;
+    EXPECT_LT(r.hard_iron_est_uT.norm(), 500.0) << name;
   }
 }
 

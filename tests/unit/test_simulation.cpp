@@ -138,7 +138,9 @@ TEST(PaperClaims, HardIronMovesTheConeAndCompensationMovesItBack) {
   // The true nose lies on the compensated cone, not on the raw one.
   const Vec3 nose_true = s.C_nav_body_true.col(0);
   const double nose_angle = angle_between(nose_true, sim.field_nav_uT());
-  EXPECT_NEAR(fixed.cone.half_angle_rad, nose_angle, rad(0.3));
+  // One reading's noise (0.3 uT per axis against |T| = 50 uT) moves the half angle by
+  // about 0.35 deg (1 sigma): three sigma, plus a little for the dT estimate's error.
+  EXPECT_NEAR(fixed.cone.half_angle_rad, nose_angle, rad(1.2));
   EXPECT_GT(std::abs(raw.cone.half_angle_rad - nose_angle), rad(5.0));
   // The unique attitude from the compensated reading is the truth up to one reading's noise
   // (0.3 uT against a 20 uT horizontal field: about 1 deg); from the raw one it is off by

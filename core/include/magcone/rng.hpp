@@ -1,6 +1,7 @@
 // Seeded, platform-independent random numbers: xoshiro256** seeded by splitmix64, normal
 // deviates by Box-Muller. std::normal_distribution is not used because its output differs
-// between standard libraries (libstdc++ natively, libc++ under Emscripten).
+// between standard libraries (libstdc++ natively, libc++ under Emscripten). The native and
+// Wasm builds draw the same sequence (tests/web/cli_agreement.sh compares their outputs).
 #pragma once
 
 #include <cmath>
@@ -51,7 +52,14 @@ class Rng {
     return r * std::cos(2.0 * kPi * u2);
   }
 
-  Vec3 normal3(double sigma) { return Vec3(normal(), normal(), normal()) * sigma; }
+  // x, y, z drawn in that order (one statement each: the order of evaluation of function
+  // arguments differs between compilers, GCC natively and Clang under Emscripten).
+  Vec3 normal3(double sigma) {
+    const double x = normal();
+    const double y = normal();
+    const double z = normal();
+    return Vec3(x, y, z) * sigma;
+  }
 
  private:
   static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
