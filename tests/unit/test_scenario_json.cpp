@@ -976,7 +976,7 @@ TEST(SummaryJson, ConvergenceTimeIsNullUnlessConverged) {
   const Json j = io::summary_to_json(s);
   EXPECT_TRUE(j.at("heading_err_final_rms_deg").is_null());
   EXPECT_TRUE(j.at("nees_final_mean").is_null());
-  EXPECT_NO_THROW(Json::parse(j.dump()));
+  EXPECT_TRUE(Json::parse(j.dump()).is_object());
 }
 
 TEST(SummaryJson, UnobservableDirectionsOfAStaticRunAreSixVectorsWithPositiveLargestComponent) {
