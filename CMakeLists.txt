@@ -13,8 +13,14 @@ option(MAGCONE_BUILD_CLI "Build magcone-cli" ON)
 option(MAGCONE_BUILD_TESTS "Build the tests" ON)
 option(MAGCONE_BUILD_BENCH "Build magcone-bench (Google Benchmark)" ON)
 
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(nlohmann_json 3 REQUIRED)
+if(EMSCRIPTEN)
+  # The web build (CMake preset "wasm"): the page and the core's tests, no benchmark.
+  set(MAGCONE_BUILD_BENCH OFF CACHE BOOL "" FORCE)
+  include(web/cmake/wasm_deps.cmake)
+else()
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+  find_package(nlohmann_json 3 REQUIRED)
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
@@ -28,6 +34,9 @@ set(MAGCONE_PRESET_ORDER static spin-z-level spin-x spin-x-field-aid tumble rest
 
 add_subdirectory(core)
 add_subdirectory(app)
+if(EMSCRIPTEN)
+  add_subdirectory(web)
+endif()
 
 if(MAGCONE_BUILD_TESTS)
   enable_testing()

@@ -3,6 +3,10 @@ if(MAGCONE_BUILD_CLI)
   target_link_libraries(magcone-cli PRIVATE magcone_io)
   target_compile_definitions(magcone-cli PRIVATE
     MAGCONE_ASSETS_DIR="${MAGCONE_ASSETS_DIR}" MAGCONE_VERSION="${PROJECT_VERSION}")
+  if(EMSCRIPTEN)
+    # Under node, with the host's file system (NODERAWFS): the same command line as native.
+    target_link_options(magcone-cli PRIVATE -sNODERAWFS=1 -sALLOW_MEMORY_GROWTH=1 -sEXIT_RUNTIME=1)
+  endif()
 endif()
 
 # The app-state layer (no GL, no ImGui): Lab, History, the embedded presets.
@@ -20,7 +24,14 @@ target_include_directories(magcone_lab PUBLIC lab/include)
 target_link_libraries(magcone_lab PUBLIC magcone_io)
 
 option(MAGCONE_BUILD_APP "Build the GUI app magcone (Dear ImGui, GLFW, OpenGL)" ON)
-if(MAGCONE_BUILD_APP)
+if(MAGCONE_BUILD_APP AND EMSCRIPTEN)
+  # The web build compiles ImGui from source (web/cmake/wasm_deps.cmake); the page itself
+  # is web/CMakeLists.txt, over the same panels.
+  file(GLOB MAGCONE_GUI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gui/src/*.cpp)
+  add_library(magcone_gui ${MAGCONE_GUI_SOURCES})
+  target_include_directories(magcone_gui PUBLIC gui/include)
+  target_link_libraries(magcone_gui PUBLIC magcone_lab magcone_imgui)
+elseif(MAGCONE_BUILD_APP)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
   find_package(glfw3 3.3 REQUIRED)

@@ -1,3 +1,49 @@
+if(EMSCRIPTEN)
+  # The same unit, Lab and panel tests compiled to Wasm and run under node (the preset's
+  # CMAKE_CROSSCOMPILING_EMULATOR), with the host's file system for the assets and goldens.
+  file(GLOB MAGCONE_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+  add_executable(magcone-tests ${MAGCONE_UNIT_TESTS})
+  target_link_libraries(magcone-tests PRIVATE magcone_io GTest::gtest)
+  target_compile_definitions(magcone-tests PRIVATE
+    MAGCONE_ASSETS_DIR="${MAGCONE_ASSETS_DIR}"
+    MAGCONE_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
+    MAGCONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_executable(magcone-lab-tests app/test_lab.cpp)
+  target_link_libraries(magcone-lab-tests PRIVATE magcone_lab GTest::gtest)
+  add_executable(magcone-gui-input-tests app/test_gui_input.cpp)
+  target_link_libraries(magcone-gui-input-tests PRIVATE magcone_gui GTest::gtest)
+  foreach(t magcone-tests magcone-lab-tests magcone-gui-input-tests)
+    target_link_options(${t} PRIVATE -sNODERAWFS=1 -sALLOW_MEMORY_GROWTH=1 -sEXIT_RUNTIME=1)
+    add_test(NAME wasm.${t} COMMAND ${t})
+  endforeach()
+  set_tests_properties(wasm.magcone-tests wasm.magcone-lab-tests wasm.magcone-gui-input-tests
+                       PROPERTIES LABELS wasm TIMEOUT 600)
+
+  # Native against Wasm, with the native build of the same tree (scripts/test builds it
+  # first): the same numbers, and the CLI's run time ratio (a benchmark target).
+  set(MAGCONE_NATIVE_CLI "${PROJECT_SOURCE_DIR}/build/release/app/magcone-cli" CACHE FILEPATH
+      "Native magcone-cli to compare the Wasm build with")
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME wasm.native_agreement
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/native_vs_wasm.py
+                   ${MAGCONE_NATIVE_CLI} $<TARGET_FILE:magcone-cli> ${MAGCONE_ASSETS_DIR}/scenarios 2e-4)
+  set_tests_properties(wasm.native_agreement PROPERTIES LABELS wasm TIMEOUT 300)
+  add_test(NAME bench.wasm_cli_ratio
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/web/cli_speed_ratio.sh ${MAGCONE_NATIVE_CLI} $<TARGET_FILE:magcone-cli> 2.0)
+  set_tests_properties(bench.wasm_cli_ratio PROPERTIES LABELS bench RUN_SERIAL TRUE TIMEOUT 300)
+
+  # The page in headless chromium (web/tests/browser_test.mjs), screenshots in artifacts/.
+  set(MAGCONE_NPM_DIR "${PROJECT_SOURCE_DIR}/build/_deps/npm/node_modules" CACHE PATH "npm packages (scripts/deps)")
+  foreach(t load resize slider link bad_link files no_webgl)
+    add_test(NAME web.${t}
+             COMMAND node ${PROJECT_SOURCE_DIR}/web/tests/browser_test.mjs ${CMAKE_BINARY_DIR}/web
+                     ${CMAKE_BINARY_DIR}/artifacts ${t})
+    set_tests_properties(web.${t} PROPERTIES LABELS web TIMEOUT 180 RESOURCE_LOCK chromium
+                         ENVIRONMENT "NODE_PATH=${MAGCONE_NPM_DIR}")
+  endforeach()
+  return()
+endif()
+
 find_package(GTest REQUIRED)
 include(GoogleTest)
 

@@ -1,5 +1,5 @@
 // Golden outputs: every preset's summary and 1 Hz time series must match the files in
-// tests/golden (made by scripts/golden) within 1e-6 relative. A deliberate change of the
+// tests/golden (made by scripts/golden) within 1e-6 relative (2e-4 in the Wasm build). A deliberate change of the
 // numbers means regenerating them with scripts/golden and saying why in the commit.
 #include <filesystem>
 #include <fstream>
@@ -20,7 +20,16 @@ std::string read_file(const std::string& path) {
   return ss.str();
 }
 
-bool close(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(1.0, std::abs(b)); }
+// The goldens come from the native build. The Wasm build (Clang, musl's libm) rounds a few
+// last bits differently, and at rest the filter's unobservable T/dT split amplifies them to
+// ~1e-4 uT (tests/web/native_vs_wasm.py measures it), hence its wider tolerance.
+#ifdef __EMSCRIPTEN__
+constexpr double kTolerance = 2e-4;
+#else
+constexpr double kTolerance = 1e-6;
+#endif
+
+bool close(double a, double b) { return std::abs(a - b) <= kTolerance * std::max(1.0, std::abs(b)); }
 
 // Numbers within tolerance, everything else equal. Unobservable directions are skipped:
 // in a null space of dimension > 1 any basis is right (test_observability checks them).
