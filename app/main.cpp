@@ -25,6 +25,9 @@
 #include "magcone/lab/presets.hpp"
 #include "platform/platform.hpp"
 #include "platform/png.hpp"
+#ifdef __EMSCRIPTEN__
+#include "web_glue.hpp"
+#endif
 
 namespace {
 
@@ -235,6 +238,9 @@ int main(int argc, char** argv) {
   ui.tab_request = true;
   ui.cone_reading = opt.cone == "raw" ? ConeReading::kRaw : ConeReading::kCompensated;
   ui.plot_window_s = opt.window_s;
+#ifdef __EMSCRIPTEN__
+  web::attach(lab, ui, plat);
+#endif
 
   int frame = 0, gl_errors = 0;
   std::vector<double> cpu_ms, proc_ms, wall_ms;
@@ -245,6 +251,9 @@ int main(int argc, char** argv) {
     const std::clock_t c0 = std::clock();
     const double t0 = thread_cpu_ms();
     const auto w0 = std::chrono::steady_clock::now();
+#ifdef __EMSCRIPTEN__
+    web::before_frame();
+#endif
     for (const auto& path : plat.take_dropped_files()) lab.load_file(path);
     if (ui.font_rebuild_requested) {
       plat.set_ui_scale(ui.scale());
@@ -262,6 +271,9 @@ int main(int argc, char** argv) {
     proc_ms.push_back(1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC);
     wall_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count());
     ++frame;
+#ifdef __EMSCRIPTEN__
+    web::after_frame();
+#endif
     if (ui.quit_requested) return false;
     return !last_frame;
   });

@@ -45,6 +45,9 @@ class Platform {
   // Builds the font atlas for `scale` (monitor content scale x user zoom).
   void set_ui_scale(float scale);
   float content_scale() const;
+  // Browser only: sizes the canvas's backing store to its CSS box times the device pixel
+  // ratio (the window follows page resizes and zoom); returns true when the ratio changed.
+  bool follow_page_size();
   // Number of glGetError() codes raised since the last call.
   int gl_errors() const;
   std::vector<std::string> take_dropped_files();
@@ -56,6 +59,7 @@ class Platform {
   Image read_pixels() const;
   bool imgui_ready_ = false;
   float font_scale_ = 0.0f;
+  float last_dpr_ = 0.0f;
   std::string error_;
 };
 

@@ -8,6 +8,7 @@
 
 #ifdef __EMSCRIPTEN__
 #include <emscripten.h>
+#include <emscripten/html5.h>
 #define GLFW_INCLUDE_ES3
 #endif
 #include <GLFW/glfw3.h>
@@ -32,6 +33,16 @@ void on_glfw_error(int code, const char* text) {
 void on_drop(GLFWwindow*, int count, const char** paths) {
   for (int i = 0; i < count; ++i) g_dropped.emplace_back(paths[i]);
 }
+
+#ifdef __EMSCRIPTEN__
+// Emscripten 3.1.6's GLFW passes the browser's wheel deltas through: positive means down,
+// in pixels (about 100 per notch). Native GLFW reports notches, positive up; ImGui expects
+// that, so the page's wheel is converted before it reaches the backend.
+void on_browser_scroll(GLFWwindow* w, double dx_px, double dy_px) {
+  constexpr double kPixelsPerNotch = 100.0;
+  ImGui_ImplGlfw_ScrollCallback(w, -dx_px / kPixelsPerNotch, -dy_px / kPixelsPerNotch);
+}
+#endif
 
 void apply_style(float scale) {
   ImGuiStyle style;
@@ -99,6 +110,9 @@ bool Platform::init(const WindowOptions& o) {
     error_ = "cannot initialise the ImGui OpenGL 3 backend";
     return false;
   }
+#ifdef __EMSCRIPTEN__
+  glfwSetScrollCallback(w, on_browser_scroll);  // replaces the backend's, which it calls
+#endif
   imgui_ready_ = true;
   set_ui_scale(content_scale());
   return true;
@@ -106,11 +120,35 @@ bool Platform::init(const WindowOptions& o) {
 
 float Platform::content_scale() const {
   float x = 1.0f, y = 1.0f;
-#ifndef __EMSCRIPTEN__
+#ifdef __EMSCRIPTEN__
+  x = y = static_cast<float>(emscripten_get_device_pixel_ratio());
+#else
   if (window_) glfwGetWindowContentScale(static_cast<GLFWwindow*>(window_), &x, &y);
 #endif
   return std::max(0.5f, std::min(4.0f, std::max(x, y)));
 }
+
+#ifdef __EMSCRIPTEN__
+bool Platform::follow_page_size() {
+  // GLFW's window is the canvas's backing store, in device pixels: ImGui works in those
+  // pixels with fonts at the ratio's scale, and GLFW maps mouse positions into them. The CSS
+  // size comes from the page's stylesheet (GLFW clears inline sizes).
+  double css_w = 0, css_h = 0;
+  emscripten_get_element_css_size("#canvas", &css_w, &css_h);
+  const double dpr = emscripten_get_device_pixel_ratio();
+  const int w = std::max(1, static_cast<int>(std::lround(css_w * dpr)));
+  const int h = std::max(1, static_cast<int>(std::lround(css_h * dpr)));
+  int cur_w = 0, cur_h = 0;
+  GLFWwindow* win = static_cast<GLFWwindow*>(window_);
+  glfwGetWindowSize(win, &cur_w, &cur_h);
+  if (css_w > 0 && css_h > 0 && (w != cur_w || h != cur_h)) glfwSetWindowSize(win, w, h);
+  const bool changed = std::abs(static_cast<float>(dpr) - last_dpr_) > 1e-3f;
+  last_dpr_ = static_cast<float>(dpr);
+  return changed;
+}
+#else
+bool Platform::follow_page_size() { return false; }
+#endif
 
 void Platform::set_ui_scale(float scale) {
   if (std::abs(scale - font_scale_) < 1e-3f) return;

@@ -3,6 +3,10 @@
 
 #include <cstdio>
 
+#ifdef __EMSCRIPTEN__
+// No libstb for Wasm: the implementation is compiled here (natively it comes from -lstb).
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#endif
 #include <stb/stb_image_write.h>
 
 namespace magcone::platform {

@@ -68,7 +68,7 @@ void draw_status_bar(const lab::Lab& lab, const UiState& ui) {
   const std::string& msg = ui.notice.empty() ? lab.message() : ui.notice;
   if (!msg.empty()) {
     ImGui::SameLine();
-    ImGui::TextColored(to_vec4(lab.message_is_error() && ui.notice.empty() ? colour::kWarn : colour::kLive), "| %s",
+    ImGui::TextColored(to_vec4((ui.notice.empty() ? lab.message_is_error() : ui.notice_is_error) ? colour::kWarn : colour::kLive), "| %s",
                        msg.c_str());
   }
   ImGui::SameLine(ImGui::GetWindowWidth() - ImGui::CalcTextSize("F1: help").x - ImGui::GetStyle().WindowPadding.x);
@@ -90,8 +90,14 @@ void handle_shortcuts(lab::Lab& lab, UiState& ui) {
       ui.user_scale = std::max(0.6f, ui.user_scale / 1.15f);
       ui.font_rebuild_requested = true;
     }
-    if (pressed_char('S')) lab.save_file(ui.file_path);
-    if (pressed_char('O')) lab.load_file(ui.file_path);
+    if (pressed_char('S')) {
+      if (ui.browser_files) ui.file_requests.download = true;
+      else lab.save_file(ui.file_path);
+    }
+    if (pressed_char('O')) {
+      if (ui.browser_files) ui.file_requests.open_picker = true;
+      else lab.load_file(ui.file_path);
+    }
     return;
   }
   if (pressed(ImGuiKey_Space)) lab.toggle_playing();

@@ -271,7 +271,18 @@ void draw_controls(lab::Lab& lab, UiState& ui) {
     changed |= slider(ui, "fallback at", f.heading_fallback_sigma_deg, 0.1, 20.0, "%.1f deg", Apply::kLive, true,
                       "the fused heading uses the filter while its own 1-sigma is below this");
   }
-  if (ImGui::CollapsingHeader("File")) {
+  if (ui.browser_files && ImGui::CollapsingHeader("File and link", ImGuiTreeNodeFlags_DefaultOpen)) {
+    if (ImGui::Button("Copy link")) ui.file_requests.copy_link = true;
+    record_item(ui, "Copy link");
+    help_marker("the page's address carries this scenario: send it and it opens the same case");
+    ImGui::SameLine();
+    if (ImGui::Button("Download JSON")) ui.file_requests.download = true;
+    record_item(ui, "Download JSON");
+    ImGui::SameLine();
+    if (ImGui::Button("Open JSON...")) ui.file_requests.open_picker = true;
+    record_item(ui, "Open JSON...");
+    ImGui::TextDisabled("Ctrl+O / Ctrl+S; or drop a .json on the page");
+  } else if (!ui.browser_files && ImGui::CollapsingHeader("File")) {
     char buf[512];
     std::snprintf(buf, sizeof buf, "%s", ui.file_path.c_str());
     ImGui::SetNextItemWidth(-1.0f);

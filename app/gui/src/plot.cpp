@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <string>
 
 namespace magcone::gui {
 
@@ -102,6 +103,8 @@ void draw_plot(const lab::History& h, const PlotSpec& spec, UiState& ui, ImVec2 
     y_lo = mid - 0.55f * span;
     y_hi = mid + 0.55f * span;
   }
+  if (ui.plot_ranges) (*ui.plot_ranges)[spec.title] = PlotRange{y_lo, y_hi};
+  if (ui.item_rects) (*ui.item_rects)[std::string("plot ") + spec.title] = ItemRect{a0.x, a0.y, a1.x, a1.y};
   // The data keep below the legend's band at the top, so the legend never hides a line.
   const float legend_h = fs + 4 * s;
   const float ah_data = ah > 3.0f * legend_h ? ah - legend_h : ah;

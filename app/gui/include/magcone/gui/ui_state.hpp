@@ -23,6 +23,19 @@ struct ItemRect {
   float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
 };
 
+// The y range a plot was last drawn with, recorded by title when a test asks for it.
+struct PlotRange {
+  float y_lo = 0, y_hi = 0;
+};
+
+// Scenario files: natively a path field; in the browser the page sets browser_files and
+// carries out these requests after the frame (a download, the file picker, the clipboard).
+struct FileRequests {
+  bool download = false;
+  bool open_picker = false;
+  bool copy_link = false;
+};
+
 struct UiState {
   Camera camera;
   ConeReading cone_reading = ConeReading::kCompensated;
@@ -44,9 +57,13 @@ struct UiState {
   bool show_help = false;
   bool quit_requested = false;
   std::string file_path = "scenario.json";
-  std::string notice;              // a transient line from the platform (e.g. file dropped)
+  bool browser_files = false;
+  FileRequests file_requests;
+  std::string notice;              // a line from the platform (e.g. file dropped, link copied)
+  bool notice_is_error = false;
   // Test seam: when non-null, labelled widgets record their rectangles here.
   std::map<std::string, ItemRect>* item_rects = nullptr;
+  std::map<std::string, PlotRange>* plot_ranges = nullptr;
 
   float scale() const { return dpi_scale * user_scale; }
 };

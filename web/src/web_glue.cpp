@@ -1,0 +1,188 @@
+// Browser glue (web_glue.hpp). The page script (web/shell.html) owns the DOM: it decodes the
+// URL hash into Module.magconeLink = {json, error}, and provides magconeSetHash(json),
+// magconeDownload(name, json), magconeOpenPicker(), magconeCopyLink(json),
+// magconeShowMessage(text) and magconeFirstFrame(). This file calls those and exports the
+// C functions the page calls back.
+#include "web_glue.hpp"
+
+#include <emscripten.h>
+
+#include <cctype>
+#include <cstdint>
+#include <cstdlib>
+#include <map>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "magcone/conventions.hpp"
+
+namespace magcone::web {
+
+namespace {
+
+struct Attached {
+  lab::Lab* lab = nullptr;
+  gui::UiState* ui = nullptr;
+  platform::Platform* plat = nullptr;
+  std::map<std::string, gui::ItemRect> rects;
+  std::map<std::string, gui::PlotRange> plot_ranges;
+  long frames = 0;
+  std::string hash_json;     // the scenario the URL hash carries
+  std::string state;         // storage of the last magcone_state_json() result
+};
+Attached g;
+
+// A string the page allocated with Module.magconeNewString (0: none), freed here.
+std::string take_js_string(int address) {
+  char* s = reinterpret_cast<char*>(static_cast<std::intptr_t>(address));
+  std::string out = s ? s : "";
+  std::free(s);
+  return out;
+}
+
+void show_error(const std::string& text) {
+  g.ui->notice = text;
+  g.ui->notice_is_error = true;
+  EM_ASM({ Module.magconeShowMessage(UTF8ToString($0)); }, text.c_str());
+}
+
+// Loads scenario JSON from the page (a link or a picked file). On failure the running
+// scenario is untouched and the page shows the Lab's message, which names the source.
+bool load_from_page(const std::string& json, const std::string& source) {
+  const bool playing = g.lab->playing();
+  if (g.lab->load_json(json, source)) {
+    g.lab->set_playing(playing);  // a shared case opens running, like the first one
+    g.ui->notice.clear();
+    g.ui->notice_is_error = false;
+    return true;
+  }
+  show_error(g.lab->message());
+  return false;
+}
+
+nlohmann::json vec(const Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+
+}  // namespace
+
+void attach(lab::Lab& lab, gui::UiState& ui, platform::Platform& plat) {
+  g.lab = &lab;
+  g.ui = &ui;
+  g.plat = &plat;
+  ui.browser_files = true;
+  ui.item_rects = &g.rects;
+  ui.plot_ranges = &g.plot_ranges;
+  const std::string link_error = take_js_string(EM_ASM_INT({
+    const e = Module.magconeLink && Module.magconeLink.error;
+    return e ? Module.magconeNewString(e) : 0;
+  }));
+  const std::string link_json = take_js_string(EM_ASM_INT({
+    const j = Module.magconeLink && Module.magconeLink.json;
+    return j ? Module.magconeNewString(j) : 0;
+  }));
+  if (!link_error.empty()) show_error(link_error);
+  else if (!link_json.empty()) load_from_page(link_json, "link");
+  // A link that did not load stays in the address bar until the scenario changes.
+  g.hash_json = lab.scenario_json();
+}
+
+void before_frame() {
+  if (g.plat->follow_page_size()) {
+    g.ui->dpi_scale = g.plat->content_scale();
+    g.ui->font_rebuild_requested = true;
+  }
+}
+
+void after_frame() {
+  ++g.frames;
+  if (g.frames == 1) EM_ASM({ Module.magconeFirstFrame(); });
+  gui::FileRequests& r = g.ui->file_requests;
+  if (r.download) {
+    std::string name = g.lab->running().name.empty() ? "scenario" : g.lab->running().name;
+    for (char& c : name)
+      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_')) c = '-';
+    EM_ASM({ Module.magconeDownload(UTF8ToString($0), UTF8ToString($1)); }, (name + ".json").c_str(),
+           g.lab->scenario_json().c_str());
+  }
+  if (r.open_picker) EM_ASM({ Module.magconeOpenPicker(); });
+  // The hash follows the running scenario (checked a few times a second: serialising it
+  // costs more than a frame should spend every time).
+  if (r.copy_link || g.frames % 15 == 0) {
+    std::string json = g.lab->scenario_json();
+    if (json != g.hash_json || r.copy_link) {
+      g.hash_json = json;
+      EM_ASM({ Module.magconeSetHash(UTF8ToString($0), $1); }, json.c_str(), r.copy_link ? 1 : 0);
+    }
+  }
+  r = gui::FileRequests{};
+}
+
+}  // namespace magcone::web
+
+using magcone::web::g;
+
+extern "C" {
+
+// Loads scenario JSON text from the page (file picker, or a link opened while running).
+// Returns 1 on success; 0 leaves the running scenario untouched and shows why.
+EMSCRIPTEN_KEEPALIVE int magcone_load_scenario(const char* json, const char* source) {
+  if (!g.lab) return 0;
+  return magcone::web::load_from_page(json ? json : "", source ? source : "page") ? 1 : 0;
+}
+
+// Shows a message from the page in the status bar (error != 0: in the warning colour).
+EMSCRIPTEN_KEEPALIVE void magcone_notice(const char* text, int error) {
+  if (!g.ui) return;
+  g.ui->notice = text ? text : "";
+  g.ui->notice_is_error = error != 0;
+}
+
+// The running scenario as JSON.
+EMSCRIPTEN_KEEPALIVE const char* magcone_scenario_json() {
+  g.state = g.lab ? g.lab->scenario_json() : "";
+  return g.state.c_str();
+}
+
+// What the app is doing, for the page's tests: time, run state, the running scenario's
+// hard iron, truth and estimate, the plot history, the last message, widget rectangles (in
+// canvas pixels) and the y ranges the plots were drawn with. Valid until the next call.
+EMSCRIPTEN_KEEPALIVE const char* magcone_state_json() {
+  using nlohmann::json;
+  if (!g.lab) return "{}";
+  const magcone::lab::Lab& lab = *g.lab;
+  const magcone::Snapshot& snap = lab.sim().snapshot();
+  json j;
+  j["frames"] = g.frames;
+  j["t_s"] = lab.sim().time_s();
+  j["playing"] = lab.playing();
+  j["speed"] = lab.speed();
+  j["preset"] = lab.preset_name();
+  j["scenario_name"] = lab.running().name;
+  j["run_id"] = lab.run_id();
+  j["hard_iron_setting_uT"] = magcone::web::vec(lab.running().magnetometer.hard_iron_uT);
+  j["hard_iron_true_uT"] = magcone::web::vec(snap.hard_iron_body_true_uT);
+  j["hard_iron_est_uT"] = magcone::web::vec(snap.hard_iron_body_est_uT);
+  j["heading_error_deg"] = magcone::deg(snap.heading_fused_err_rad);
+  const auto& h = lab.history();
+  j["history_size"] = h.size();
+  if (h.size() > 0) {
+    const std::size_t last = h.size() - 1;
+    j["history_last"] = {
+        {"t_s", h.t_s()[last]},
+        {"hard_iron_true_x_uT", h.series(magcone::lab::Series::kHardIronTrueXuT)[last]},
+        {"hard_iron_est_x_uT", h.series(magcone::lab::Series::kHardIronEstXuT)[last]}};
+  }
+  j["message"] = g.ui->notice.empty() ? lab.message() : g.ui->notice;
+  j["message_is_error"] = g.ui->notice.empty() ? lab.message_is_error() : g.ui->notice_is_error;
+  j["dpi_scale"] = g.ui->dpi_scale;
+  json items = json::object();
+  for (const auto& [label, r] : g.rects) items[label] = {r.x0, r.y0, r.x1, r.y1};
+  j["items"] = items;
+  json plots = json::object();
+  for (const auto& [title, r] : g.plot_ranges) plots[title] = {r.y_lo, r.y_hi};
+  j["plots"] = plots;
+  g.state = j.dump();
+  return g.state.c_str();
+}
+
+}  // extern "C"

@@ -1,0 +1,389 @@
+// Browser tests of the page (build/wasm/web) in Debian's chromium, headless, through
+// playwright-core. Each test serves the page on 127.0.0.1 (a free port), drives it with the
+// mouse and keyboard, and asserts on what the app reports (window.magconeState(), from
+// web/src/web_glue.cpp) and on the pixels of the canvas.
+//
+// usage: node browser_test.mjs WEB_DIR ARTIFACT_DIR TEST
+//   TEST: load | resize | slider | link | bad_link | files | no_webgl | all
+// NODE_PATH must hold playwright-core (scripts/deps installs it into build/_deps/npm).
+import { createRequire } from "node:module";
+import http from "node:http";
+import fs from "node:fs";
+import path from "node:path";
+import zlib from "node:zlib";
+
+const require = createRequire(import.meta.url);
+let chromium;
+try {
+  ({ chromium } = require("playwright-core"));
+} catch (e) {
+  console.error("browser_test: playwright-core not found (NODE_PATH=" + (process.env.NODE_PATH || "") + "); run scripts/deps");
+  process.exit(2);
+}
+
+const [webDir, artifactDir, only = "all"] = process.argv.slice(2);
+if (!webDir || !artifactDir) {
+  console.error("usage: node browser_test.mjs WEB_DIR ARTIFACT_DIR TEST");
+  process.exit(2);
+}
+for (const f of ["index.html", "magcone.js", "magcone.wasm", "magcone.data"]) {
+  if (!fs.existsSync(path.join(webDir, f))) {
+    console.error(`browser_test: ${path.join(webDir, f)} is missing: build the web app (cmake --build --preset wasm)`);
+    process.exit(2);
+  }
+}
+fs.mkdirSync(artifactDir, { recursive: true });
+
+const CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader", "--disable-quic",
+                        "--no-first-run", "--disable-background-networking", "--disable-component-update", "--disable-sync"];
+const MIME = { ".html": "text/html; charset=utf-8", ".js": "text/javascript", ".wasm": "application/wasm",
+               ".data": "application/octet-stream", ".json": "application/json" };
+
+function serve(webRoot) {
+  const dir = path.resolve(webRoot);
+  const server = http.createServer((req, res) => {
+    const rel = decodeURIComponent(new URL(req.url, "http://x").pathname).replace(/^\/+/, "") || "index.html";
+    const file = path.join(dir, path.normalize(rel));
+    if (!file.startsWith(dir + path.sep) || !fs.existsSync(file) || fs.statSync(file).isDirectory()) {
+      res.writeHead(404);
+      res.end("not found");
+      return;
+    }
+    res.writeHead(200, { "Content-Type": MIME[path.extname(file)] || "application/octet-stream" });
+    fs.createReadStream(file).pipe(res);
+  });
+  return new Promise((resolve) => server.listen(0, "127.0.0.1", () => resolve({
+    url: `http://127.0.0.1:${server.address().port}/`, close: () => new Promise((r) => server.close(r)) })));
+}
+
+class Failure extends Error {}
+function check(cond, what) {
+  if (!cond) throw new Failure(what);
+}
+
+// Opens the page (optionally with a link hash). Every test's pages are closed after it, so
+// no page keeps rendering (and taking the CPU) during the next test.
+const openContexts = [];
+async function open(browser, url, { hash = "", viewport = { width: 1280, height: 720 }, scale = 1, init } = {}) {
+  const context = await browser.newContext({ viewport, deviceScaleFactor: scale, acceptDownloads: true });
+  openContexts.push(context);
+  const page = await context.newPage();
+  const errors = [];
+  page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
+  page.on("pageerror", (e) => errors.push("page error: " + e.message));
+  if (init) await page.addInitScript(init);
+  await page.goto(url + hash);
+  return { context, page, errors };
+}
+async function firstFrame(page) {
+  await page.waitForFunction(() => window.magconeTiming && window.magconeTiming.firstFrameMs !== null, null,
+                             { timeout: 60000 });
+}
+const state = (page) => page.evaluate(() => window.magconeState());
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+async function until(page, pred, what, timeoutMs = 20000) {
+  const t0 = Date.now();
+  for (;;) {
+    const s = await state(page);
+    if (pred(s)) return s;
+    if (Date.now() - t0 > timeoutMs) throw new Failure(`timed out waiting for ${what}; state: ${JSON.stringify({ ...s, items: undefined })}`);
+    await sleep(100);
+  }
+}
+
+// A widget's rectangle in page (CSS) pixels: the app reports canvas pixels.
+async function cssRect(page, label) {
+  const s = await state(page);
+  const r = s.items[label];
+  check(r, `the app reports no widget "${label}"`);
+  const k = await page.evaluate(() => document.getElementById("canvas").width / document.getElementById("canvas").clientWidth);
+  return { x0: r[0] / k, y0: r[1] / k, x1: r[2] / k, y1: r[3] / k, cx: (r[0] + r[2]) / 2 / k, cy: (r[1] + r[3]) / 2 / k };
+}
+// Scrolls the controls panel with the mouse wheel until the widget is fully on screen.
+async function scrollTo(page, label) {
+  const vh = page.viewportSize().height;
+  for (let i = 0; i < 60; ++i) {
+    const r = await cssRect(page, label);
+    if (r.y0 > 40 && r.y1 < vh - 40) return r;
+    await page.mouse.move(120, vh / 2);
+    await page.mouse.wheel(0, r.y1 >= vh - 40 ? 120 : -120);
+    await frames(page);
+  }
+  throw new Failure(`could not scroll "${label}" into view`);
+}
+// ImGui 1.86 reads the mouse once per frame: a press and a release within one frame are
+// lost, so each input event waits for frames to pass.
+async function frames(page, n = 2) {
+  const f0 = (await state(page)).frames;
+  await until(page, (s) => s.frames >= f0 + n, `${n} frames`);
+}
+async function click(page, label) {
+  const r = await scrollTo(page, label);
+  await page.mouse.move(r.cx, r.cy);
+  await frames(page);
+  await page.mouse.down();
+  await frames(page);
+  await page.mouse.up();
+  await frames(page);
+}
+
+// Pixels of a PNG screenshot of the canvas: distinct colours and the share of pixels that
+// differ from the background, decoded with node's zlib (8-bit RGB/RGBA, no interlace).
+function pngStats(buf) {
+  let off = 8, w = 0, h = 0, ch = 0;
+  const idat = [];
+  while (off < buf.length) {
+    const len = buf.readUInt32BE(off), type = buf.toString("ascii", off + 4, off + 8);
+    const data = buf.subarray(off + 8, off + 8 + len);
+    if (type === "IHDR") { w = data.readUInt32BE(0); h = data.readUInt32BE(4); ch = data[9] === 6 ? 4 : 3; }
+    if (type === "IDAT") idat.push(data);
+    off += 12 + len;
+  }
+  const raw = zlib.inflateSync(Buffer.concat(idat)), stride = w * ch;
+  const px = Buffer.alloc(h * stride);
+  for (let y = 0; y < h; ++y) {
+    const f = raw[y * (stride + 1)], row = raw.subarray(y * (stride + 1) + 1, (y + 1) * (stride + 1));
+    for (let x = 0; x < stride; ++x) {
+      const a = x >= ch ? px[y * stride + x - ch] : 0, b = y > 0 ? px[(y - 1) * stride + x] : 0;
+      const c = x >= ch && y > 0 ? px[(y - 1) * stride + x - ch] : 0;
+      let p = row[x];
+      if (f === 1) p += a; else if (f === 2) p += b; else if (f === 3) p += (a + b) >> 1;
+      else if (f === 4) { const q = a + b - c, pa = Math.abs(q - a), pb = Math.abs(q - b), pc = Math.abs(q - c);
+        p += pa <= pb && pa <= pc ? a : pb <= pc ? b : c; }
+      px[y * stride + x] = p & 255;
+    }
+  }
+  const colours = new Set();
+  let nonBg = 0;
+  const bg = [px[0], px[1], px[2]];
+  for (let i = 0; i < w * h; ++i) {
+    const r = px[i * ch], g = px[i * ch + 1], b = px[i * ch + 2];
+    colours.add((r << 16) | (g << 8) | b);
+    if (Math.abs(r - bg[0]) + Math.abs(g - bg[1]) + Math.abs(b - bg[2]) > 30) ++nonBg;
+  }
+  return { width: w, height: h, colours: colours.size, nonBackground: nonBg / (w * h) };
+}
+
+const DEFAULT_PRESET = "rest-spin-tumble";
+
+const tests = {
+  // Loads with no console errors, draws frames (not a blank canvas), reports time to first frame.
+  async load(browser, url) {
+    const { page, errors } = await open(browser, url);
+    await firstFrame(page);
+    const t = await page.evaluate(() => ({ sinceScript: window.magconeTiming.firstFrameMs,
+                                           sinceNavigation: window.magconeTiming.start + window.magconeTiming.firstFrameMs }));
+    const s0 = await state(page);
+    await sleep(1500);
+    const s1 = await state(page);
+    check(s1.frames > s0.frames + 10, `frames are drawn: ${s0.frames} then ${s1.frames} after 1.5 s`);
+    check(s1.playing && s1.t_s > s0.t_s + 0.5, `the default preset is running: t ${s0.t_s} then ${s1.t_s}`);
+    check(s1.preset === DEFAULT_PRESET, `the default preset ${DEFAULT_PRESET} is loaded (got "${s1.preset}")`);
+    check(s1.history_size > 50, `the plots have history (${s1.history_size} points)`);
+    const loadingShown = await page.evaluate(() => getComputedStyle(document.getElementById("loading")).display !== "none");
+    check(!loadingShown, "the loading indicator is hidden after the first frame");
+    const shot = path.join(artifactDir, "magcone-web.png");
+    const png = await page.locator("#canvas").screenshot({ path: shot });
+    const px = pngStats(png);
+    check(px.colours > 200 && px.nonBackground > 0.3, `the canvas is drawn: ${px.colours} colours, ${(100 * px.nonBackground).toFixed(0)} % non-background`);
+    check(errors.length === 0, "no console errors: " + errors.join(" | "));
+    console.log(`time to first frame: ${t.sinceNavigation.toFixed(0)} ms after navigation start (${t.sinceScript.toFixed(0)} ms after the page script)`);
+    console.log(`frames: ${s1.frames - s0.frames} in 1.5 s; canvas ${px.width}x${px.height}, ${px.colours} colours; screenshot ${shot}`);
+  },
+
+  // The canvas fills the window and follows resizes and the device pixel ratio.
+  async resize(browser, url) {
+    const { page, errors } = await open(browser, url, { viewport: { width: 1000, height: 640 }, scale: 2 });
+    await firstFrame(page);
+    await sleep(300);
+    const size = () => page.evaluate(() => { const c = document.getElementById("canvas");
+      return { w: c.width, h: c.height, cw: c.clientWidth, ch: c.clientHeight, iw: innerWidth, ih: innerHeight, dpr: devicePixelRatio }; });
+    let z = await size();
+    check(z.cw === z.iw && z.ch === z.ih, `the canvas fills the window: CSS ${z.cw}x${z.ch}, window ${z.iw}x${z.ih}`);
+    check(z.w === 2 * z.iw && z.h === 2 * z.ih, `the backing store is the CSS size times the pixel ratio 2: ${z.w}x${z.h}`);
+    const s = await state(page);
+    check(Math.abs(s.dpi_scale - 2) < 1e-6, `the UI is scaled by the pixel ratio (dpi_scale ${s.dpi_scale})`);
+    await page.setViewportSize({ width: 1400, height: 800 });
+    await until(page, () => true, "a frame");
+    await sleep(400);
+    z = await size();
+    check(z.cw === 1400 && z.ch === 800 && z.w === 2800 && z.h === 1600, `after a resize to 1400x800: CSS ${z.cw}x${z.ch}, store ${z.w}x${z.h}`);
+    const r = await cssRect(page, "hard iron x");
+    check(r.x1 < 1400 && r.y1 < 800 && r.x0 >= 0, `widgets are laid out in the resized window (hard iron x at ${r.x0.toFixed(0)},${r.y0.toFixed(0)})`);
+    await page.screenshot({ path: path.join(artifactDir, "magcone-web-dpr2.png") });
+    check(errors.length === 0, "no console errors: " + errors.join(" | "));
+    console.log(`canvas follows the window: 1000x640 -> 1400x800 CSS px at pixel ratio 2 (store ${z.w}x${z.h})`);
+  },
+
+  // Dragging the "hard iron x" slider with the mouse changes the running simulation live, and
+  // the dT x plot, drawn from the history, takes the new value in.
+  async slider(browser, url) {
+    const { page, errors } = await open(browser, url, { hash: "#" + await encodePreset(url, browser, "tumble") });
+    await firstFrame(page);
+    for (let i = 0; i < 10 && (await state(page)).speed < 8; ++i) { await page.keyboard.press("Equal"); await sleep(100); }
+    const before = await until(page, (s) => s.t_s > 40, "40 s of the tumble (its estimate converged)", 30000);
+    check(before.scenario_name === "tumble", `the link opened the tumble scenario (got ${before.scenario_name})`);
+    const hi0 = before.plots["dT x"][1];
+    const r = await scrollTo(page, "hard iron x");
+    await page.mouse.move(r.cx, r.cy);
+    await frames(page);
+    await page.mouse.down();
+    await frames(page);
+    for (let i = 1; i <= 10; ++i) { await page.mouse.move(r.cx + (r.x1 - r.cx + 40) * i / 10, r.cy); await frames(page, 1); }
+    await page.mouse.up();
+    await frames(page);
+    const after = await until(page, (s) => s.hard_iron_true_uT[0] === s.hard_iron_setting_uT[0], "the next simulation step");
+    const x = after.hard_iron_setting_uT[0];
+    check(x > before.hard_iron_setting_uT[0] + 20, `the slider raised hard iron x: ${before.hard_iron_setting_uT[0]} -> ${x} uT`);
+    check(after.run_id === before.run_id && after.t_s >= before.t_s, "the change is live: same run, time goes on");
+    const later = await until(page, (s) => s.history_last && Math.abs(s.history_last.hard_iron_true_x_uT - x) < 1e-3 &&
+                                          s.plots["dT x"][1] >= x, "the dT x plot to take in the new value");
+    check(hi0 < x, `before, the dT x plot's range ended below the new value (${hi0.toFixed(1)} < ${x})`);
+    await page.screenshot({ path: path.join(artifactDir, "magcone-web-slider.png") });
+    check(errors.length === 0, "no console errors: " + errors.join(" | "));
+    console.log(`slider: hard iron x ${before.hard_iron_setting_uT[0]} -> ${x} uT live; dT x plot range top ${hi0.toFixed(1)} -> ${later.plots["dT x"][1].toFixed(1)} uT`);
+  },
+
+  // A link carrying a scenario opens that scenario; "Copy link" gives a link that reopens it.
+  async link(browser, url) {
+    const custom = await customScenario(url, browser);
+    const { context, page, errors } = await open(browser, url, { hash: "#" + await encode(browser, url, JSON.stringify(custom)) });
+    await context.grantPermissions(["clipboard-read", "clipboard-write"], { origin: url });
+    await firstFrame(page);
+    const s = await until(page, (x) => x.frames > 3, "frames");
+    check(s.scenario_name === custom.name, `the link opened "${custom.name}" (got "${s.scenario_name}")`);
+    check(JSON.stringify(s.hard_iron_setting_uT) === JSON.stringify(custom.magnetometer.hard_iron_uT),
+          `with its hard iron ${JSON.stringify(s.hard_iron_setting_uT)}`);
+    check(!s.message_is_error, "no error message: " + s.message);
+    await click(page, "Copy link");
+    await page.waitForFunction(() => window.magconeLastLink, null, { timeout: 10000 });
+    const copied = await page.evaluate(() => window.magconeLastLink);
+    const clip = await page.evaluate(() => navigator.clipboard.readText().catch(() => null));
+    check(clip === null || clip === copied, "the clipboard holds the link");
+    const json1 = await page.evaluate(() => Module.UTF8ToString(Module._magcone_scenario_json()));
+    const second = await open(browser, copied);
+    await firstFrame(second.page);
+    const json2 = await second.page.evaluate(() => Module.UTF8ToString(Module._magcone_scenario_json()));
+    check(json1 === json2, "the copied link reopens exactly the same scenario");
+    check(errors.length === 0 && second.errors.length === 0, "no console errors: " + errors.concat(second.errors).join(" | "));
+    console.log(`link: ${copied.length} characters for a ${json1.length}-byte scenario; reopened identically`);
+  },
+
+  // Bad links show a message and leave the default scenario running.
+  async bad_link(browser, url) {
+    const good = "#" + await encode(browser, url, JSON.stringify(await customScenario(url, browser)));
+    const b64 = (t) => Buffer.from(t).toString("base64url");
+    const cases = [
+      ["truncated", good.slice(0, 3 + 4 * Math.floor(good.length / 8)), /truncated or damaged/],
+      ["cut mid-character", good.slice(0, 4 + 4 * Math.floor(good.length / 8)), /truncated or damaged|not valid base64url/],
+      ["not base64", "#z=%%%%", /not valid base64url/],
+      ["unknown form", "#scenario=abc", /no scenario the lab understands/],
+      ["malformed JSON", "#j=" + b64('{"name": "x", "duration_s": '), /link.*malformed JSON/],
+      ["out of range", "#j=" + b64('{"name": "x", "magnetometer": {"noise_uT": -1}}'), /magnetometer\.noise_uT/],
+    ];
+    for (const [what, hash, pattern] of cases) {
+      const { context, page, errors } = await open(browser, url, { hash });
+      await firstFrame(page);
+      const s = await until(page, (x) => x.frames > 3, "frames");
+      const banner = await page.evaluate(() => ({ shown: document.getElementById("message").classList.contains("shown"),
+                                                   text: document.getElementById("message-text").textContent }));
+      check(banner.shown && pattern.test(banner.text), `${what} link: the page shows a message matching ${pattern}; got "${banner.text}"`);
+      check(s.message_is_error && pattern.test(s.message), `${what} link: the app's status says so too ("${s.message}")`);
+      check(s.preset === DEFAULT_PRESET && s.playing, `${what} link: the default scenario runs untouched (preset "${s.preset}")`);
+      if (what === "truncated") await page.screenshot({ path: path.join(artifactDir, "magcone-web-bad-link.png") });
+      check(errors.length === 0, `${what} link: no console errors: ` + errors.join(" | "));
+      console.log(`bad link (${what}): "${banner.text}"`);
+      await context.close();
+    }
+  },
+
+  // Download JSON gives the running scenario; Open JSON loads a file; a bad file is refused.
+  async files(browser, url) {
+    const { page, errors } = await open(browser, url);
+    await firstFrame(page);
+    await until(page, (x) => x.frames > 3, "frames");
+    const [download] = await Promise.all([page.waitForEvent("download", { timeout: 10000 }), click(page, "Download JSON")]);
+    const text = fs.readFileSync(await download.path(), "utf8");
+    const saved = JSON.parse(text);
+    check(download.suggestedFilename() === DEFAULT_PRESET + ".json", `the download is named ${download.suggestedFilename()}`);
+    check(saved.name === DEFAULT_PRESET, "the download holds the running scenario");
+    saved.name = "from-a-file";
+    saved.magnetometer.hard_iron_uT = [-12, 33, 7];
+    await page.setInputFiles("#picker", { name: "mine.json", mimeType: "application/json", buffer: Buffer.from(JSON.stringify(saved)) });
+    let s = await until(page, (x) => x.scenario_name === "from-a-file", "the picked file to load");
+    check(JSON.stringify(s.hard_iron_setting_uT) === "[-12,33,7]", "the picked file's settings run");
+    const t0 = s.t_s;
+    await page.setInputFiles("#picker", { name: "broken.json", mimeType: "application/json", buffer: Buffer.from('{"name": "broken", "seed": ') });
+    s = await until(page, (x) => x.message_is_error, "the bad file's message");
+    const banner = await page.evaluate(() => document.getElementById("message-text").textContent);
+    check(/broken\.json/.test(banner) && /malformed JSON/.test(banner), `the message names the file and the problem: "${banner}"`);
+    check(s.scenario_name === "from-a-file" && s.t_s >= t0, "the running scenario is untouched");
+    check(errors.length === 0, "no console errors: " + errors.join(" | "));
+    console.log(`files: downloaded ${text.length} bytes; loaded mine.json; refused broken.json: "${banner}"`);
+  },
+
+  // Without WebGL 2 the page says so instead of failing silently.
+  async no_webgl(browser, url) {
+    const { page } = await open(browser, url, { init: () => {
+      const orig = HTMLCanvasElement.prototype.getContext;
+      HTMLCanvasElement.prototype.getContext = function (kind, ...rest) { return kind === "webgl2" ? null : orig.call(this, kind, ...rest); };
+    } });
+    await page.waitForFunction(() => document.getElementById("fatal"), null, { timeout: 10000 });
+    const text = await page.evaluate(() => document.getElementById("fatal").textContent);
+    check(/WebGL 2 is not available/.test(text), `the page explains: "${text}"`);
+    await page.screenshot({ path: path.join(artifactDir, "magcone-web-no-webgl.png") });
+    console.log(`no WebGL 2: "${text.slice(0, 80)}…"`);
+  },
+};
+
+// Link helpers, using the page's own encoder (so the tests follow the page's format).
+async function encode(browser, url, json) {
+  const { context, page } = await open(browser, url);
+  await page.waitForFunction(() => typeof encodeScenario === "function");
+  const hash = await page.evaluate((j) => encodeScenario(j), json);
+  await context.close();
+  return hash;
+}
+// The scenario the page runs at first load, as JSON.
+async function defaultScenario(url, browser) {
+  const { context, page } = await open(browser, url);
+  await firstFrame(page);
+  const json = await page.evaluate(() => JSON.parse(Module.UTF8ToString(Module._magcone_scenario_json())));
+  await context.close();
+  return json;
+}
+async function encodePreset(url, browser, name) {
+  const file = path.join(path.dirname(new URL(import.meta.url).pathname), "..", "..", "assets", "scenarios", name + ".json");
+  return encode(browser, url, fs.readFileSync(file, "utf8"));
+}
+async function customScenario(url, browser) {
+  const s = await defaultScenario(url, browser);
+  s.name = "shared-by-a-teacher";
+  s.magnetometer.hard_iron_uT = [40, -20, 10];
+  s.duration_s = 90;
+  return s;
+}
+
+const browser = await chromium.launch({ executablePath: "/usr/bin/chromium", args: CHROMIUM_FLAGS });
+const server = await serve(webDir);
+const names = only === "all" ? Object.keys(tests) : [only];
+let failed = 0;
+for (const name of names) {
+  if (!tests[name]) {
+    console.error(`browser_test: unknown test "${name}" (tests: ${Object.keys(tests).join(", ")})`);
+    failed = 1;
+    break;
+  }
+  const t0 = Date.now();
+  try {
+    await tests[name](browser, server.url);
+    console.log(`PASS ${name} (${((Date.now() - t0) / 1000).toFixed(1)} s)`);
+  } catch (e) {
+    failed = 1;
+    console.error(`FAIL ${name}: ${e instanceof Failure ? e.message : e.stack}`);
+  }
+  for (const c of openContexts.splice(0)) await c.close().catch(() => {});
+}
+await browser.close();
+await server.close();
+process.exit(failed);
