@@ -8,6 +8,8 @@ if(EMSCRIPTEN)
     MAGCONE_ASSETS_DIR="${MAGCONE_ASSETS_DIR}"
     MAGCONE_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
     MAGCONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # GoogleTest's TYPED_TEST_SUITE takes an optional third argument; Clang flags its absence.
+  target_compile_options(magcone-tests PRIVATE -Wno-gnu-zero-variadic-macro-arguments)
   add_executable(magcone-lab-tests app/test_lab.cpp)
   target_link_libraries(magcone-lab-tests PRIVATE magcone_lab GTest::gtest)
   add_executable(magcone-gui-input-tests app/test_gui_input.cpp)

@@ -352,9 +352,12 @@ async function defaultScenario(url, browser) {
   await context.close();
   return json;
 }
+// A preset from assets/scenarios, made long enough that it cannot end during a test.
 async function encodePreset(url, browser, name) {
   const file = path.join(path.dirname(new URL(import.meta.url).pathname), "..", "..", "assets", "scenarios", name + ".json");
-  return encode(browser, url, fs.readFileSync(file, "utf8"));
+  const scenario = JSON.parse(fs.readFileSync(file, "utf8"));
+  scenario.duration_s = 900;
+  return encode(browser, url, JSON.stringify(scenario));
 }
 async function customScenario(url, browser) {
   const s = await defaultScenario(url, browser);
