@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "imgui_harness.hpp"
+#include "magcone/wmm.hpp"
 
 namespace {
 
@@ -98,6 +99,36 @@ TEST(GuiMouse, AidCheckboxTogglesTheFilterLive) {
   EXPECT_TRUE(app.lab.running().filter.field_aid.enabled);
   EXPECT_TRUE(app.lab.sim().estimator().mag().settings().field_aid.enabled);
   EXPECT_DOUBLE_EQ(app.lab.sim().time_s(), t_before);
+}
+
+TEST(GuiMouse, ClickingTheLocationPadMovesTheVehicleAndTheField) {
+  using namespace magcone;
+  ImGuiApp app;
+  ASSERT_TRUE(app.lab.load_preset("tumble"));
+  app.frames(2);
+  const auto hi = app.rect("hard iron x");
+  auto h = app.scroll_to("Earth field", cx(hi), cy(hi));
+  app.click(cx(h), cy(h));
+  auto wmm = app.scroll_to("WMM2025 at a place", cx(hi), cy(hi));
+  app.click(wmm.x0 + 6.0f, cy(wmm));
+  ASSERT_EQ(app.lab.running().earth_field.source, FieldSource::kWmm) << "clicked at " << describe(wmm);
+  const auto pad = app.scroll_to("location pad", cx(hi), cy(hi), 40.0f, 600.0f);
+  // Equirectangular: a quarter of the width from the left is longitude -90, a quarter of the
+  // height from the top latitude 45 (North America).
+  const float x = pad.x0 + 0.25f * (pad.x1 - pad.x0), y = pad.y0 + 0.25f * (pad.y1 - pad.y0);
+  const unsigned run_before = app.lab.run_id();
+  app.click(x, y);
+  const EarthFieldSettings& f = app.lab.running().earth_field;
+  EXPECT_NEAR(f.longitude_deg, -90.0, 2.0) << "clicked at " << describe(pad);
+  EXPECT_NEAR(f.latitude_deg, 45.0, 2.0);
+  EXPECT_GT(app.lab.run_id(), run_before) << "a new place restarts the run";
+  // The field in use is WMM2025's there: in the north-central US the dip is steep and the
+  // declination small, unlike Kyiv's default.
+  const GeomagneticField g = wmm2025(f.latitude_deg, f.longitude_deg, f.altitude_m, f.decimal_year);
+  const Vec3 T_nav = app.lab.sim().field_nav_uT();
+  EXPECT_NEAR(T_nav.norm(), g.magnitude_uT, 1e-6);
+  EXPECT_NEAR(deg(std::atan2(T_nav.y(), T_nav.x())), g.declination_deg, 1e-6);
+  EXPECT_GT(g.inclination_deg, 60.0);
 }
 
 TEST(GuiMouse, PlayButtonTogglesPlaying) {

@@ -6,6 +6,7 @@
 
 #include "magcone/gui/panels.hpp"
 #include "magcone/lab/presets.hpp"
+#include "location_pad.hpp"
 #include "widgets.hpp"
 
 namespace magcone::gui {
@@ -118,6 +119,7 @@ bool earth_section(UiState& ui, EarthFieldSettings& f, const EarthFieldSettings&
   if (ImGui::RadioButton("manual", &src, 0)) changed = true;
   ImGui::SameLine();
   if (ImGui::RadioButton("WMM2025 at a place", &src, 1)) changed = true;
+  record_item(ui, "WMM2025 at a place");
   apply_tag(Apply::kRestart);
   f.source = src == 0 ? FieldSource::kManual : FieldSource::kWmm;
   if (f.source == FieldSource::kManual) {
@@ -127,6 +129,7 @@ bool earth_section(UiState& ui, EarthFieldSettings& f, const EarthFieldSettings&
     changed |= slider(ui, "declination", f.declination_deg, -180.0, 180.0, "%.1f deg", Apply::kRestart,
                       "magnetic north east of true north");
   } else {
+    changed |= location_pad(ui, f, ImGui::GetContentRegionAvail().x);
     changed |= slider(ui, "latitude", f.latitude_deg, -90.0, 90.0, "%.2f deg", Apply::kRestart);
     changed |= slider(ui, "longitude", f.longitude_deg, -180.0, 180.0, "%.2f deg", Apply::kRestart);
     changed |= slider(ui, "altitude", f.altitude_m, -1000.0, 20000.0, "%.0f m", Apply::kRestart);
@@ -245,7 +248,9 @@ void draw_controls(lab::Lab& lab, UiState& ui) {
                       "gyro sample rate = filter step rate");
     changed |= slider(ui, "mag rate", s.magnetometer.rate_hz, 1.0, s.gyro.rate_hz, "%.0f Hz", Apply::kRestart, true);
   }
-  if (ImGui::CollapsingHeader("Earth field")) changed |= earth_section(ui, s.earth_field, lab.running().earth_field);
+  const bool earth_open = ImGui::CollapsingHeader("Earth field");
+  record_item(ui, "Earth field");
+  if (earth_open) changed |= earth_section(ui, s.earth_field, lab.running().earth_field);
   if (ImGui::CollapsingHeader("Filter", ImGuiTreeNodeFlags_DefaultOpen)) {
     MagFilterSettings& f = s.filter;
     int prop = f.propagation == Propagation::kExact ? 0 : 1;

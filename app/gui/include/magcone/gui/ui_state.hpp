@@ -4,6 +4,7 @@
 
 #include <map>
 #include <string>
+#include <vector>
 
 #include "magcone/simulation.hpp"
 
@@ -36,6 +37,14 @@ struct FileRequests {
   bool copy_link = false;
 };
 
+// The location pad's background: WMM2025 declination at sea level on a grid of cell
+// centres, for one date (recomputed when the date changes).
+struct DeclinationMap {
+  int nx = 72, ny = 36;
+  double decimal_year = -1.0;
+  std::vector<float> declination_deg;  // row-major, north row first
+};
+
 struct UiState {
   Camera camera;
   ConeReading cone_reading = ConeReading::kCompensated;
@@ -58,6 +67,7 @@ struct UiState {
   bool quit_requested = false;
   std::string file_path = "scenario.json";
   bool browser_files = false;
+  DeclinationMap declination_map;
   FileRequests file_requests;
   std::string notice;              // a line from the platform (e.g. file dropped, link copied)
   bool notice_is_error = false;
