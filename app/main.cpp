@@ -34,6 +34,8 @@ namespace {
 struct Options {
   std::string preset;
   std::string scenario_file;
+  std::string recording;
+  std::string recording_format = "auto";
   std::vector<std::string> sets;
   bool headless = false;
   int frames = 60;
@@ -62,6 +64,8 @@ usage:
 options:
   --preset NAME       a built-in scenario (default rest-spin-tumble; see --list-presets)
   --scenario FILE     a scenario JSON file
+  --recording PATH    replay a recording (a CSV, or a sunsided folder) in the same panels
+  --format F          its format: auto (default), broad, sunsided, xio, generic
   --set key=value     override one setting (e.g. magnetometer.hard_iron_uT=[0,30,0])
   --speed X           playback speed, 0.1 to 50 (default 1)
   --paused            start paused (by default the run plays from the first frame)
@@ -101,6 +105,8 @@ Options parse(int argc, char** argv) {
     };
     if (a == "--preset") o.preset = value();
     else if (a == "--scenario") o.scenario_file = value();
+    else if (a == "--recording") o.recording = value();
+    else if (a == "--format") o.recording_format = value();
     else if (a == "--set") o.sets.push_back(value());
     else if (a == "--headless") o.headless = true;
     else if (a == "--frames") o.frames = static_cast<int>(number(a, value(), 1, 1e6));
@@ -133,6 +139,7 @@ Options parse(int argc, char** argv) {
   }
   if (!o.preset.empty() && !o.scenario_file.empty()) throw UsageError("--preset and --scenario exclude each other");
   if (!o.headless && (!o.screenshot.empty() || o.stats)) throw UsageError("--screenshot and --stats need --headless");
+  if (o.recording.empty() && o.recording_format != "auto") throw UsageError("--format needs --recording");
   return o;
 }
 
@@ -210,8 +217,12 @@ int main(int argc, char** argv) {
   lab::Lab& lab = *lab_ptr;
   if (opt.preset.empty() && opt.scenario_file.empty() && opt.sets.empty()) lab.load_preset(lab::LabSettings{}.default_preset);
   else if (!opt.preset.empty() && opt.sets.empty()) lab.load_preset(opt.preset);
+  if (!opt.recording.empty() && !lab.load_recording(opt.recording, opt.recording_format)) {
+    std::cerr << "magcone: " << lab.message() << "\n";
+    return 1;
+  }
   lab.set_speed(opt.speed);
-  if (opt.advance_s > 0.0) lab.run_until(opt.advance_s);
+  if (opt.advance_s > 0.0) lab.run_until(lab.begin_s() + opt.advance_s);
   if (!opt.paused) lab.set_playing(true);
   if (!opt.screenshot.empty() && !platform::png_writable(opt.screenshot)) {
     std::cerr << "magcone: cannot write " << opt.screenshot << "\n";
@@ -254,7 +265,11 @@ int main(int argc, char** argv) {
 #ifdef __EMSCRIPTEN__
     web::before_frame();
 #endif
-    for (const auto& path : plat.take_dropped_files()) lab.load_file(path);
+    // A dropped .json is a scenario; anything else (a CSV, a sunsided folder) a recording.
+    for (const auto& path : plat.take_dropped_files()) {
+      if (path.size() > 5 && path.compare(path.size() - 5, 5, ".json") == 0) lab.load_file(path);
+      else lab.load_recording(path, ui.recording_format);
+    }
     if (ui.font_rebuild_requested) {
       plat.set_ui_scale(ui.scale());
       ui.font_rebuild_requested = false;

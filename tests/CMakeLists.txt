@@ -1,3 +1,5 @@
+set(MAGCONE_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Real recordings (../shared/data)")
+
 if(EMSCRIPTEN)
   # The same unit, Lab and panel tests compiled to Wasm and run under node (the preset's
   # CMAKE_CROSSCOMPILING_EMULATOR), with the host's file system for the assets and goldens.
@@ -10,7 +12,7 @@ if(EMSCRIPTEN)
     MAGCONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # GoogleTest's TYPED_TEST_SUITE takes an optional third argument; Clang flags its absence.
   target_compile_options(magcone-tests PRIVATE -Wno-gnu-zero-variadic-macro-arguments)
-  add_executable(magcone-lab-tests app/test_lab.cpp)
+  add_executable(magcone-lab-tests app/test_lab.cpp app/test_lab_recording.cpp)
   target_link_libraries(magcone-lab-tests PRIVATE magcone_lab GTest::gtest)
   add_executable(magcone-gui-input-tests app/test_gui_input.cpp)
   target_link_libraries(magcone-gui-input-tests PRIVATE magcone_gui GTest::gtest)
@@ -36,12 +38,12 @@ if(EMSCRIPTEN)
 
   # The page in headless chromium (web/tests/browser_test.mjs), screenshots in artifacts/.
   set(MAGCONE_NPM_DIR "${PROJECT_SOURCE_DIR}/build/_deps/npm/node_modules" CACHE PATH "npm packages (scripts/deps)")
-  foreach(t load resize slider link bad_link files no_webgl)
+  foreach(t load resize slider link bad_link files recording no_webgl)
     add_test(NAME web.${t}
              COMMAND node ${PROJECT_SOURCE_DIR}/web/tests/browser_test.mjs ${CMAKE_BINARY_DIR}/web
                      ${CMAKE_BINARY_DIR}/artifacts ${t})
-    set_tests_properties(web.${t} PROPERTIES LABELS web TIMEOUT 180 RESOURCE_LOCK chromium
-                         ENVIRONMENT "NODE_PATH=${MAGCONE_NPM_DIR}")
+    set_tests_properties(web.${t} PROPERTIES LABELS web TIMEOUT 180 RESOURCE_LOCK chromium SKIP_RETURN_CODE 77
+                         ENVIRONMENT "NODE_PATH=${MAGCONE_NPM_DIR};MAGCONE_DATA=${MAGCONE_DATA_DIR}")
   endforeach()
   return()
 endif()
@@ -62,7 +64,6 @@ gtest_discover_tests(magcone-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 add_subdirectory(wmm)
 
 # The method on the shared real recordings (skipped, with a message, when they are absent).
-set(MAGCONE_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Real recordings (../shared/data)")
 add_executable(magcone-data-tests data/test_real_data.cpp)
 target_link_libraries(magcone-data-tests PRIVATE magcone_io GTest::gtest GTest::gtest_main)
 target_compile_definitions(magcone-data-tests PRIVATE MAGCONE_DEFAULT_DATA_DIR="${MAGCONE_DATA_DIR}")
@@ -98,7 +99,7 @@ endif()
 # The app: the Lab state layer without pixels, and the real ImGui panels driven by synthetic
 # mouse and keyboard input (no GL context needed).
 if(TARGET magcone_lab)
-  add_executable(magcone-lab-tests app/test_lab.cpp)
+  add_executable(magcone-lab-tests app/test_lab.cpp app/test_lab_recording.cpp)
   target_link_libraries(magcone-lab-tests PRIVATE magcone_lab GTest::gtest GTest::gtest_main)
   gtest_discover_tests(magcone-lab-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)
 endif()
@@ -137,6 +138,14 @@ if(TARGET magcone)
   gui_render(raw_cone --preset spin-x --frames 20 --advance 10 --paused --cone raw --set magnetometer.hard_iron_uT=[40,-30,20])
   gui_render(scenario_file --scenario ${MAGCONE_ASSETS_DIR}/scenarios/tumble.json --frames 20 --advance 30 --speed 5)
   gui_render(ui_scale --preset spin-x --frames 10 --advance 10 --paused --ui-scale 1.4)
+  # A real recording in the same panels (BROAD trial 33, a magnet attached), when the shared
+  # data are there.
+  set(broad33 ${MAGCONE_DATA_DIR}/broad/33_disturbed_attached_magnet_2cm.csv)
+  if(EXISTS ${broad33})
+    gui_render(recording_broad --recording ${broad33} --frames 20 --advance 60 --paused)
+  else()
+    message(STATUS "gui.render.recording_broad skipped: ${broad33} not found")
+  endif()
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/malformed.json "{\"name\": \"broken\", \"duration_s\": ")
   set(shot ${CMAKE_CURRENT_BINARY_DIR}/screenshots/exit.png)
   gui_expect(unknown_option 2 "unknown option '--bogus'" --bogus)
@@ -151,6 +160,10 @@ if(TARGET magcone)
              --scenario ${CMAKE_CURRENT_BINARY_DIR}/malformed.json --screenshot ${shot})
   gui_expect(unwritable_screenshot 3 "cannot write" --headless --frames 1 --screenshot /nonexistent/dir/x.png)
   gui_expect(no_display 4 "no display" --headless --frames 1 --screenshot ${shot})
+  gui_expect(missing_recording 1 "nonexistent.csv" --headless --frames 1 --recording /nonexistent/nonexistent.csv --screenshot ${shot})
+  gui_expect(bad_recording_format 1 "unknown recording format" --headless --frames 1
+             --recording ${CMAKE_CURRENT_BINARY_DIR}/malformed.json --format tarot --screenshot ${shot})
+  gui_expect(format_without_recording 2 "--format needs --recording" --headless --frames 1 --format broad --screenshot ${shot})
   # Xvfb servers are cheap but share the display numbers xvfb-run probes: one at a time.
   # Under the sanitizers (debug preset), Mesa's driver leaks a few bytes at exit from code
   # it dlcloses (unsymbolisable, not ours): leak checks stay on for the Lab and panel tests

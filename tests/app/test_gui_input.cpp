@@ -8,6 +8,7 @@
 
 #include "imgui_harness.hpp"
 #include "magcone/wmm.hpp"
+#include "recording_fixture.hpp"
 
 namespace {
 
@@ -228,6 +229,38 @@ TEST(GuiFrame, EveryPresetAndTabDrawsWithoutErrors) {
     }
   }
   EXPECT_GT(ImGui::GetDrawData()->TotalVtxCount, 1000);
+}
+
+TEST(GuiFrame, ARecordingReplaysInTheSamePanelsAndBackReturnsToTheSimulation) {
+  const auto csv = magcone::test::write_generic("tumble", "gui-tumble.csv", true, 20.0);
+  ImGuiApp app;
+  app.frames(2);
+  ASSERT_TRUE(app.lab.load_recording(csv.string())) << app.lab.message();
+  app.lab.run_until(app.lab.begin_s() + 10.0);
+  for (auto tab : {magcone::gui::RightTab::kLesson, magcone::gui::RightTab::kObservability,
+                   magcone::gui::RightTab::kInsideFilter}) {
+    app.ui.right_tab = tab;
+    app.ui.tab_request = true;
+    app.rects.clear();
+    app.frames(2);
+    for (const char* label : {"play", "view3d", "time window", "from", "to", "|T| = B aid", "Back to the simulation",
+                              "plot dT x", "plot heading error"})
+      EXPECT_TRUE(app.rects.count(label)) << label;
+    EXPECT_FALSE(app.rects.count("hard iron x")) << "the scenario's settings are not shown while replaying";
+  }
+  // The replay's aid, clicked: the recording replays again from its start with the aid.
+  const auto hi = app.rect("from");
+  const auto aid = app.scroll_to("|T| = B aid", cx(hi), cy(hi));
+  const unsigned run_before = app.lab.run_id();
+  app.click(aid.x0 + 6.0f, cy(aid));
+  EXPECT_TRUE(app.lab.replay_settings().filter.field_aid.enabled) << describe(aid);
+  EXPECT_TRUE(app.lab.field_aid_enabled());
+  EXPECT_GT(app.lab.run_id(), run_before);
+  const auto back = app.scroll_to("Back to the simulation", cx(hi), cy(hi));
+  app.click(cx(back), cy(back));
+  EXPECT_FALSE(app.lab.replaying());
+  app.frames(2);
+  EXPECT_TRUE(app.rects.count("hard iron x"));
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 // Browser glue (web_glue.hpp). The page script (web/shell.html) owns the DOM: it decodes the
 // URL hash into Module.magconeLink = {json, error}, and provides magconeSetHash(json),
 // magconeDownload(name, json), magconeOpenPicker(), magconeCopyLink(json),
-// magconeShowMessage(text) and magconeFirstFrame(). This file calls those and exports the
+// magconeOpenRecordingPicker(), magconeShowMessage(text) and magconeFirstFrame(). This file calls those and exports the
 // C functions the page calls back.
 #include "web_glue.hpp"
 
@@ -87,6 +87,9 @@ void attach(lab::Lab& lab, gui::UiState& ui, platform::Platform& plat) {
 }
 
 void before_frame() {
+  // Only what this frame draws is reported (JS queries run between frames).
+  g.rects.clear();
+  g.plot_ranges.clear();
   if (g.plat->follow_page_size()) {
     g.ui->dpi_scale = g.plat->content_scale();
     g.ui->font_rebuild_requested = true;
@@ -105,6 +108,7 @@ void after_frame() {
            g.lab->scenario_json().c_str());
   }
   if (r.open_picker) EM_ASM({ Module.magconeOpenPicker(); });
+  if (r.open_recording) EM_ASM({ Module.magconeOpenRecordingPicker(); });
   // The hash follows the running scenario (checked a few times a second: serialising it
   // costs more than a frame should spend every time).
   if (r.copy_link || g.frames % 15 == 0) {
@@ -130,6 +134,21 @@ EMSCRIPTEN_KEEPALIVE int magcone_load_scenario(const char* json, const char* sou
   return magcone::web::load_from_page(json ? json : "", source ? source : "page") ? 1 : 0;
 }
 
+// Replays a recording the page wrote into the file system (a CSV, or a folder holding a
+// sunsided pair) in the format picked in the panel. Returns 1 on success; 0 leaves the
+// app as it was and shows why.
+EMSCRIPTEN_KEEPALIVE int magcone_load_recording(const char* path) {
+  if (!g.lab) return 0;
+  const bool playing = g.lab->playing();
+  if (g.lab->load_recording(path ? path : "", g.ui->recording_format)) {
+    g.lab->set_playing(playing);
+    g.ui->notice.clear();
+    return 1;
+  }
+  magcone::web::show_error(g.lab->message());
+  return 0;
+}
+
 // Shows a message from the page in the status bar (error != 0: in the warning colour).
 EMSCRIPTEN_KEEPALIVE void magcone_notice(const char* text, int error) {
   if (!g.ui) return;
@@ -150,10 +169,16 @@ EMSCRIPTEN_KEEPALIVE const char* magcone_state_json() {
   using nlohmann::json;
   if (!g.lab) return "{}";
   const magcone::lab::Lab& lab = *g.lab;
-  const magcone::Snapshot& snap = lab.sim().snapshot();
+  const magcone::Snapshot& snap = lab.snapshot();
   json j;
   j["frames"] = g.frames;
-  j["t_s"] = lab.sim().time_s();
+  j["t_s"] = lab.time_s();
+  j["replaying"] = lab.replaying();
+  if (lab.replaying()) {
+    const magcone::Recording& rec = lab.recording()->recording();
+    j["recording"] = {{"source", rec.source}, {"format", rec.format}, {"has_truth", !rec.truth.empty()},
+                      {"gyro_samples", rec.imu.size()}, {"begin_s", lab.begin_s()}, {"end_s", lab.end_s()}};
+  }
   j["playing"] = lab.playing();
   j["speed"] = lab.speed();
   j["preset"] = lab.preset_name();

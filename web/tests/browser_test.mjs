@@ -4,7 +4,9 @@
 // web/src/web_glue.cpp) and on the pixels of the canvas.
 //
 // usage: node browser_test.mjs WEB_DIR ARTIFACT_DIR TEST
-//   TEST: load | resize | slider | link | bad_link | files | no_webgl | all
+//   TEST: load | resize | slider | link | bad_link | files | recording | no_webgl | all
+// The recording test needs the shared recordings (MAGCONE_DATA, default ../shared/data beside
+// the repository) and exits 77 (skipped) without them.
 // NODE_PATH must hold playwright-core (scripts/deps installs it into build/_deps/npm).
 import { createRequire } from "node:module";
 import http from "node:http";
@@ -104,9 +106,9 @@ async function scrollTo(page, label) {
   const vh = page.viewportSize().height;
   for (let i = 0; i < 60; ++i) {
     const r = await cssRect(page, label);
-    if (r.y0 > 40 && r.y1 < vh - 40) return r;
+    if (r.y0 > 40 && r.y1 < vh - 30) return r;  // the status bar is the last 30 px
     await page.mouse.move(120, vh / 2);
-    await page.mouse.wheel(0, r.y1 >= vh - 40 ? 120 : -120);
+    await page.mouse.wheel(0, r.y1 >= vh - 30 ? 120 : -120);
     await frames(page);
   }
   throw new Failure(`could not scroll "${label}" into view`);
@@ -320,6 +322,36 @@ const tests = {
     check(s.scenario_name === "from-a-file" && s.t_s >= t0, "the running scenario is untouched");
     check(errors.length === 0, "no console errors: " + errors.join(" | "));
     console.log(`files: downloaded ${text.length} bytes; loaded mine.json; refused broken.json: "${banner}"`);
+  },
+
+  // "Open recording..." replays a real log (BROAD trial 33) in the same panels; a file that
+  // is not a recording is refused with a message naming it, and the replay goes on.
+  async recording(browser, url) {
+    const data = process.env.MAGCONE_DATA || path.join(path.dirname(new URL(import.meta.url).pathname), "..", "..", "..", "shared", "data");
+    const csv = path.join(data, "broad", "33_disturbed_attached_magnet_2cm.csv");
+    if (!fs.existsSync(csv)) { console.log(`SKIP recording: ${csv} not found (set MAGCONE_DATA)`); process.exit(77); }
+    const { page, errors } = await open(browser, url);
+    await firstFrame(page);
+    await click(page, "Recording");
+    const [chooser] = await Promise.all([page.waitForEvent("filechooser", { timeout: 10000 }), click(page, "Open recording...")]);
+    await chooser.setFiles(csv);
+    const s = await until(page, (x) => x.replaying && x.t_s > x.recording.begin_s + 1.0, "the recording to replay", 30000);
+    check(s.recording.format === "broad" && s.recording.has_truth, `auto format: broad with a reference (${JSON.stringify(s.recording)})`);
+    check(/replaying 33_disturbed_attached_magnet_2cm\.csv/.test(s.message), `the status says so: "${s.message}"`);
+    const later = await until(page, (x) => x.history_size > s.history_size + 50, "the plots to fill");
+    check(later.items["Back to the simulation"], "the replay's controls are shown");
+    check(!later.items["hard iron x"], "the scenario's settings are hidden while replaying");
+    await page.screenshot({ path: path.join(artifactDir, "magcone-web-recording.png") });
+    await page.setInputFiles("#recording-picker", { name: "notes.csv", mimeType: "text/csv", buffer: Buffer.from("hello,world\n1,2\n") });
+    const bad = await until(page, (x) => x.message_is_error, "the bad file's message");
+    const banner = await page.evaluate(() => document.getElementById("message-text").textContent);
+    check(/notes\.csv/.test(banner), `the message names the file: "${banner}"`);
+    check(bad.replaying && bad.recording.source === s.recording.source, "the replay goes on untouched");
+    await click(page, "Back to the simulation");
+    const back = await until(page, (x) => !x.replaying, "back to the simulation");
+    check(back.preset === DEFAULT_PRESET || back.scenario_name === DEFAULT_PRESET, "the simulation is back");
+    check(errors.length === 0, "no console errors: " + errors.join(" | "));
+    console.log(`recording: BROAD 33 replayed (${s.recording.gyro_samples} gyro samples); notes.csv refused: "${banner}"`);
   },
 
   // Without WebGL 2 the page says so instead of failing silently.

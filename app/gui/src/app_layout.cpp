@@ -36,7 +36,62 @@ const char* kShortcuts =
 
 }  // namespace
 
+namespace {
+
+// The lesson tab of a replay: the recording's scores so far, the filter beside the
+// baselines a user would otherwise pick (replay.hpp), on the same data and window.
+void draw_replay_scores(const lab::Lab& lab) {
+  const lab::RecordingRun& run = *lab.recording();
+  const ReplaySummary sum = run.summary();
+  ImGui::Text("Replay: %s", sum.format.c_str());
+  wrapped_coloured(IM_COL32(200, 200, 120, 255), sum.source.c_str());
+  ImGui::TextWrapped("Observability over the run: %s most of the time (rank %d to %d).",
+                     case_name(sum.dominant_case), sum.observability_rank_min, sum.observability_rank_max);
+  if (!run.has_truth()) {
+    ImGui::TextWrapped(
+        "This recording has no reference attitude, so no heading errors: watch the hard-iron estimate settle "
+        "and compare it with the sphere fit's offset below.");
+  } else if (!sum.has_truth) {
+    ImGui::TextWrapped("No reference sample scored yet (scoring starts at %.1f s, the window start + settle).",
+                       sum.t_from_s + sum.settle_s);
+  } else {
+    ImGui::TextWrapped("Heading RMSE from %.1f s (window start + settle), %zu reference samples so far:",
+                       sum.t_from_s + sum.settle_s, sum.truth_samples_scored);
+  }
+  if (ImGui::BeginTable("scores", 3, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerH)) {
+    ImGui::TableSetupColumn("method");
+    ImGui::TableSetupColumn("heading RMSE");
+    ImGui::TableSetupColumn("hard iron (uT)");
+    ImGui::TableHeadersRow();
+    auto row = [&](const char* name, double rmse, const Vec3* offset, bool available, const std::string& note) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(name);
+      if (!note.empty() && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", note.c_str());
+      ImGui::TableNextColumn();
+      if (!available) ImGui::TextDisabled("n/a");
+      else if (std::isfinite(rmse)) ImGui::Text("%.2f deg", rmse);
+      else ImGui::TextDisabled("-");
+      ImGui::TableNextColumn();
+      if (offset) ImGui::Text("%.1f %.1f %.1f", offset->x(), offset->y(), offset->z());
+    };
+    row("magcone (fused)", sum.heading_rmse_deg, &sum.hard_iron_est_uT, true, "the filter while its own sigma is small, else the uncompensated heading");
+    row("filter alone", sum.heading_rmse_filter_deg, nullptr, true, "");
+    for (const BaselineResult& b : sum.baselines) {
+      const bool fit = b.name == "sphere_fit" || b.name == "ellipsoid_fit";
+      row(b.name.c_str(), b.heading_rmse_deg, fit && b.available ? &b.offset_uT : nullptr, b.available, b.note);
+    }
+    ImGui::EndTable();
+  }
+}
+
+}  // namespace
+
 void draw_lesson(const lab::Lab& lab, UiState& ui) {
+  if (lab.replaying()) {
+    draw_replay_scores(lab);
+    return;
+  }
   const Scenario& s = lab.running();
   ImGui::Text("%s", s.name.c_str());
   if (!s.description.empty()) wrapped_coloured(IM_COL32(200, 200, 120, 255), s.description.c_str());
@@ -60,9 +115,8 @@ void draw_lesson(const lab::Lab& lab, UiState& ui) {
 }
 
 void draw_status_bar(const lab::Lab& lab, const UiState& ui) {
-  const Simulation& sim = lab.sim();
-  ImGui::Text("t %.2f / %.0f s | %s | %.1fx | %.0f fps", sim.time_s(), sim.scenario().duration_s,
-              lab.playing() ? "playing" : (sim.done() ? "finished" : "paused"), lab.speed(),
+  ImGui::Text("%st %.2f / %.0f s | %s | %.1fx | %.0f fps", lab.replaying() ? "replay | " : "", lab.time_s(), lab.end_s(),
+              lab.playing() ? "playing" : (lab.done() ? "finished" : "paused"), lab.speed(),
               ImGui::GetIO().Framerate);
   ImGui::SameLine();
   const std::string& msg = ui.notice.empty() ? lab.message() : ui.notice;

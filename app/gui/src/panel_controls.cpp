@@ -142,6 +142,91 @@ bool earth_section(UiState& ui, EarthFieldSettings& f, const EarthFieldSettings&
   return changed;
 }
 
+const char* const kFormats[] = {"auto", "broad", "sunsided", "xio", "generic"};
+
+// Loading a recording: its format (or auto) and, natively, a path; in the browser a file
+// picker (one CSV, or a sunsided folder's imu_raw.csv and mag_raw.csv together).
+void recording_section(lab::Lab& lab, UiState& ui) {
+  const bool open = ImGui::CollapsingHeader("Recording");
+  record_item(ui, "Recording");
+  if (!open) return;
+  ImGui::TextWrapped("Replay a sensor log through the same filter and panels, ground truth overlaid when the log has it.");
+  ImGui::SetNextItemWidth(value_width());
+  if (ImGui::BeginCombo("##format", ui.recording_format.c_str())) {
+    for (const char* f : kFormats)
+      if (ImGui::Selectable(f, ui.recording_format == f)) ui.recording_format = f;
+    ImGui::EndCombo();
+  }
+  ImGui::SameLine();
+  ImGui::TextUnformatted("format");
+  if (ui.browser_files) {
+    if (ImGui::Button("Open recording...")) ui.file_requests.open_recording = true;
+    record_item(ui, "Open recording...");
+    ImGui::TextDisabled("or drop the CSV on the page");
+  } else {
+    char buf[1024];
+    std::snprintf(buf, sizeof buf, "%s", ui.recording_path.c_str());
+    ImGui::SetNextItemWidth(-1.0f);
+    if (ImGui::InputTextWithHint("##recording path", "path to a CSV (or a sunsided folder)", buf, sizeof buf))
+      ui.recording_path = buf;
+    if (ImGui::Button("Replay")) lab.load_recording(ui.recording_path, ui.recording_format);
+    record_item(ui, "Replay");
+    ImGui::TextDisabled("or drop the CSV (or folder) on the window");
+  }
+  ImGui::TextDisabled("formats: README, Recordings");
+}
+
+// While a recording replays: what it is, the replay's settings (applied by replaying again)
+// and the way back to the simulation.
+void replay_section(lab::Lab& lab, UiState& ui) {
+  const lab::RecordingRun& run = *lab.recording();
+  const Recording& rec = run.recording();
+  ImGui::TextColored(to_vec4(colour::kLive), "Replaying a recording");
+  ImGui::TextWrapped("%s", rec.source.c_str());
+  ImGui::TextDisabled("%s: %zu gyro, %zu magnetometer samples, %s", rec.format.c_str(), rec.imu.size(), rec.mag.size(),
+                      rec.truth.empty() ? "no reference" : "with reference attitude");
+  if (ImGui::Button("Back to the simulation")) {
+    lab.close_recording();
+    return;
+  }
+  record_item(ui, "Back to the simulation");
+  ReplaySettings& rs = lab.replay_settings();
+  bool changed = false;
+  if (ImGui::CollapsingHeader("Replay settings", ImGuiTreeNodeFlags_DefaultOpen)) {
+    const double lo = std::floor(run.recording().imu.empty() ? 0.0 : run.recording().imu.front().t_s);
+    const double hi = std::ceil(run.recording().imu.empty() ? 1.0 : run.recording().imu.back().t_s);
+    double from = std::clamp(rs.t_from_s, lo, hi), to = std::clamp(rs.t_to_s, lo, hi);
+    if (slider(ui, "from", from, lo, hi, "%.1f s", Apply::kRestart, false, "start of the replay window")) {
+      rs.t_from_s = from;
+      changed = true;
+    }
+    if (slider(ui, "to", to, lo, hi, "%.1f s", Apply::kRestart, false, "end of the replay window")) {
+      rs.t_to_s = to;
+      changed = true;
+    }
+    changed |= slider(ui, "settle", rs.settle_s, 0.0, std::max(1.0, hi - lo), "%.0f s", Apply::kRestart, false,
+                      "errors are scored from the window's start plus this");
+    int bias = rs.gyro_bias.mode == GyroBiasMode::kNone ? 0 : 1;
+    if (ImGui::RadioButton("gyro bias: none", &bias, 0)) changed = true;
+    ImGui::SameLine();
+    if (ImGui::RadioButton("from a rest period", &bias, 1)) changed = true;
+    rs.gyro_bias.mode = bias == 0 ? GyroBiasMode::kNone : GyroBiasMode::kDetect;
+    changed |= checkbox(ui, "|T| = B aid", rs.filter.field_aid.enabled, Apply::kRestart,
+                        "the filter also knows the field magnitude B of the place below");
+  }
+  if (ImGui::CollapsingHeader("Earth field at the recording site", ImGuiTreeNodeFlags_DefaultOpen))
+    changed |= earth_section(ui, rs.earth_field, run.settings().earth_field);
+  const GyroBiasReport& b = run.gyro_bias();
+  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+  if (b.found)
+    ImGui::TextWrapped("gyro bias removed: (%.2f, %.2f, %.2f) deg/s from rest %.1f-%.1f s", deg(b.bias_rad_s.x()),
+                       deg(b.bias_rad_s.y()), deg(b.bias_rad_s.z()), b.from_s, b.to_s);
+  else
+    ImGui::TextWrapped("gyro bias: %s", b.note.empty() ? "none removed" : b.note.c_str());
+  ImGui::PopStyleColor();
+  if (changed) lab.reload_recording();
+}
+
 }  // namespace
 
 void draw_controls(lab::Lab& lab, UiState& ui) {
@@ -160,7 +245,7 @@ void draw_controls(lab::Lab& lab, UiState& ui) {
     ImGui::EndCombo();
   }
   record_item(ui, "preset");
-  if (!lab.running().description.empty()) {
+  if (!lab.replaying() && !lab.running().description.empty()) {
     ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
     ImGui::TextWrapped("%s", lab.running().description.c_str());
     ImGui::PopStyleColor();
@@ -177,10 +262,10 @@ void draw_controls(lab::Lab& lab, UiState& ui) {
   if (ImGui::Button("Reset")) lab.restart();
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Back to t = 0 with the same settings and seed. Shortcut: R");
   ImGui::SameLine();
-  const Simulation& sim = lab.sim();
-  const float frac = static_cast<float>(sim.samples()) / static_cast<float>(sim.total_samples());
+  const double span = std::max(1e-9, lab.end_s() - lab.begin_s());
+  const float frac = lab.done() ? 1.0f : static_cast<float>(std::clamp((lab.time_s() - lab.begin_s()) / span, 0.0, 1.0));
   char prog[64];
-  std::snprintf(prog, sizeof prog, "%.1f / %.0f s", sim.time_s(), sim.scenario().duration_s);
+  std::snprintf(prog, sizeof prog, "%.1f / %.0f s", lab.time_s(), lab.end_s());
   ImGui::ProgressBar(frac, ImVec2(-1.0f, 0), prog);
   double speed = lab.speed();
   ImGui::SetNextItemWidth(value_width());
@@ -202,6 +287,11 @@ void draw_controls(lab::Lab& lab, UiState& ui) {
   ImGui::TextDisabled("restarts");
 
   ImGui::BeginChild("settings", ImVec2(0, 0), false);
+  if (lab.replaying()) {
+    replay_section(lab, ui);
+    ImGui::EndChild();
+    return;
+  }
   if (ImGui::CollapsingHeader("Run", ImGuiTreeNodeFlags_DefaultOpen)) {
     changed |= slider(ui, "duration", s.duration_s, 5.0, 300.0, "%.0f s", Apply::kRestart);
     int seed = static_cast<int>(s.seed % 100000);
@@ -297,6 +387,7 @@ void draw_controls(lab::Lab& lab, UiState& ui) {
     if (ImGui::Button("Save JSON")) lab.save_file(ui.file_path);
     ImGui::TextDisabled("Ctrl+O / Ctrl+S; or drop a .json on the window");
   }
+  recording_section(lab, ui);
   ImGui::EndChild();
 
   if (changed) lab.edited_changed();

@@ -50,12 +50,12 @@ ImU32 diverging(double x) {
 }  // namespace
 
 void draw_inside_filter(lab::Lab& lab, UiState& ui) {
-  const MagFilter& f = lab.sim().estimator().mag();
+  const MagFilter& f = lab.estimator().mag();
   const float s = ui.scale();
   if (ImGui::Button("Step one sample")) lab.step_once();
   record_item(ui, "step filter");
   ImGui::SameLine();
-  ImGui::TextDisabled("t = %.3f s, sample %zu", lab.sim().time_s(), lab.sim().samples());
+  ImGui::TextDisabled("t = %.3f s, sample %zu", lab.time_s(), lab.snapshot().index);
   ImGui::TextWrapped("x- = Phi x,  P- = Phi P Phi' + Q,  K = P- H' (H P- H' + R)^-1,  H = [E E]");
 
   if (ImGui::CollapsingHeader("Phi = diag(A, E) (last gyro step)", ImGuiTreeNodeFlags_DefaultOpen))

@@ -48,8 +48,8 @@ std::string observability_sentence(const ObservabilityResult& r) {
 }
 
 void draw_observability(const lab::Lab& lab, UiState& ui) {
-  const ObservabilityResult& r = lab.sim().observability();
-  const bool aided = lab.running().filter.field_aid.enabled;
+  const ObservabilityResult& r = lab.observability();
+  const bool aided = lab.field_aid_enabled();
   const float s = ui.scale();
   ImGui::Text("Rank %d of 6", r.rank);
   ImGui::SameLine();

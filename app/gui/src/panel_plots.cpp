@@ -25,7 +25,7 @@ PlotSpec hard_iron_spec(int axis) {
 
 void draw_plots(const lab::Lab& lab, UiState& ui) {
   ImGui::SetNextItemWidth(ImGui::GetFontSize() * 10.0f);
-  const float max_window = static_cast<float>(std::min(lab.settings().history.span_s, lab.running().duration_s));
+  const float max_window = static_cast<float>(std::min(lab.settings().history.span_s, std::max(1.0, lab.end_s() - lab.begin_s())));
   ImGui::SliderFloat("time window", &ui.plot_window_s, 1.0f, std::max(1.0f, max_window), "%.0f s");
   record_item(ui, "time window");
   ImGui::SameLine();
@@ -66,7 +66,7 @@ void draw_plots(const lab::Lab& lab, UiState& ui) {
   const int cols = wide || (flat_in_four_rows && avail.x / 4.0f > 11.0f * fs) ? 4 : 2;
   const int rows = 8 / cols;
   const ImVec2 cell((avail.x - gap * (cols - 1)) / cols, std::max(min_h, (avail.y - gap * (rows - 1)) / rows));
-  const float t_now = static_cast<float>(lab.sim().time_s());
+  const float t_now = static_cast<float>(lab.time_s());
   ImGui::PushStyleVar(ImGuiStyleVar_ItemSpacing, ImVec2(gap, gap));
   for (int i = 0; i < 8; ++i) {
     if (i % cols != 0) ImGui::SameLine();

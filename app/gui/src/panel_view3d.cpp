@@ -137,8 +137,7 @@ void legend(ImDrawList* dl, ImVec2 at, float s) {
 }  // namespace
 
 void draw_view3d(const lab::Lab& lab, UiState& ui) {
-  const Simulation& sim = lab.sim();
-  const Snapshot& snap = sim.snapshot();
+  const Snapshot& snap = lab.snapshot();
   const float s = ui.scale();
 
   // Toolbar.
@@ -199,13 +198,17 @@ void draw_view3d(const lab::Lab& lab, UiState& ui) {
   arrow(dl, pr, Vec3::Zero(), Vec3(0, 1.25, 0), IM_COL32(200, 200, 200, 255), 1.5f * s, "E");
   arrow(dl, pr, Vec3::Zero(), Vec3(0, 0, 1.0), IM_COL32(150, 150, 150, 255), 1.5f * s, "D");
 
-  const Mat3& C = snap.C_nav_body_true;
-  const Vec3& T_nav = sim.field_nav_uT();
+  // Body vectors are drawn through the true attitude; a recording without a reference has
+  // none, and the estimated one stands in.
+  const bool truth = lab.truth_known();
+  const Mat3 C_est = C_nav_body_from_euler(snap.euler_est);
+  const Mat3 C = truth ? snap.C_nav_body_true : C_est;
+  const Vec3& T_nav = lab.field_nav_uT();
   const double k = kSceneField / std::max(1.0, T_nav.norm());
 
   // Uncertainty cone (fill first so lines stay on top).
   if (ui.show_cone) {
-    const ConeAnalysis ca = sim.cone(ui.cone_reading, 72);
+    const ConeAnalysis ca = lab.cone(ui.cone_reading, 72);
     const double L = 1.05;
     ImVec2 apex;
     if (pr.project(Vec3::Zero(), apex)) {
@@ -238,10 +241,9 @@ void draw_view3d(const lab::Lab& lab, UiState& ui) {
   // Body axes: truth solid, estimate dashed.
   const ImU32 axis_c[3] = {colour::kAxisX, colour::kAxisY, colour::kAxisZ};
   const char* axis_l[3] = {"x (nose)", "y", "z"};
-  if (ui.show_true_axes)
+  if (ui.show_true_axes && truth)
     for (int i = 0; i < 3; ++i) arrow(dl, pr, Vec3::Zero(), 0.9 * C.col(i), axis_c[i], 2.5f * s, axis_l[i]);
   if (ui.show_est_axes) {
-    const Mat3 C_est = C_nav_body_from_euler(snap.euler_est);
     for (int i = 0; i < 3; ++i) dashed(dl, pr, Vec3::Zero(), 0.9 * C_est.col(i), with_alpha(axis_c[i], 200), 1.5f * s);
   }
 
@@ -253,12 +255,12 @@ void draw_view3d(const lab::Lab& lab, UiState& ui) {
   if (ui.show_fields) {
     arrow(dl, pr, Vec3::Zero(), T_tip, colour::kEarth, w, "T");
     arrow(dl, pr, Vec3::Zero(), m_tip, colour::kReading, w, "m");
-    arrow(dl, pr, T_tip, T_tip + dT_true_nav, colour::kHardIron, w, "dT");
+    if (dT_true_nav.allFinite()) arrow(dl, pr, T_tip, T_tip + dT_true_nav, colour::kHardIron, w, "dT");
     dot(dl, pr, dT_est_tip, colour::kFilter, 4.5f * s, "dT est.", true);
   }
   // 3-sigma ellipsoid of dT: principal axes of P_dTdT, shown through the true attitude.
   if (ui.show_uncertainty) {
-    const auto& P = sim.estimator().mag().P();
+    const auto& P = lab.estimator().mag().P();
     const Mat3 P_dd = P.block<3, 3>(state::kHardIron, state::kHardIron);
     Eigen::SelfAdjointEigenSolver<Mat3> eig(0.5 * (P_dd + P_dd.transpose()));
     Vec3 axes[3];
@@ -274,8 +276,8 @@ void draw_view3d(const lab::Lab& lab, UiState& ui) {
   }
   // Unobservable directions: dT can slide along u (and T the opposite way) unseen.
   if (ui.show_unobservable) {
-    const ObservabilityResult& obs = sim.observability();
-    const bool aided = lab.running().filter.field_aid.enabled;
+    const ObservabilityResult& obs = lab.observability();
+    const bool aided = lab.field_aid_enabled();
     const auto& dirs = aided ? obs.unobservable_directions_aided : obs.unobservable_directions;
     if (obs.valid && !dirs.empty() && dirs.size() < 3) {
       for (const auto& d : dirs) {
@@ -294,8 +296,12 @@ void draw_view3d(const lab::Lab& lab, UiState& ui) {
   const float legend_h = std::size(kLegend) * (ImGui::GetFontSize() + 2 * s) + 6 * s;
   if (ui.show_legend && legend_h <= scene_size.y) legend(dl, ImVec2(origin.x + 8 * s, origin.y + 6 * s), s);
   char info[160];
-  std::snprintf(info, sizeof info, "t = %.2f s   heading: true %.1f, est. %.1f deg   drag: orbit, wheel: zoom",
-                sim.time_s(), deg(snap.euler_true.yaw_rad), deg(snap.euler_est.yaw_rad));
+  if (truth)
+    std::snprintf(info, sizeof info, "t = %.2f s   heading: true %.1f, est. %.1f deg   drag: orbit, wheel: zoom",
+                  lab.time_s(), deg(snap.euler_true.yaw_rad), deg(snap.euler_est.yaw_rad));
+  else
+    std::snprintf(info, sizeof info, "t = %.2f s   heading est. %.1f deg (no reference)   drag: orbit, wheel: zoom",
+                  lab.time_s(), deg(snap.euler_est.yaw_rad));
   dl->AddText(ImVec2(origin.x + 8 * s, origin.y + size.y - ImGui::GetFontSize() - 6 * s), IM_COL32(190, 190, 190, 255),
               info);
   dl->PopClipRect();

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "magcone/io/recording_io.hpp"
 #include "magcone/io/scenario_io.hpp"
 #include "magcone/lab/presets.hpp"
 
@@ -89,6 +90,7 @@ bool Lab::start(const Scenario& scenario, const std::string& source) {
     return false;
   }
   sim_ = std::move(next);
+  recording_.reset();
   history_ = History(sim_->scenario().gyro.rate_hz, settings_.history);
   edited_ = sim_->scenario();
   carry_steps_ = 0.0;
@@ -153,8 +155,82 @@ bool Lab::save_file(const std::string& path) {
 
 std::string Lab::scenario_json() const { return io::scenario_to_string(running()); }
 
+bool Lab::load_recording(const std::string& path, const std::string& format) {
+  Recording rec;
+  try {
+    std::string f = format;
+    if (f == "auto") {
+      f = guess_recording_format(path);
+      if (f.empty()) throw std::invalid_argument(path + ": cannot open");
+    }
+    rec = io::load_recording(path, io::parse_recording_format(f));
+  } catch (const std::exception& e) {
+    set_message(e.what(), true);
+    return false;
+  }
+  return start_recording(std::move(rec), path);
+}
+
+bool Lab::reload_recording() {
+  if (!recording_) return false;
+  const std::string source = recording_->recording().source;  // recording_ is replaced
+  return start_recording(recording_->recording(), source);
+}
+
+bool Lab::start_recording(Recording rec, const std::string& source) {
+  std::unique_ptr<RecordingRun> next;
+  try {
+    next = std::make_unique<RecordingRun>(std::move(rec), replay_settings_);
+  } catch (const std::exception& e) {
+    set_message(source + ": " + e.what(), true);
+    return false;
+  }
+  const bool was_playing = playing_;
+  recording_ = std::move(next);
+  history_ = History(recording_->nominal_rate_hz(), settings_.history);
+  history_.on_step(recording_->snapshot(), recording_->observability(), field_aid_enabled());
+  carry_steps_ = 0.0;
+  playing_ = was_playing;
+  ++run_id_;
+  const Recording& r = recording_->recording();
+  const std::size_t slash = source.find_last_of('/');
+  const std::string name = slash == std::string::npos || slash + 1 == source.size() ? source : source.substr(slash + 1);
+  set_message("replaying " + name + " (" + r.format + ": " + std::to_string(r.imu.size()) + " gyro, " +
+                  std::to_string(r.mag.size()) + " magnetometer" + (r.truth.empty() ? ", no reference)" : ", reference)"),
+              false);
+  return true;
+}
+
+void Lab::close_recording() {
+  if (!recording_) return;
+  recording_.reset();
+  history_ = History(sim_->scenario().gyro.rate_hz, settings_.history);
+  ++run_id_;
+  sim_->reset();
+  do_step();
+  set_message("back to the simulation", false);
+}
+
+double Lab::time_s() const { return recording_ ? recording_->time_s() : sim_->time_s(); }
+double Lab::begin_s() const { return recording_ ? recording_->begin_s() : 0.0; }
+double Lab::end_s() const { return recording_ ? recording_->end_s() : sim_->scenario().duration_s; }
+bool Lab::done() const { return recording_ ? recording_->done() : sim_->done(); }
+const Snapshot& Lab::snapshot() const { return recording_ ? recording_->snapshot() : sim_->snapshot(); }
+const Estimator& Lab::estimator() const { return recording_ ? recording_->estimator() : sim_->estimator(); }
+const ObservabilityResult& Lab::observability() const {
+  return recording_ ? recording_->observability() : sim_->observability();
+}
+const Vec3& Lab::field_nav_uT() const { return recording_ ? recording_->field_nav_uT() : sim_->field_nav_uT(); }
+ConeAnalysis Lab::cone(ConeReading reading, int samples) const {
+  return recording_ ? recording_->cone(reading, samples) : sim_->cone(reading, samples);
+}
+bool Lab::field_aid_enabled() const {
+  return recording_ ? recording_->settings().filter.field_aid.enabled : running().filter.field_aid.enabled;
+}
+bool Lab::truth_known() const { return recording_ ? recording_->truth_now() : true; }
+
 void Lab::set_playing(bool on) {
-  if (on && sim_->done()) restart();
+  if (on && done()) restart();
   playing_ = on;
   carry_steps_ = 0.0;
 }
@@ -165,38 +241,49 @@ void Lab::set_speed(double x) {
 }
 
 void Lab::do_step() {
-  if (sim_->step()) history_.on_step(sim_->snapshot(), sim_->observability(), running().filter.field_aid.enabled);
+  if (recording_) {
+    if (recording_->step()) history_.on_step(recording_->snapshot(), recording_->observability(), field_aid_enabled());
+  } else if (sim_->step()) {
+    history_.on_step(sim_->snapshot(), sim_->observability(), running().filter.field_aid.enabled);
+  }
 }
 
 std::size_t Lab::advance(double wall_dt_s) {
   if (!playing_ || !(wall_dt_s > 0.0)) return 0;
-  carry_steps_ += std::min(wall_dt_s, 0.25) * speed_ * running().gyro.rate_hz;
+  const double rate_hz = recording_ ? recording_->nominal_rate_hz() : running().gyro.rate_hz;
+  carry_steps_ += std::min(wall_dt_s, 0.25) * speed_ * rate_hz;
   const auto want = static_cast<std::size_t>(carry_steps_);
   const std::size_t n = std::min(want, settings_.max_steps_per_advance);
   carry_steps_ -= static_cast<double>(want);
   std::size_t taken = 0;
-  for (; taken < n && !sim_->done(); ++taken) do_step();
-  if (sim_->done()) playing_ = false;
+  for (; taken < n && !done(); ++taken) do_step();
+  if (done()) playing_ = false;
   return taken;
 }
 
 bool Lab::step_once() {
   playing_ = false;
-  if (sim_->done()) return false;
+  if (done()) return false;
   do_step();
   return true;
 }
 
 void Lab::run_until(double t_s) {
-  while (!sim_->done() && sim_->time_s() + 0.5 * sim_->dt_s() < t_s) do_step();
+  const double half_step = recording_ ? 0.5 / recording_->nominal_rate_hz() : 0.5 * sim_->dt_s();
+  while (!done() && time_s() + half_step < t_s) do_step();
 }
 
 void Lab::restart() {
-  sim_->reset();
+  if (recording_) {
+    recording_->reset();
+  } else {
+    sim_->reset();
+  }
   history_.clear();
   carry_steps_ = 0.0;
   ++run_id_;
-  do_step();
+  if (recording_) history_.on_step(recording_->snapshot(), recording_->observability(), field_aid_enabled());
+  else do_step();
 }
 
 void Lab::set_message(std::string text, bool error) {

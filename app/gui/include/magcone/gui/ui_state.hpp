@@ -35,6 +35,7 @@ struct FileRequests {
   bool download = false;
   bool open_picker = false;
   bool copy_link = false;
+  bool open_recording = false;
 };
 
 // The location pad's background: WMM2025 declination at sea level on a grid of cell
@@ -67,6 +68,8 @@ struct UiState {
   bool quit_requested = false;
   std::string file_path = "scenario.json";
   bool browser_files = false;
+  std::string recording_path;          // native: the recording to replay
+  std::string recording_format = "auto";
   DeclinationMap declination_map;
   FileRequests file_requests;
   std::string notice;              // a line from the platform (e.g. file dropped, link copied)

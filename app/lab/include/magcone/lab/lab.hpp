@@ -17,6 +17,7 @@
 #include <string>
 
 #include "magcone/lab/history.hpp"
+#include "magcone/lab/recording_run.hpp"
 #include "magcone/settings.hpp"
 #include "magcone/simulation.hpp"
 
@@ -58,6 +59,34 @@ class Lab {
   std::string scenario_json() const;  // the running scenario as JSON
   const std::string& preset_name() const { return preset_name_; }  // "" when not a preset
 
+  // --- Recordings -----------------------------------------------------------------------
+  // Replays a recording in the same panels instead of the simulation, which waits as it was
+  // until close_recording(). format: broad, sunsided, xio, generic, or auto (guessed from
+  // the path and header, guess_recording_format). On failure nothing changes and message()
+  // names the file (and line and column where the reader found the problem).
+  bool load_recording(const std::string& path, const std::string& format = "auto");
+  // Replays the loaded recording again from its start with replay_settings().
+  bool reload_recording();
+  void close_recording();
+  bool replaying() const { return recording_ != nullptr; }
+  const RecordingRun* recording() const { return recording_.get(); }
+  // Window, earth field, aid and gyro-bias settings of the next load or reload.
+  ReplaySettings& replay_settings() { return replay_settings_; }
+  const ReplaySettings& replay_settings() const { return replay_settings_; }
+
+  // --- What the panels show: the simulation, or the recording while one is loaded -------
+  double time_s() const;
+  double begin_s() const;
+  double end_s() const;
+  bool done() const;
+  const Snapshot& snapshot() const;
+  const Estimator& estimator() const;
+  const ObservabilityResult& observability() const;
+  const Vec3& field_nav_uT() const;
+  ConeAnalysis cone(ConeReading reading, int samples = 72) const;
+  bool field_aid_enabled() const;
+  bool truth_known() const;  // the simulation always; a recording once its reference has begun
+
   // --- Run control ----------------------------------------------------------------------
   bool playing() const { return playing_; }
   void set_playing(bool on);
@@ -83,12 +112,15 @@ class Lab {
 
  private:
   bool start(const Scenario& scenario, const std::string& source);
+  bool start_recording(Recording recording, const std::string& source);
   void do_step();
   void set_message(std::string text, bool error);
 
   LabSettings settings_;
   Scenario edited_;
   std::unique_ptr<Simulation> sim_;
+  std::unique_ptr<RecordingRun> recording_;
+  ReplaySettings replay_settings_;
   History history_;
   std::string preset_name_;
   bool playing_ = false;

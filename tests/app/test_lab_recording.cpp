@@ -1,0 +1,136 @@
+// Recordings in the lab (Lab::load_recording, RecordingRun): a log replays in the same
+// state the panels draw (snapshot, history, cone, observability), scored against its
+// reference; a log without one has NaN truth; bad files and formats leave the lab as it
+// was with a message naming the file; closing the replay returns to the simulation.
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "magcone/lab/lab.hpp"
+#include "magcone/lab/presets.hpp"
+#include "magcone/simulation.hpp"
+#include "recording_fixture.hpp"
+
+namespace {
+
+using magcone::lab::Lab;
+using magcone::lab::Series;
+namespace fs = std::filesystem;
+using namespace magcone;
+using magcone::test::temp_dir;
+using magcone::test::write_generic;
+
+TEST(LabRecording, TumbleLogReplaysInThePanelsStateAndScoresAgainstItsReference) {
+  const fs::path csv = write_generic("tumble", "tumble.csv", true);
+  Lab lab;
+  lab.replay_settings().settle_s = 10.0;
+  ASSERT_TRUE(lab.load_recording(csv.string())) << lab.message();  // format auto: generic
+  ASSERT_TRUE(lab.replaying());
+  EXPECT_EQ(lab.recording()->recording().format, "generic");
+  EXPECT_TRUE(lab.truth_known());
+  EXPECT_NE(lab.message().find("tumble.csv"), std::string::npos) << lab.message();
+  lab.set_speed(50.0);
+  lab.set_playing(true);
+  for (int i = 0; i < 400 && !lab.done(); ++i) lab.advance(0.1);
+  EXPECT_TRUE(lab.done());
+  EXPECT_FALSE(lab.playing()) << "playing stops at the end of the log";
+  EXPECT_NEAR(lab.time_s(), lab.end_s(), 0.02);
+  EXPECT_NEAR(lab.end_s() - lab.begin_s(), 40.0, 0.05);
+  // What the panels draw: the replay's filter, with the truth of the reference.
+  const Snapshot& s = lab.snapshot();
+  EXPECT_LT((s.hard_iron_body_est_uT - Vec3(15.0, -10.0, 25.0)).norm(), 1.0);
+  EXPECT_FALSE(std::isfinite(s.hard_iron_body_true_uT.x())) << "no recording knows the true hard iron";
+  EXPECT_LT(std::abs(deg(s.errors.heading_rad)), 2.0);
+  EXPECT_EQ(lab.observability().rank, 6);
+  EXPECT_GT(lab.history().size(), 100u);
+  EXPECT_LT(std::abs(lab.history().series(Series::kHeadingErrFilterDeg).back()), 2.0f);
+  const ConeAnalysis cone = lab.cone(ConeReading::kCompensated, 36);
+  EXPECT_LT(angle_between(cone.unique_C_nav_body.col(0), s.C_nav_body_true.col(0)), rad(5.0));
+  const ReplaySummary sum = lab.recording()->summary();
+  EXPECT_LT(sum.heading_rmse_filter_deg, 1.0);
+  EXPECT_GT(sum.heading_rmse_raw_deg, 20.0) << "the uncompensated heading is far off with 31 uT of hard iron";
+  EXPECT_EQ(sum.baselines.size(), 4u);
+}
+
+TEST(LabRecording, WithoutAReferenceTheTruthIsUnknownAndTheEstimateStillConverges) {
+  const fs::path csv = write_generic("tumble", "no-truth.csv", false, 20.0);
+  Lab lab;
+  ASSERT_TRUE(lab.load_recording(csv.string(), "generic")) << lab.message();
+  EXPECT_FALSE(lab.truth_known());
+  lab.run_until(lab.end_s());
+  EXPECT_FALSE(std::isfinite(lab.snapshot().errors.heading_rad));
+  EXPECT_FALSE(std::isfinite(lab.snapshot().C_nav_body_true(0, 0)));
+  EXPECT_LT((lab.snapshot().hard_iron_body_est_uT - Vec3(15.0, -10.0, 25.0)).norm(), 1.0);
+  EXPECT_FALSE(lab.recording()->summary().has_truth);
+}
+
+TEST(LabRecording, ReplaySettingsApplyOnReloadAndCloseReturnsToTheSimulation) {
+  const fs::path csv = write_generic("spin-x", "spin-x.csv", true, 30.0);
+  Lab lab;
+  const std::string scenario_before = lab.scenario_json();
+  ASSERT_TRUE(lab.load_recording(csv.string())) << lab.message();
+  lab.run_until(lab.end_s());
+  EXPECT_EQ(lab.recording()->summary().dominant_case, ObservabilityCase::kSingleAxis);
+  // The |T| = B aid makes the same motion observable (the paper's magnetic-map aid).
+  lab.replay_settings().filter.field_aid.enabled = true;
+  const unsigned run_before = lab.run_id();
+  ASSERT_TRUE(lab.reload_recording()) << lab.message();
+  EXPECT_GT(lab.run_id(), run_before);
+  EXPECT_TRUE(lab.field_aid_enabled());
+  EXPECT_NEAR(lab.time_s(), lab.begin_s(), 0.02) << "a reload starts from the beginning";
+  lab.run_until(lab.end_s());
+  EXPECT_EQ(lab.recording()->summary().dominant_case_aided, ObservabilityCase::kChangingAxis);
+  lab.close_recording();
+  EXPECT_FALSE(lab.replaying());
+  EXPECT_EQ(lab.scenario_json(), scenario_before);
+  EXPECT_NEAR(lab.time_s(), 0.0, 1e-9);
+}
+
+TEST(LabRecording, BadFilesAndFormatsLeaveTheLabAsItWasAndNameTheProblem) {
+  Lab lab;
+  lab.run_until(2.0);
+  const double t = lab.time_s();
+  const fs::path d = temp_dir();
+  {
+    std::ofstream(d / "bad.csv") << "t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,mag_x_uT,mag_y_uT,mag_z_uT\n0,0,0,0,1,2,3\n0.01,0,zero,0,1,2,3\n";
+    std::ofstream(d / "empty.csv") << "";
+  }
+  struct Case { std::string path, format, want; };
+  const Case cases[] = {
+      {(d / "bad.csv").string(), "auto", "bad.csv"},
+      {(d / "empty.csv").string(), "generic", "empty.csv"},
+      {(d / "missing.csv").string(), "auto", "missing.csv"},
+      {(d / "bad.csv").string(), "tarot", "tarot"},
+  };
+  for (const Case& c : cases) {
+    EXPECT_FALSE(lab.load_recording(c.path, c.format)) << c.path;
+    EXPECT_TRUE(lab.message_is_error());
+    EXPECT_NE(lab.message().find(c.want), std::string::npos) << lab.message();
+    EXPECT_FALSE(lab.replaying());
+    EXPECT_DOUBLE_EQ(lab.time_s(), t);
+  }
+  EXPECT_NE(lab.message().find("broad"), std::string::npos) << "a wrong format lists the right ones: " << lab.message();
+}
+
+TEST(LabRecording, FormatGuessFollowsPathAndHeader) {
+  const fs::path d = temp_dir() / "guess";
+  fs::create_directories(d / "sunsided-log");
+  std::ofstream(d / "x.csv") << "Time (s),Gyroscope X (deg/s),Gyroscope Y (deg/s)\n";
+  std::ofstream(d / "b.csv") << "t_s,gyr_x_rad_s,q_w,q_x,q_y,q_z,movement\n";
+  std::ofstream(d / "g.csv") << "t_s,gyr_x_rad_s,mag_x_uT\n";
+  EXPECT_EQ(lab::guess_recording_format((d / "sunsided-log").string()), "sunsided");
+  EXPECT_EQ(lab::guess_recording_format((d / "sunsided-log" / "imu_raw.csv").string()), "sunsided");
+  EXPECT_EQ(lab::guess_recording_format((d / "x.csv").string()), "xio");
+  EXPECT_EQ(lab::guess_recording_format((d / "b.csv").string()), "broad");
+  EXPECT_EQ(lab::guess_recording_format((d / "g.csv").string()), "generic");
+  EXPECT_EQ(lab::guess_recording_format((d / "none.csv").string()), "");
+}
+
+}  // namespace
