@@ -1,6 +1,6 @@
 // magcone: the interactive lab (window), or --headless for tests and docs: renders N
 // frames offscreen, writes a PNG and prints frame-time statistics. Exit codes: 0 success,
-// 1 bad input (scenario, preset, --set), 2 bad command line, 3 output not writable,
+// 1 bad input (scenario, preset, --set, recording), 2 bad command line, 3 output not writable,
 // 4 no GL context or GL errors while rendering.
 #include <chrono>
 #include <cstdio>
