@@ -267,6 +267,12 @@ const tests = {
     await firstFrame(second.page);
     const json2 = await second.page.evaluate(() => Module.UTF8ToString(Module._magcone_scenario_json()));
     check(json1 === json2, "the copied link reopens exactly the same scenario");
+    // A link pasted into the address bar of an open page loads there too (hashchange).
+    const other = JSON.parse(json2);
+    other.name = "pasted-into-the-address-bar";
+    const hash = await encode(browser, url, JSON.stringify(other));
+    await second.page.evaluate((h) => { location.hash = h; }, hash);
+    await until(second.page, (x) => x.scenario_name === other.name, "the pasted link to load");
     check(errors.length === 0 && second.errors.length === 0, "no console errors: " + errors.concat(second.errors).join(" | "));
     console.log(`link: ${copied.length} characters for a ${json1.length}-byte scenario; reopened identically`);
   },
