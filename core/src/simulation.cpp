@@ -120,19 +120,7 @@ bool Simulation::step() {
   s.hard_iron_body_true_uT = scenario_.magnetometer.hard_iron_uT;
   s.gravity_body_true_m_s2 = truth.C_nav_body.transpose() * Vec3(0.0, 0.0, kStandardGravity_m_s2);
   s.sensors = sample;
-  s.mag_body_uT = estimator_.last_mag_body_uT();
-  s.euler_est = estimator_.attitude().euler;
-  s.heading_raw_rad = estimator_.attitude().heading_raw_rad;
-  s.heading_fused_rad = estimator_.attitude().heading_fused_rad;
-  s.heading_sigma_rad = estimator_.attitude().heading_sigma_rad;
-  s.fused_uses_filter = estimator_.attitude().fused_uses_filter;
-  s.field_body_est_uT = mag.earth_field_body_uT();
-  s.hard_iron_body_est_uT = mag.hard_iron_body_uT();
-  s.field_3sigma_uT = mag.earth_field_3sigma_uT();
-  s.hard_iron_3sigma_uT = mag.hard_iron_3sigma_uT();
-  s.gravity_body_est_m_s2 = estimator_.gravity().gravity_body_m_s2();
-  s.innovation_uT = mag.innovation_uT();
-  s.P_trace_uT2 = mag.P().trace();
+  copy_estimate(estimator_, s);
   s.errors = attitude_errors(s.euler_est, s.heading_raw_rad, s.gravity_body_est_m_s2, truth.C_nav_body);
   s.heading_fused_err_rad = s.fused_uses_filter ? s.errors.heading_rad : s.errors.heading_raw_rad;
   s.hard_iron_err_uT = (s.hard_iron_body_est_uT - s.hard_iron_body_true_uT).norm();
@@ -183,6 +171,23 @@ Summary Simulation::summary() const {
   m.observability = observability_;
   m.samples = samples_;
   return m;
+}
+
+void copy_estimate(const Estimator& estimator, Snapshot& s) {
+  const MagFilter& mag = estimator.mag();
+  s.mag_body_uT = estimator.last_mag_body_uT();
+  s.euler_est = estimator.attitude().euler;
+  s.heading_raw_rad = estimator.attitude().heading_raw_rad;
+  s.heading_fused_rad = estimator.attitude().heading_fused_rad;
+  s.heading_sigma_rad = estimator.attitude().heading_sigma_rad;
+  s.fused_uses_filter = estimator.attitude().fused_uses_filter;
+  s.field_body_est_uT = mag.earth_field_body_uT();
+  s.hard_iron_body_est_uT = mag.hard_iron_body_uT();
+  s.field_3sigma_uT = mag.earth_field_3sigma_uT();
+  s.hard_iron_3sigma_uT = mag.hard_iron_3sigma_uT();
+  s.gravity_body_est_m_s2 = estimator.gravity().gravity_body_m_s2();
+  s.innovation_uT = mag.innovation_uT();
+  s.P_trace_uT2 = mag.P().trace();
 }
 
 ConeAnalysis Simulation::cone(ConeReading reading, int samples) const {

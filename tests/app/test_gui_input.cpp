@@ -208,6 +208,19 @@ TEST(GuiKeyboard, DigitLoadsPresetAndTabCyclesTheSidePanel) {
   EXPECT_EQ(app.ui.right_tab, magcone::gui::RightTab::kObservability);
 }
 
+// Draws two frames on each side tab and expects the labelled widgets on every one.
+void draw_every_tab(ImGuiApp& app, std::initializer_list<const char*> labels) {
+  for (auto tab : {magcone::gui::RightTab::kLesson, magcone::gui::RightTab::kObservability,
+                   magcone::gui::RightTab::kInsideFilter}) {
+    app.ui.right_tab = tab;
+    app.ui.tab_request = true;
+    app.rects.clear();
+    app.frames(2);
+    EXPECT_EQ(app.ui.right_tab, tab);
+    for (const char* label : labels) EXPECT_TRUE(app.rects.count(label)) << label;
+  }
+}
+
 TEST(GuiFrame, EveryPresetAndTabDrawsWithoutErrors) {
   // draw_app on every preset and tab, with the history of a few seconds: ImGui asserts
   // (begin/end mismatches, ID stack) would abort here; the widgets the tests aim at exist.
@@ -216,17 +229,8 @@ TEST(GuiFrame, EveryPresetAndTabDrawsWithoutErrors) {
     SCOPED_TRACE(preset);
     ASSERT_TRUE(app.lab.load_preset(preset));
     app.lab.run_until(3.0);
-    for (auto tab : {magcone::gui::RightTab::kLesson, magcone::gui::RightTab::kObservability,
-                     magcone::gui::RightTab::kInsideFilter}) {
-      app.ui.right_tab = tab;
-      app.ui.tab_request = true;
-      app.rects.clear();
-      app.frames(2);
-      EXPECT_EQ(app.ui.right_tab, tab);
-      for (const char* label : {"hard iron x", "play", "speed", "view3d", "time window", "Q (q)", "R (sigma)",
-                                "|T| = B aid", "tab Lesson", "tab Observability", "tab Inside the filter"})
-        EXPECT_TRUE(app.rects.count(label)) << label;
-    }
+    draw_every_tab(app, {"hard iron x", "play", "speed", "view3d", "time window", "Q (q)", "R (sigma)", "|T| = B aid",
+                         "tab Lesson", "tab Observability", "tab Inside the filter"});
   }
   EXPECT_GT(ImGui::GetDrawData()->TotalVtxCount, 1000);
 }
@@ -237,17 +241,9 @@ TEST(GuiFrame, ARecordingReplaysInTheSamePanelsAndBackReturnsToTheSimulation) {
   app.frames(2);
   ASSERT_TRUE(app.lab.load_recording(csv.string())) << app.lab.message();
   app.lab.run_until(app.lab.begin_s() + 10.0);
-  for (auto tab : {magcone::gui::RightTab::kLesson, magcone::gui::RightTab::kObservability,
-                   magcone::gui::RightTab::kInsideFilter}) {
-    app.ui.right_tab = tab;
-    app.ui.tab_request = true;
-    app.rects.clear();
-    app.frames(2);
-    for (const char* label : {"play", "view3d", "time window", "from", "to", "|T| = B aid", "Back to the simulation",
-                              "plot dT x", "plot heading error"})
-      EXPECT_TRUE(app.rects.count(label)) << label;
-    EXPECT_FALSE(app.rects.count("hard iron x")) << "the scenario's settings are not shown while replaying";
-  }
+  draw_every_tab(app, {"play", "view3d", "time window", "from", "to", "|T| = B aid", "Back to the simulation",
+                       "plot dT x", "plot heading error"});
+  EXPECT_FALSE(app.rects.count("hard iron x")) << "the scenario's settings are not shown while replaying";
   // The replay's aid, clicked: the recording replays again from its start with the aid.
   const auto hi = app.rect("from");
   const auto aid = app.scroll_to("|T| = B aid", cx(hi), cy(hi));

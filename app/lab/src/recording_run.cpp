@@ -59,25 +59,11 @@ ConeAnalysis RecordingRun::cone(ConeReading reading, int samples) const {
 
 void RecordingRun::fill_snapshot() {
   const ReplaySnapshot& r = replay_->snapshot();
-  const Estimator& e = replay_->estimator();
-  const MagFilter& mag = e.mag();
   Snapshot& s = snapshot_;
   s.index = index_++;
   s.t_s = r.t_s;
   s.segment = 0;
-  s.mag_body_uT = r.mag_body_uT;
-  s.euler_est = e.attitude().euler;
-  s.heading_raw_rad = e.attitude().heading_raw_rad;
-  s.heading_fused_rad = e.attitude().heading_fused_rad;
-  s.heading_sigma_rad = e.attitude().heading_sigma_rad;
-  s.fused_uses_filter = e.attitude().fused_uses_filter;
-  s.field_body_est_uT = mag.earth_field_body_uT();
-  s.hard_iron_body_est_uT = mag.hard_iron_body_uT();
-  s.field_3sigma_uT = mag.earth_field_3sigma_uT();
-  s.hard_iron_3sigma_uT = mag.hard_iron_3sigma_uT();
-  s.gravity_body_est_m_s2 = e.gravity().gravity_body_m_s2();
-  s.innovation_uT = mag.innovation_uT();
-  s.P_trace_uT2 = mag.P().trace();
+  copy_estimate(replay_->estimator(), s);
   s.hard_iron_body_true_uT = kNaN3;
   s.hard_iron_err_uT = kNaN;
   s.nees = kNaN;

@@ -92,6 +92,10 @@ enum class ConeReading { kRaw, kCompensated };
 // front end compares copy_live_settings(running, edited) with edited to know which.
 void copy_live_settings(Scenario& dst, const Scenario& src);
 
+// The estimate part of a Snapshot (mag_body_uT, euler_est through P_trace_uT2) from an
+// Estimator: the simulation and the lab's replay of a recording fill it the same way.
+void copy_estimate(const Estimator& estimator, Snapshot& s);
+
 class Simulation {
  public:
   // Throws std::invalid_argument naming every problem validate() finds.
