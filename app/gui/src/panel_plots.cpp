@@ -11,12 +11,14 @@ using lab::Series;
 
 namespace {
 
-PlotSpec hard_iron_spec(int axis) {
+// dT per axis: estimate with its 3-sigma band, and the truth where it is known (a
+// recording never knows the true hard iron, so its plots have no truth line).
+PlotSpec hard_iron_spec(int axis, bool with_truth) {
   static const char* titles[3] = {"dT x", "dT y", "dT z"};
   const auto off = [axis](Series base) { return static_cast<Series>(static_cast<int>(base) + axis); };
   PlotSpec p{titles[axis], "uT", {}, {}, false, false, 0, 1, 1.0f};
   p.bands.push_back({true, off(Series::kHardIronEstXuT), off(Series::kHardIron3SigmaXuT), 1.0f, with_alpha(colour::kFilter, 55)});
-  p.lines.push_back({off(Series::kHardIronTrueXuT), colour::kTruth, "truth"});
+  if (with_truth) p.lines.push_back({off(Series::kHardIronTrueXuT), colour::kTruth, "truth"});
   p.lines.push_back({off(Series::kHardIronEstXuT), colour::kFilter, "estimate"});
   return p;
 }
@@ -51,7 +53,9 @@ void draw_plots(const lab::Lab& lab, UiState& ui) {
        {{Series::kRank, colour::kRaw, "motion"}, {Series::kRankAided, colour::kFilter, "with aid"}},
        {}, false, true, 2.5f, 6.5f, 1.0f},
   };
-  static const PlotSpec hard_iron[3] = {hard_iron_spec(0), hard_iron_spec(1), hard_iron_spec(2)};
+  static const PlotSpec hard_iron_sim[3] = {hard_iron_spec(0, true), hard_iron_spec(1, true), hard_iron_spec(2, true)};
+  static const PlotSpec hard_iron_rec[3] = {hard_iron_spec(0, false), hard_iron_spec(1, false), hard_iron_spec(2, false)};
+  const PlotSpec* hard_iron = lab.replaying() ? hard_iron_rec : hard_iron_sim;
   const PlotSpec* grid[8] = {&specs_static[0], &hard_iron[0], &hard_iron[1], &hard_iron[2],
                              &specs_static[1], &specs_static[2], &specs_static[3], &specs_static[4]};
 
