@@ -42,7 +42,7 @@ def main():
         sys.exit(__doc__)
     native, wasm, scen_dir, tol = sys.argv[1], sys.argv[2], sys.argv[3], float(sys.argv[4])
     node = ["node", "--no-experimental-fetch", wasm]
-    worst_all, samples, numbers = [], 0, 0
+    worst_all, samples, numbers, identical = [], 0, 0, 0
     with tempfile.TemporaryDirectory() as tmp:
         for f in sorted(os.listdir(scen_dir)):
             if not f.endswith(".json"):
@@ -70,11 +70,13 @@ def main():
             numbers += len(found)
             worst = max(found)
             exact = sum(1 for d in found if d[0] == 0.0)
+            identical += exact
             print(f"{name}: {len(nrows)} samples, {len(found)} numbers, {exact} identical, "
                   f"largest difference {worst[0]:.2e} at {worst[1]} (wasm {worst[2]}, native {worst[3]})")
             worst_all.append(worst)
     worst = max(worst_all)
-    print(f"all presets: {numbers} numbers over {samples} samples; largest difference {worst[0]:.2e} "
+    print(f"all presets: {numbers} numbers over {samples} samples, {100.0 * identical / numbers:.1f} % identical; "
+          f"largest difference {worst[0]:.2e} "
           f"(tolerance {tol:.0e}) at {worst[1]}")
     if worst[0] > tol:
         sys.exit(f"native_vs_wasm: native and Wasm differ by {worst[0]:.2e} > {tol:.0e} at {worst[1]}")
