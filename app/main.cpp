@@ -282,9 +282,11 @@ int main(int argc, char** argv) {
     const bool last_frame = opt.headless && frame + 1 >= opt.frames;
     plat.end_frame(last_frame && !opt.screenshot.empty() ? &shot : nullptr, opt.headless);
     if (opt.headless) gl_errors += plat.gl_errors();
-    cpu_ms.push_back(thread_cpu_ms() - t0);
-    proc_ms.push_back(1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC);
-    wall_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count());
+    if (opt.headless) {  // statistics of a bounded run only: a window or a page runs for hours
+      cpu_ms.push_back(thread_cpu_ms() - t0);
+      proc_ms.push_back(1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC);
+      wall_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count());
+    }
     ++frame;
 #ifdef __EMSCRIPTEN__
     web::after_frame();
