@@ -125,9 +125,11 @@ float legend_width(float s) {
   return w + 30.0f * s;
 }
 
-void legend(ImDrawList* dl, ImVec2 at, float s) {
+// with_true_dT false (a recording: the true hard iron is unknown) leaves out its entry.
+void legend(ImDrawList* dl, ImVec2 at, float s, bool with_true_dT) {
   float y = at.y;
   for (const auto& it : kLegend) {
+    if (!with_true_dT && it.c == colour::kHardIron) continue;
     dl->AddRectFilled(ImVec2(at.x, y + 3 * s), ImVec2(at.x + 10 * s, y + 13 * s), it.c);
     dl->AddText(ImVec2(at.x + 14 * s, y), IM_COL32(220, 220, 220, 255), it.text);
     y += ImGui::GetFontSize() + 2 * s;
@@ -294,7 +296,8 @@ void draw_view3d(const lab::Lab& lab, UiState& ui) {
 
   // The legend only where it fits above the info line (small or scaled-up windows skip it).
   const float legend_h = std::size(kLegend) * (ImGui::GetFontSize() + 2 * s) + 6 * s;
-  if (ui.show_legend && legend_h <= scene_size.y) legend(dl, ImVec2(origin.x + 8 * s, origin.y + 6 * s), s);
+  if (ui.show_legend && legend_h <= scene_size.y)
+    legend(dl, ImVec2(origin.x + 8 * s, origin.y + 6 * s), s, snap.hard_iron_body_true_uT.allFinite());
   char info[160];
   if (truth)
     std::snprintf(info, sizeof info, "t = %.2f s   heading: true %.1f, est. %.1f deg   drag: orbit, wheel: zoom",
