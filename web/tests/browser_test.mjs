@@ -260,8 +260,8 @@ const tests = {
     await click(page, "Copy link");
     await page.waitForFunction(() => window.magconeLastLink, null, { timeout: 10000 });
     const copied = await page.evaluate(() => window.magconeLastLink);
-    const clip = await page.evaluate(() => navigator.clipboard.readText().catch(() => null));
-    check(clip === null || clip === copied, "the clipboard holds the link");
+    const clip = await page.evaluate(() => navigator.clipboard.readText().catch((e) => "unreadable: " + e.message));
+    check(clip === copied, `the clipboard holds the link (got "${String(clip).slice(0, 80)}")`);
     const json1 = await page.evaluate(() => Module.UTF8ToString(Module._magcone_scenario_json()));
     const second = await open(browser, copied);
     await firstFrame(second.page);
