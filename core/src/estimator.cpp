@@ -1,47 +1,92 @@
-// Per-sample pipeline: shared transition, two channels, attitude (estimator.hpp).
+// Per-sample pipeline: shared transition, two channels, observability, attitude (estimator.hpp).
 #include "magcone/estimator.hpp"
+
+#include <cmath>
 
 namespace magcone {
 
+double field_aid_weight(const MagFilterSettings& f, double r_uT) { return f.field_aid.enabled ? r_uT / f.field_aid.sigma_uT : 0.0; }
+
 Estimator::Estimator(const MagFilterSettings& filter, const GravityFilterSettings& gravity,
-                     double declination_rad, double field_aid_magnitude_uT, double field_aid_inclination_rad)
-    : mag_(filter, field_aid_magnitude_uT),
-      gravity_(gravity),
-      declination_rad_(declination_rad),
-      aid_inclination_rad_(field_aid_inclination_rad) {}
+                     const ObservabilitySettings& observability, const EstimatorSetup& setup)
+    : mag_(filter, setup.field_aid_magnitude_uT),
+      gravity_(gravity, filter),
+      monitor_(observability, setup.gyro_dt_s, setup.mag_rate_hz, std::sqrt(mag_.measurement_variance_uT2()),
+               filter.gyro_model, field_aid_weight(filter, std::sqrt(mag_.measurement_variance_uT2()))),
+      setup_(setup) {
+  reset();
+}
 
 void Estimator::reset() {
   mag_.reset();
   gravity_.reset();
+  monitor_.reset();
   attitude_ = AttitudeEstimate{};
+  observability_ = ObservabilityResult{};
+  observability_updated_ = false;
   last_mag_body_uT_.setZero();
   aid_applied_ = false;
   aid_started_ = false;
+  hand_unresolved_directions();
 }
 
 void Estimator::set_filter_settings(const MagFilterSettings& filter, double field_aid_magnitude_uT) {
   mag_.set_settings(filter, field_aid_magnitude_uT);
+  gravity_.set_filter_settings(filter);
+  const double r = std::sqrt(mag_.measurement_variance_uT2());
+  monitor_.set_noise(r, filter.gyro_model, field_aid_weight(filter, r));
+  setup_.field_aid_magnitude_uT = field_aid_magnitude_uT;
   if (!filter.field_aid.enabled) aid_started_ = false;
 }
 
-void Estimator::step(const SensorSample& s) {
+// Once the |T| = B aid runs it resolves what the motion leaves (the window's aided
+// directions). Without a valid window nothing has been resolved: at rest only the sum
+// T + dT is seen, so every [a; -a] stays alone.
+void Estimator::hand_unresolved_directions() {
+  if (observability_.valid) {
+    mag_.set_unresolved_directions(aid_started_ ? observability_.unobservable_directions_aided
+                                                : observability_.unobservable_directions);
+    return;
+  }
+  std::vector<StateVec> rest;
+  for (int k = 0; k < 3; ++k) {
+    StateVec d = StateVec::Zero();
+    d[state::kEarthField + k] = 1.0 / std::sqrt(2.0);
+    d[state::kHardIron + k] = -1.0 / std::sqrt(2.0);
+    rest.push_back(d);
+  }
+  mag_.set_unresolved_directions(rest);
+}
+
+void Estimator::step(const SensorSample& s, bool evaluate_now) {
   if (s.dt_s > 0.0) {
     const Mat3 A = body_vector_transition(s.gyro_body_rad_s, s.dt_s, mag_.settings().propagation);
-    mag_.predict(A);
-    gravity_.predict(A);
+    mag_.predict(A, s.gyro_body_rad_s, s.dt_s);
+    gravity_.predict(A, s.gyro_body_rad_s, s.dt_s);
+    monitor_.push_gyro(s.gyro_body_rad_s, s.dt_s);
   }
   if (s.has_accel) gravity_.update(s.accel_body_m_s2);
+  if (s.has_mag) monitor_.push_measurement();
+  observability_updated_ = false;
+  if (monitor_.due(s.t_s) || evaluate_now) {
+    observability_ = monitor_.evaluate(s.t_s, mag_.earth_field_body_uT());
+    observability_updated_ = true;
+    hand_unresolved_directions();
+  }
   aid_applied_ = false;
   if (s.has_mag) {
     last_mag_body_uT_ = s.mag_body_uT;
     mag_.update(s.mag_body_uT);
-    if (!aid_started_ && mag_.field_aid_ready())
-      aid_started_ = mag_.align_with_field_map(gravity_.gravity_body_m_s2(), aid_inclination_rad_);
+    if (!aid_started_ && mag_.field_aid_ready()) {
+      aid_started_ = mag_.align_with_field_map(gravity_.gravity_body_m_s2(), setup_.field_aid_inclination_rad);
+      if (aid_started_) hand_unresolved_directions();
+    }
     if (aid_started_) aid_applied_ = mag_.update_field_magnitude();
   }
-  attitude_ = attitude_from_vectors(gravity_.gravity_body_m_s2(), mag_.earth_field_body_uT(),
+  attitude_ = attitude_from_vectors(gravity_.gravity_body_m_s2(), gravity_.P(), mag_.earth_field_body_uT(),
                                     mag_.P().block<3, 3>(state::kEarthField, state::kEarthField), last_mag_body_uT_,
-                                    declination_rad_, rad(mag_.settings().heading_fallback_sigma_deg));
+                                    setup_.declination_rad, rad(mag_.settings().heading_fallback_sigma_deg),
+                                    rad(mag_.settings().declination_sigma_deg));
 }
 
 }  // namespace magcone

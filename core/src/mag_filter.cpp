@@ -3,6 +3,8 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "magcone/process_noise.hpp"
+
 namespace magcone {
 
 using state::kEarthField;
@@ -27,24 +29,58 @@ void MagFilter::set_settings(const MagFilterSettings& settings, double field_aid
 void MagFilter::reset() {
   x_.setZero();
   P_ = StateMat::Identity() * (settings_.p0_range_uT * settings_.p0_range_uT);
+  if (settings_.bounded_prior)
+    P_.block<3, 3>(kEarthField, kEarthField) =
+        Mat3::Identity() * (settings_.field_bound_uT * settings_.field_bound_uT / 3.0);
   A_.setIdentity();
   K_.setZero();
   innovation_uT_.setZero();
   S_.setIdentity();
   aid_innovation_uT_ = 0.0;
+  nis_ = 0.0;
+  Q_T_.setZero();
+  tau_s_ = 0.0;
+  elapsed_s_ = since_update_s_ = update_interval_s_ = 0.0;
+  first_update_done_ = projected_last_ = false;
+  unresolved_.clear();
+  P_last_update_ = P_;
+  P0_ = P_;
 }
 
-void MagFilter::predict(const Mat3& A) {
+void MagFilter::set_unresolved_directions(const std::vector<StateVec>& directions) {
+  unresolved_.clear();
+  for (StateVec d : directions) {  // orthonormal as the monitor gives them; made sure
+    for (const StateVec& a : unresolved_) d -= a * a.dot(d);
+    if (d.norm() > 1e-6) unresolved_.push_back(d.normalized());
+  }
+}
+
+void MagFilter::predict(const Mat3& A, const Vec3& gyro_body_rad_s, double dt_s) {
   A_ = A;
+  elapsed_s_ += dt_s;
+  since_update_s_ += dt_s;
   auto T = x_.segment<3>(kEarthField);
+  const Mat3 P_TT_prior = P_.block<3, 3>(kEarthField, kEarthField);
+  if (settings_.process_model == ProcessModel::kConstant) {
+    Q_T_ = settings_.q_uT2 * Mat3::Identity();
+  } else {
+    // The rate error acts on the T the step starts from (process_noise.hpp).
+    const GyroErrorRates rates = gyro_error_rates(settings_.gyro_model, gyro_body_rad_s, elapsed_s_);
+    const double dt_meas = update_interval_s_ > 0.0 ? update_interval_s_ : dt_s;
+    tau_s_ = magcone::correlation_horizon_s(Vec3(T), rates.correlated_rad2_s2, std::sqrt(measurement_variance_uT2()),
+                                            dt_meas, dt_s);
+    Q_T_ = vector_process_noise(Vec3(T), P_TT_prior, rotation_error_variance(rates, dt_s, tau_s_));
+  }
   T = (A * T).eval();
-  // P = Phi P Phi^T + Gamma Q Gamma^T with Phi = diag(A, E):
-  //   P_TT <- A P_TT A^T + Q,  P_Td <- A P_Td,  P_dT <- P_Td^T,  P_dd unchanged.
-  const Mat3 P_TT = A * P_.block<3, 3>(kEarthField, kEarthField) * A.transpose();
+  // P = Phi P Phi^T + Q with Phi = diag(A, E):
+  //   P_TT <- A P_TT A^T + Q_T,  P_Td <- A P_Td,  P_dT <- P_Td^T,  P_dd <- P_dd + q_d dt E.
+  const Mat3 P_TT = A * P_TT_prior * A.transpose();
   const Mat3 P_Td = A * P_.block<3, 3>(kEarthField, kHardIron);
-  P_.block<3, 3>(kEarthField, kEarthField) = 0.5 * (P_TT + P_TT.transpose()) + settings_.q_uT2 * Mat3::Identity();
+  P_.block<3, 3>(kEarthField, kEarthField) = 0.5 * (P_TT + P_TT.transpose()) + Q_T_;
   P_.block<3, 3>(kEarthField, kHardIron) = P_Td;
   P_.block<3, 3>(kHardIron, kEarthField) = P_Td.transpose();
+  const double walk = settings_.hard_iron_walk_uT_sqrt_s;
+  if (walk > 0.0) P_.diagonal().segment<3>(kHardIron).array() += walk * walk * dt_s;
 }
 
 namespace {
@@ -67,21 +103,65 @@ Mat3 symmetric_inverse3(const Mat3& S) {
 }  // namespace
 
 void MagFilter::update(const Vec3& mag_body_uT) {
+  if (since_update_s_ > 0.0)
+    update_interval_s_ = update_interval_s_ > 0.0 ? 0.9 * update_interval_s_ + 0.1 * since_update_s_ : since_update_s_;
+  since_update_s_ = 0.0;
   // With H = [E E]:  M = P H^T = P_left + P_right (6x3),  H P H^T = M_top + M_bottom.
   const GainMat M = P_.leftCols<3>() + P_.rightCols<3>();
   S_ = M.topRows<3>() + M.bottomRows<3>();
-  S_.diagonal().array() += settings_.r_uT * settings_.r_uT;
-  K_ = M * symmetric_inverse3(S_);
+  S_.diagonal().array() += measurement_variance_uT2();
+  const Mat3 S_inv = symmetric_inverse3(S_);
+  K_ = M * S_inv;
   innovation_uT_ = mag_body_uT - (x_.segment<3>(kEarthField) + x_.segment<3>(kHardIron));
-  x_ += K_ * innovation_uT_;
-  // P -= K M^T (= M S^-1 M^T): one triangle computed and mirrored, so P stays symmetric.
-  for (int c = 0; c < state::kSize; ++c) {
-    for (int r = c; r < state::kSize; ++r) {
-      const double v = P_(r, c) - (K_(r, 0) * M(c, 0) + K_(r, 1) * M(c, 1) + K_(r, 2) * M(c, 2));
-      P_(r, c) = v;
-      P_(c, r) = v;
+  nis_ = innovation_uT_.dot(S_inv * innovation_uT_);
+  projected_last_ = settings_.observable_update && first_update_done_ && !unresolved_.empty();
+  first_update_done_ = true;
+  if (!projected_last_) {
+    x_ += K_ * innovation_uT_;
+    // P -= K M^T (= M S^-1 M^T): one triangle computed and mirrored, so P stays symmetric.
+    for (int c = 0; c < state::kSize; ++c) {
+      for (int r = c; r < state::kSize; ++r) {
+        const double v = P_(r, c) - (K_(r, 0) * M(c, 0) + K_(r, 1) * M(c, 1) + K_(r, 2) * M(c, 2));
+        P_(r, c) = v;
+        P_(c, r) = v;
+      }
     }
+    P_last_update_ = P_;
+    return;
   }
+  // (1) Schmidt update that leaves the splits alone: K' = (E - N N^T) K,
+  // P' = P - G + N (N^T G N) N^T with G = K M^T and N = [n_1 ... n_m].
+  const int m = static_cast<int>(unresolved_.size());
+  Eigen::Matrix<double, state::kSize, Eigen::Dynamic, 0, state::kSize, 3> N(state::kSize, m);
+  for (int j = 0; j < m; ++j) N.col(j) = unresolved_[j];
+  K_ -= N * (N.transpose() * K_);
+  x_ += K_ * innovation_uT_;
+  const StateMat G = M * S_inv * M.transpose();
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3> NtGN = N.transpose() * G * N;
+  StateMat P = P_ - G + N * NtGN * N.transpose();
+  // (2) No information kept about the split n_j = [v; -u] / sqrt 2 beyond what its own
+  // sum s_j = [v; u] / sqrt 2 says: c = P_nn - P_ns^2 / P_ss does not fall below its value
+  // after the previous update (refining the sum leaves c alone).
+  auto split_given_sum = [](const StateMat& Pm, const StateVec& n, const StateVec& sum) {
+    const double ss = sum.dot(Pm * sum);
+    const double ns = n.dot(Pm * sum);
+    return n.dot(Pm * n) - (ss > 0.0 ? ns * ns / ss : 0.0);
+  };
+  for (const StateVec& n : unresolved_) {
+    StateVec sum = n;
+    sum.segment<3>(kHardIron) = -n.segment<3>(kHardIron);
+    const double c = split_given_sum(P, n, sum);
+    // Never beyond the prior's split variance: the restored variance ratchets otherwise.
+    const double lost = std::min(split_given_sum(P_last_update_, n, sum), n.dot(P0_ * n)) - c;
+    if (lost > 0.0) P += lost * (n * n.transpose());
+  }
+  P_ = 0.5 * (P + P.transpose());
+  P_last_update_ = P_;
+}
+
+double MagFilter::measurement_variance_uT2() const {
+  const double soft = settings_.soft_iron_sigma * aid_B_uT_;
+  return settings_.r_uT * settings_.r_uT + soft * soft;
 }
 
 bool MagFilter::field_aid_ready() const {

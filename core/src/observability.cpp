@@ -37,27 +37,40 @@ ObservabilityCase case_from_rank(int rank) {
 }
 
 ObservabilityMonitor::ObservabilityMonitor(const ObservabilitySettings& settings, double gyro_dt_s,
-                                           double mag_rate_hz, double mag_noise_uT, double gyro_noise_rad_s,
+                                           double mag_rate_hz, double mag_noise_uT, const GyroErrorModel& gyro,
                                            double aid_weight)
     : settings_(settings), gyro_dt_s_(gyro_dt_s) {
   capacity_ = std::max(2, static_cast<int>(std::lround(settings.window_s * mag_rate_hz)));
-  set_noise(mag_noise_uT, gyro_noise_rad_s, aid_weight);
+  set_noise(mag_noise_uT, gyro, aid_weight);
   ring_.resize(capacity_);
   reset();
 }
 
-void ObservabilityMonitor::set_noise(double mag_noise_uT, double gyro_noise_rad_s, double aid_weight) {
+void ObservabilityMonitor::set_noise(double mag_noise_uT, const GyroErrorModel& gyro, double aid_weight) {
   mag_noise_uT_ = mag_noise_uT;
   aid_weight_ = aid_weight;
-  const double gyro_steps = settings_.window_s / gyro_dt_s_;
-  const double faked_rad = gyro_noise_rad_s * gyro_dt_s_ * std::sqrt(gyro_steps) +
-                           rad(settings_.residual_bias_deg_s) * settings_.window_s;
-  spread_floor_deg_ = std::max(settings_.min_spread_deg, deg(settings_.noise_factor * faked_rad));
+  gyro_ = gyro;
+}
+
+double ObservabilityMonitor::spread_floor_deg() const {
+  double span_s = settings_.window_s, turned_rad = 0.0;
+  if (count_ >= 2) {
+    const Instant& oldest = ring_[count_ == capacity_ ? head_ : 0];
+    span_s = t_s_ - oldest.t_s;
+    turned_rad = turned_rad_ - oldest.turned_rad;
+  }
+  const double gyro_steps = std::max(1.0, span_s / gyro_dt_s_);
+  const double walk = rad(gyro_.bias_walk_deg_s_sqrt_s), bias = rad(gyro_.bias_deg_s);
+  const double faked_rad = rad(gyro_.noise_deg_s) * gyro_dt_s_ * std::sqrt(gyro_steps) +
+                           std::sqrt(bias * bias + walk * walk * t_s_) * span_s +
+                           (gyro_.scale_factor + std::sqrt(2.0) * gyro_.misalignment_rad) * turned_rad;
+  return std::max(settings_.min_spread_deg, deg(settings_.noise_factor * faked_rad));
 }
 
 double ObservabilityMonitor::threshold_sv(int n) const {
   const double from_resolution = mag_noise_uT_ / (std::sqrt(static_cast<double>(n)) * settings_.resolution_uT);
-  const double from_spread = std::sqrt(1.0 - std::cos(rad(spread_floor_deg_)));
+  const double floor_rad = std::min(kPi, rad(spread_floor_deg()));
+  const double from_spread = std::sqrt(1.0 - std::cos(floor_rad));
   return std::max(from_resolution, from_spread);
 }
 
@@ -66,16 +79,19 @@ void ObservabilityMonitor::reset() {
   count_ = 0;
   sum_.setZero();
   Pi_.setIdentity();
+  t_s_ = turned_rad_ = 0.0;
   next_eval_s_ = 0.0;
 }
 
 void ObservabilityMonitor::push_gyro(const Vec3& gyro_body_rad_s, double dt_s) {
   Pi_ = (rotation_from_rotvec(-gyro_body_rad_s * dt_s) * Pi_).eval();
+  t_s_ += dt_s;
+  turned_rad_ += gyro_body_rad_s.norm() * dt_s;
 }
 
 void ObservabilityMonitor::push_measurement() {
-  if (count_ == capacity_) sum_ -= ring_[head_];
-  ring_[head_] = Pi_;
+  if (count_ == capacity_) sum_ -= ring_[head_].Pi;
+  ring_[head_] = Instant{Pi_, t_s_, turned_rad_};
   sum_ += Pi_;
   count_ = std::min(count_ + 1, capacity_);
   if (++head_ == capacity_) {
@@ -84,7 +100,7 @@ void ObservabilityMonitor::push_measurement() {
     // neither drifts however long the run.
     Pi_ = Eigen::Quaterniond(Pi_).normalized().toRotationMatrix();
     sum_.setZero();
-    for (int k = 0; k < count_; ++k) sum_ += ring_[k];
+    for (int k = 0; k < count_; ++k) sum_ += ring_[k].Pi;
   }
 }
 
@@ -100,6 +116,11 @@ ObservabilityResult ObservabilityMonitor::evaluate(double t_s, const Vec3& field
   }
   const double s_threshold = threshold_sv(count_);
   r.threshold_sv = s_threshold;
+  r.spread_floor_deg = spread_floor_deg();
+  {
+    const Instant& oldest = ring_[count_ == capacity_ ? head_ : 0];
+    r.turned_deg = deg(turned_rad_ - oldest.turned_rad);
+  }
   r.threshold_deg = deg(std::acos(std::max(-1.0, 1.0 - s_threshold * s_threshold)));
   // Sbar = (1/N) sum_k Pi_k Pi_e^T: attitude changes seen from the current body axes.
   const Mat3 Sbar = (sum_ / count_) * Pi_.transpose();

@@ -11,6 +11,22 @@
 
 namespace magcone {
 
+ReplaySettings replay_defaults(const std::string& format) {
+  ReplaySettings s;
+  MagFilterSettings& f = s.filter;
+  f.declination_sigma_deg = 3.0;
+  if (format == "sunsided") {
+    f.gyro_model.bias_deg_s = 0.05;
+    f.gyro_model.scale_factor = 0.01;
+    f.gyro_model.misalignment_rad = 0.01;
+    f.soft_iron_sigma = 0.05;
+  } else {
+    f.gyro_model.bias_deg_s = 0.005;
+    f.soft_iron_sigma = 0.01;
+  }
+  return s;
+}
+
 // E = C_est C_true^T = Rz(heading) * swing. The twist angle is atan2(E10 - E01, E00 + E11)
 // (= 2 atan2(q_z, q_w)); the swing's angle is the angle between the true and estimated
 // vertical, E22 = (C_est^T e_z) . (C_true^T e_z). Only the entries needed are formed.
@@ -119,8 +135,15 @@ bool detect_rest(const Recording& rec, const GyroBiasSettings& g, std::size_t& f
     while (j < n && imu[j].t_s < imu[i].t_s + g.detect_window_s) ++j;
     if (j >= n) break;
     if (j - i >= 10 && quiet(i, j + 1)) {
-      std::size_t end = j + 1;
-      while (end < n && quiet(i, end + 1)) ++end;
+      // Extend while the whole stretch and its trailing window stay quiet: over a long
+      // stretch a step (a magnet attached at the end of the rest) barely moves the
+      // variance, but it dominates the window it falls in.
+      std::size_t end = j + 1, tail = i;
+      while (end < n) {
+        while (imu[tail].t_s < imu[end].t_s - g.detect_window_s) ++tail;
+        if (!quiet(i, end + 1) || !quiet(tail, end + 1)) break;
+        ++end;
+      }
       from = i;
       to = end;
       return true;
@@ -143,7 +166,7 @@ double median_dt(const std::vector<double>& t) {
 struct Replay::Prepared {
   ReplaySettings settings;
   GyroBiasReport bias;
-  double gyro_dt_s = 0.01, mag_rate_hz = 100.0, gyro_noise_rad_s = 0.0;
+  double gyro_dt_s = 0.01, mag_rate_hz = 100.0;
 };
 
 Replay::Prepared Replay::prepare(const Recording& rec, const ReplaySettings& in) {
@@ -183,27 +206,32 @@ Replay::Prepared Replay::prepare(const Recording& rec, const ReplaySettings& in)
     b.to_s = rec.imu[to - 1].t_s;
     b.bias_rad_s = s.mean;
     b.rest_gyro_std_rad_s = s.std;
-    p.gyro_noise_rad_s = s.std.maxCoeff();
     std::vector<Vec3> m;
     for (std::size_t k = lower_index(rec.mag, b.from_s); k < upper_index(rec.mag, b.to_s); ++k) m.push_back(rec.mag[k].mag_body_uT);
     if (m.size() >= 10) b.rest_r_uT = tune_r_three_sigma(m).r_uT;
     if (b.note.empty()) b.note = "mean gyro over the rest period";
   }
   if (in.noise_from_rest && b.rest_r_uT > 0.0) p.settings.filter.r_uT = std::max(b.rest_r_uT, 0.01);
+  if (in.noise_from_rest && b.found) p.settings.filter.gyro_model.noise_deg_s = deg(b.rest_gyro_std_rad_s.maxCoeff());
 
   std::vector<double> ti, tm;
   for (const auto& r : rec.imu) ti.push_back(r.t_s);
   for (const auto& r : rec.mag) tm.push_back(r.t_s);
   p.gyro_dt_s = median_dt(ti);
   p.mag_rate_hz = 1.0 / median_dt(tm);
-  if (!in.noise_from_rest) p.gyro_noise_rad_s = 0.0;
   return p;
 }
 
 namespace {
 
-double aid_weight(const ReplaySettings& s) {
-  return s.filter.field_aid.enabled ? s.filter.r_uT / s.filter.field_aid.sigma_uT : 0.0;
+EstimatorSetup estimator_setup(const ReplaySettings& s, double gyro_dt_s, double mag_rate_hz) {
+  EstimatorSetup e;
+  e.gyro_dt_s = gyro_dt_s;
+  e.mag_rate_hz = mag_rate_hz;
+  e.declination_rad = rad(s.earth_field.declination_deg);
+  e.field_aid_magnitude_uT = s.earth_field.magnitude_uT + s.filter.field_aid.map_error_uT;
+  e.field_aid_inclination_rad = rad(s.earth_field.inclination_deg);
+  return e;
 }
 
 }  // namespace
@@ -215,11 +243,8 @@ Replay::Replay(const Recording& recording, const Prepared& prepared)
     : rec_(recording),
       settings_(prepared.settings),
       bias_(prepared.bias),
-      estimator_(settings_.filter, settings_.gravity_filter, rad(settings_.earth_field.declination_deg),
-                 settings_.earth_field.magnitude_uT + settings_.filter.field_aid.map_error_uT,
-                 rad(settings_.earth_field.inclination_deg)),
-      monitor_(settings_.observability, prepared.gyro_dt_s, prepared.mag_rate_hz, settings_.filter.r_uT,
-               prepared.gyro_noise_rad_s, aid_weight(settings_)),
+      estimator_(settings_.filter, settings_.gravity_filter, settings_.observability,
+                 estimator_setup(settings_, prepared.gyro_dt_s, prepared.mag_rate_hz)),
       complementary_(settings_.complementary, rad(settings_.earth_field.declination_deg)) {
   imu_begin_ = lower_index(rec_.imu, settings_.t_from_s);
   imu_end_ = upper_index(rec_.imu, settings_.t_to_s);
@@ -298,13 +323,12 @@ bool Replay::step() {
   if (s.has_mag) ++mag_done_;
   ++events_;
 
-  estimator_.step(s);
+  estimator_.step(s, done());
   complementary_.step(s);
-  if (s.dt_s > 0.0) monitor_.push_gyro(s.gyro_body_rad_s, s.dt_s);
-  if (s.has_mag) monitor_.push_measurement();
   const MagFilter& mag = estimator_.mag();
-  if (monitor_.due(s.t_s) || done()) {
-    observability_ = monitor_.evaluate(s.t_s, mag.earth_field_body_uT());
+  if (s.has_mag && s.t_s + 1e-9 >= rec_.imu[imu_begin_].t_s + settings_.settle_s) nis_.add(mag.nis());
+  if (estimator_.observability_updated()) {
+    const ObservabilityResult& observability_ = estimator_.observability();
     if (observability_.valid) {
       rank_min_ = std::min(rank_min_, observability_.rank);
       rank_max_ = std::max(rank_max_, observability_.rank);
@@ -319,6 +343,8 @@ bool Replay::step() {
   snap.mag_body_uT = estimator_.last_mag_body_uT();
   snap.euler_est = estimator_.attitude().euler;
   snap.heading_raw_rad = estimator_.attitude().heading_raw_rad;
+  snap.heading_sigma_rad = estimator_.attitude().heading_sigma_rad;
+  snap.nis = mag.nis();
   snap.field_body_est_uT = mag.earth_field_body_uT();
   snap.hard_iron_body_est_uT = mag.hard_iron_body_uT();
   snap.field_3sigma_uT = mag.earth_field_3sigma_uT();
@@ -398,7 +424,8 @@ ReplaySummary Replay::summary() const {
   r.field_inclination_est_deg = T.norm() > 0.0 && G.norm() > 0.0 ? 90.0 - deg(angle_between(T, G)) : kNaN;
   r.r_uT_used = settings_.filter.r_uT;
   r.field_aid = settings_.filter.field_aid.enabled;
-  r.observability = observability_;
+  r.observability = estimator_.observability();
+  r.nis_mean = nis_.count() ? nis_.mean() : kNaN;
   r.observability_rank_min = rank_min_;
   r.observability_rank_max = rank_max_;
   r.gyro_bias = bias_;

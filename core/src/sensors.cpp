@@ -27,6 +27,7 @@ void SensorSimulator::set_error_models(const GyroSettings& gyro, const Accelerom
   gyro_.noise_deg_s = gyro.noise_deg_s;
   gyro_.bias_walk_deg_s_sqrt_s = gyro.bias_walk_deg_s_sqrt_s;
   gyro_.scale_factor_error = gyro.scale_factor_error;
+  gyro_.misalignment = gyro.misalignment;
   accel_.bias_m_s2 = accel.bias_m_s2;
   accel_.noise_m_s2 = accel.noise_m_s2;
   mag_.hard_iron_uT = mag.hard_iron_uT;
@@ -44,7 +45,7 @@ SensorSample SensorSimulator::sample(double t_s, double dt_s, const Mat3& C_prev
   if (dt_s > 0.0) {
     gyro_bias_rad_s_ += rng.normal3(rad(gyro_.bias_walk_deg_s_sqrt_s) * std::sqrt(dt_s));
     const Vec3 w = mean_body_rate(C_prev, C_now, dt_s);
-    const Vec3 scaled = (Vec3::Ones() + gyro_.scale_factor_error).cwiseProduct(w);
+    const Vec3 scaled = (Vec3::Ones() + gyro_.scale_factor_error).cwiseProduct(w) + gyro_.misalignment * w;
     s.gyro_body_rad_s = clip(scaled + gyro_bias_rad_s_ + rng.normal3(rad(gyro_.noise_deg_s)), rad(gyro_.range_deg_s));
   }
 

@@ -95,6 +95,8 @@ std::vector<std::string> validate(const Scenario& scenario) {
     if (g.type == SegmentType::kTumble && g.axis2_body.norm() < 1e-9)
       p.push_back(at + "axis2_body: must not be the zero vector");
   }
+  if (s.gyro.misalignment.diagonal().cwiseAbs().maxCoeff() > 0.0)
+    p.push_back("gyro.misalignment: the diagonal must be 0 (per-axis scale errors are gyro.scale_factor_error)");
   if (std::abs(s.magnetometer.soft_iron.determinant()) < 1e-3)
     p.push_back("magnetometer.soft_iron: matrix is singular (|det| < 1e-3)");
   if (s.observability.window_s * s.magnetometer.rate_hz < 2.0 - 1e-9)

@@ -24,8 +24,14 @@ Vec3 field_nav(const EarthFieldSettings& f) {
   return field_nav_from_angles(f.magnitude_uT, rad(f.inclination_deg), rad(f.declination_deg));
 }
 
-double aid_weight(const Scenario& s) {
-  return s.filter.field_aid.enabled ? s.filter.r_uT / s.filter.field_aid.sigma_uT : 0.0;
+EstimatorSetup estimator_setup(const Scenario& s) {
+  EstimatorSetup e;
+  e.gyro_dt_s = 1.0 / s.gyro.rate_hz;
+  e.mag_rate_hz = s.magnetometer.rate_hz;
+  e.declination_rad = rad(s.earth_field.declination_deg);
+  e.field_aid_magnitude_uT = s.earth_field.magnitude_uT + s.filter.field_aid.map_error_uT;
+  e.field_aid_inclination_rad = rad(s.earth_field.inclination_deg);
+  return e;
 }
 
 }  // namespace
@@ -35,6 +41,7 @@ void copy_live_settings(Scenario& dst, const Scenario& src) {
   dst.gyro.noise_deg_s = src.gyro.noise_deg_s;
   dst.gyro.bias_walk_deg_s_sqrt_s = src.gyro.bias_walk_deg_s_sqrt_s;
   dst.gyro.scale_factor_error = src.gyro.scale_factor_error;
+  dst.gyro.misalignment = src.gyro.misalignment;
   dst.accelerometer.bias_m_s2 = src.accelerometer.bias_m_s2;
   dst.accelerometer.noise_m_s2 = src.accelerometer.noise_m_s2;
   dst.magnetometer.hard_iron_uT = src.magnetometer.hard_iron_uT;
@@ -56,7 +63,6 @@ void Simulation::apply_live(const Scenario& edited) {
   sensors_.set_error_models(scenario_.gyro, scenario_.accelerometer, scenario_.magnetometer);
   estimator_.set_filter_settings(scenario_.filter,
                                  scenario_.earth_field.magnitude_uT + scenario_.filter.field_aid.map_error_uT);
-  monitor_.set_noise(scenario_.filter.r_uT, rad(scenario_.gyro.noise_deg_s), aid_weight(scenario_));
 }
 
 Simulation::Simulation(const Scenario& scenario)
@@ -66,11 +72,7 @@ Simulation::Simulation(const Scenario& scenario)
       field_nav_uT_(field_nav(scenario_.earth_field)),
       motion_(scenario_.motion),
       sensors_(scenario_.gyro, scenario_.accelerometer, scenario_.magnetometer, field_nav_uT_),
-      estimator_(scenario_.filter, scenario_.gravity_filter, rad(scenario_.earth_field.declination_deg),
-                 scenario_.earth_field.magnitude_uT + scenario_.filter.field_aid.map_error_uT,
-                 rad(scenario_.earth_field.inclination_deg)),
-      monitor_(scenario_.observability, 1.0 / scenario_.gyro.rate_hz, scenario_.magnetometer.rate_hz,
-               scenario_.filter.r_uT, rad(scenario_.gyro.noise_deg_s), aid_weight(scenario)),
+      estimator_(scenario_.filter, scenario_.gravity_filter, scenario_.observability, estimator_setup(scenario_)),
       convergence_(rad(scenario_.metrics.convergence_threshold_deg)) {
   reset();
 }
@@ -79,14 +81,13 @@ void Simulation::reset() {
   rng_.reseed(scenario_.seed);
   sensors_.reset();
   estimator_.reset();
-  monitor_.reset();
   samples_ = 0;
   C_prev_ = motion_.at(0.0).C_nav_body;
   snapshot_ = Snapshot{};
-  observability_ = ObservabilityResult{};
   final_from_s_ = scenario_.duration_s - scenario_.metrics.final_window_s;
   heading_rms_ = heading_raw_rms_ = heading_fused_rms_ = pitch_rms_ = roll_rms_ = tilt_rms_ = RunningRms{};
-  nees_mean_ = fused_share_ = RunningMean{};
+  nees_mean_ = fused_share_ = consistency_nees_ = consistency_nis_ = consistency_outside_ =
+      consistency_heading_nees_ = RunningMean{};
   convergence_ = ConvergenceTracker(rad(scenario_.metrics.convergence_threshold_deg));
 }
 
@@ -97,18 +98,12 @@ bool Simulation::step() {
   const double dt = k == 0 ? 0.0 : dt_s_;
   const MotionState truth = motion_.at(t);
   const SensorSample sample = sensors_.sample(t, dt, C_prev_, truth.C_nav_body, rng_);
-  estimator_.step(sample);
-
-  if (dt > 0.0) monitor_.push_gyro(sample.gyro_body_rad_s, dt);
-  if (sample.has_mag) monitor_.push_measurement();
-  const MagFilter& mag = estimator_.mag();
   const bool last = k + 1 == total_samples_;
+  estimator_.step(sample, last);
+
+  const MagFilter& mag = estimator_.mag();
   Snapshot& s = snapshot_;
-  s.observability_updated = false;
-  if (monitor_.due(t) || last) {
-    observability_ = monitor_.evaluate(t, mag.earth_field_body_uT());
-    s.observability_updated = true;
-  }
+  s.observability_updated = estimator_.observability_updated();
 
   s.index = k;
   s.t_s = t;
@@ -127,6 +122,13 @@ bool Simulation::step() {
   StateVec x_true;
   x_true << s.field_body_true_uT, s.hard_iron_body_true_uT;
   s.nees = nees(mag.x() - x_true, mag.P());
+  s.heading_outside_3sigma = std::abs(s.errors.heading_rad) > 3.0 * s.heading_sigma_rad;
+  if (t + 1e-9 >= scenario_.metrics.consistency_from_s) {
+    consistency_nees_.add(s.nees);
+    if (sample.has_mag) consistency_nis_.add(s.nis);
+    consistency_outside_.add(s.heading_outside_3sigma ? 1.0 : 0.0);
+    if (s.heading_sigma_rad > 0.0) consistency_heading_nees_.add(std::pow(s.errors.heading_rad / s.heading_sigma_rad, 2));
+  }
 
   convergence_.add(t, std::abs(s.errors.heading_rad));
   if (t + 1e-9 >= final_from_s_) {
@@ -161,6 +163,11 @@ Summary Simulation::summary() const {
   m.roll_err_final_rms_deg = deg(roll_rms_.rms());
   m.tilt_err_final_rms_deg = deg(tilt_rms_.rms());
   m.nees_final_mean = nees_mean_.mean();
+  m.consistency_from_s = scenario_.metrics.consistency_from_s;
+  m.nees_mean = consistency_nees_.mean();
+  m.nis_mean = consistency_nis_.mean();
+  m.heading_outside_3sigma_share = consistency_outside_.mean();
+  m.heading_nees_mean = consistency_heading_nees_.mean();
   m.hard_iron_true_uT = scenario_.magnetometer.hard_iron_uT;
   m.hard_iron_est_uT = estimator_.mag().hard_iron_body_uT();
   m.hard_iron_3sigma_uT = estimator_.mag().hard_iron_3sigma_uT();
@@ -168,7 +175,7 @@ Summary Simulation::summary() const {
   m.converged = convergence_.converged();
   m.convergence_time_s = convergence_.time_s();
   m.convergence_threshold_deg = scenario_.metrics.convergence_threshold_deg;
-  m.observability = observability_;
+  m.observability = estimator_.observability();
   m.samples = samples_;
   return m;
 }
@@ -187,6 +194,7 @@ void copy_estimate(const Estimator& estimator, Snapshot& s) {
   s.hard_iron_3sigma_uT = mag.hard_iron_3sigma_uT();
   s.gravity_body_est_m_s2 = estimator.gravity().gravity_body_m_s2();
   s.innovation_uT = mag.innovation_uT();
+  s.nis = mag.nis();
   s.P_trace_uT2 = mag.P().trace();
 }
 

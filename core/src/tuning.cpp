@@ -6,6 +6,7 @@
 #include "magcone/mag_filter.hpp"
 #include "magcone/motion.hpp"
 #include "magcone/rng.hpp"
+#include "magcone/sensors.hpp"
 
 namespace magcone {
 
@@ -62,19 +63,26 @@ QTuneResult tune_q_monte_carlo(const QTuningSettings& s, const GyroSettings& gyr
     double sum_sq = 0.0;
     EulerZYX e, e_rate;
     euler_at(0.0, e, e_rate);
-    Vec3 T = C_nav_body_from_euler(e).transpose() * T_nav;
+    Mat3 C = C_nav_body_from_euler(e);
+    Vec3 T = C.transpose() * T_nav;
     for (int i = 0; i < steps; ++i) {
-      const Vec3 w_ideal = euler_rates_to_body_rate(e, e_rate);
-      bias += rng.normal3(rad(gyro.bias_walk_deg_s_sqrt_s) * std::sqrt(dt));
-      const Vec3 w = (Vec3::Ones() + gyro.scale_factor_error).cwiseProduct(w_ideal) + bias +
-                     rng.normal3(rad(gyro.noise_deg_s));
-      const Vec3 T_pred = body_vector_transition(w, dt, propagation) * T;
       euler_at((i + 1) * dt, e, e_rate);
-      const Vec3 T_next = C_nav_body_from_euler(e).transpose() * T_nav;
+      const Mat3 C_next = C_nav_body_from_euler(e);
+      // A gyro integrates over its sample interval: the ideal reading is the mean rate that
+      // takes C to C_next (as the simulator's gyro), not the rate at the interval's start,
+      // whose difference from the mean (half the angular acceleration times dt) is no gyro
+      // error and would dominate D_pred.
+      const Vec3 w_ideal = mean_body_rate(C, C_next, dt);
+      bias += rng.normal3(rad(gyro.bias_walk_deg_s_sqrt_s) * std::sqrt(dt));
+      const Vec3 w = (Vec3::Ones() + gyro.scale_factor_error).cwiseProduct(w_ideal) + gyro.misalignment * w_ideal +
+                     bias + rng.normal3(rad(gyro.noise_deg_s));
+      const Vec3 T_pred = body_vector_transition(w, dt, propagation) * T;
+      const Vec3 T_next = C_next.transpose() * T_nav;
       const Vec3 err = T_pred - T_next;
       sum_sq += err.squaredNorm();
       error_sum += err;
       T = T_next;
+      C = C_next;
     }
     out.per_trajectory_uT2.push_back(sum_sq / (3.0 * steps));
   }

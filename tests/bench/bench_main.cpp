@@ -52,7 +52,7 @@ void BM_MagFilterStep(benchmark::State& state) {
   std::size_t i = 1;
   for (auto _ : state) {
     const SensorSample& x = in[i];
-    f.predict(body_vector_transition(x.gyro_body_rad_s, x.dt_s, Propagation::kExact));
+    f.predict(body_vector_transition(x.gyro_body_rad_s, x.dt_s, Propagation::kExact), x.gyro_body_rad_s, x.dt_s);
     f.update(x.mag_body_uT);
     benchmark::DoNotOptimize(f.x().data());
     if (++i == in.size()) i = 1;
@@ -64,7 +64,10 @@ BENCHMARK(BM_MagFilterStep);
 void BM_Pipeline(benchmark::State& state) {
   const auto& in = samples();
   const Scenario s;
-  Estimator e(s.filter, s.gravity_filter, 0.0, s.earth_field.magnitude_uT, rad(s.earth_field.inclination_deg));
+  EstimatorSetup setup;
+  setup.field_aid_magnitude_uT = s.earth_field.magnitude_uT;
+  setup.field_aid_inclination_rad = rad(s.earth_field.inclination_deg);
+  Estimator e(s.filter, s.gravity_filter, s.observability, setup);
   std::size_t i = 1;
   for (auto _ : state) {
     e.step(in[i]);

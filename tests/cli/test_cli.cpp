@@ -25,7 +25,8 @@ namespace {
 
 using namespace magcone::test;
 
-const std::vector<std::string> kPresets{"static", "spin-x", "spin-x-field-aid", "spin-z-level", "tumble", "rest-spin-tumble"};
+const std::vector<std::string> kPresets{"static",           "spin-x",   "spin-x-field-aid",    "spin-z-level",
+                                        "tumble",           "rest-spin-tumble", "paper-overconfident", "gyro-errors"};
 
 class Cli : public magcone::test::CliTest {
  protected:
@@ -452,7 +453,7 @@ TEST_F(Cli, SettingsMarkdownPrintsTheTable) {
   EXPECT_TRUE(contains(plain.out, "gyro.rate_hz")) << plain.out;
 }
 
-TEST_F(Cli, PresetsListsAllSixWithDescriptions) {
+TEST_F(Cli, PresetsListsEveryPresetWithItsDescription) {
   const Result r = cli({"presets"});
   ASSERT_EQ(r.status, 0) << describe(r);
   const auto lines = split(r.out, '\n');

@@ -1,6 +1,7 @@
 // The method on real recordings nobody here made (../shared/data, or $MAGCONE_DATA), with
 // the targets of the recordings issue. Each test skips, saying why, when its files are
 // absent; the data are read in place, never copied into the project.
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
@@ -27,9 +28,9 @@ std::string data_dir() {
   const Recording rec = io::load_recording(rec##_path, io::RecordingFormat::format)
 
 // BROAD's lab: about 44 uT at 69 deg inclination; its reference is aligned with magnetic
-// north, so the declination is 0.
+// north, so the declination is 0. The replay's defaults for the format, as the CLI uses.
 ReplaySettings broad_settings(double t_from_s, double t_to_s, double settle_s) {
-  ReplaySettings s;
+  ReplaySettings s = replay_defaults("broad");
   s.t_from_s = t_from_s;
   s.t_to_s = t_to_s;
   s.settle_s = settle_s;
@@ -51,19 +52,46 @@ ReplaySummary replay(const Recording& rec, const ReplaySettings& s) {
   return r.summary();
 }
 
+// Replays step by step and counts the scored samples where the fused heading is the
+// filter's while the filter's heading error exceeds three times its own sigma plus 1 deg.
+struct FusedTrust {
+  ReplaySummary summary;
+  std::size_t scored = 0, trusted_wrongly = 0;
+};
+FusedTrust replay_counting_trust(const Recording& rec, const ReplaySettings& s) {
+  Replay r(rec, s);
+  FusedTrust f;
+  const double t_score = rec.imu.front().t_s > s.t_from_s ? rec.imu.front().t_s + s.settle_s : s.t_from_s + s.settle_s;
+  while (r.step()) {
+    const ReplaySnapshot& n = r.snapshot();
+    if (!n.has_truth || n.t_s + 1e-9 < t_score) continue;
+    ++f.scored;
+    if (n.fused_uses_filter && std::abs(n.error.heading_rad) > 3.0 * n.heading_sigma_rad + rad(1.0)) ++f.trusted_wrongly;
+  }
+  f.summary = r.summary();
+  return f;
+}
+
 TEST(RealData, BroadAttachedMagnetIsRemovedInFlight) {
   LOAD_OR_SKIP(rec, "broad/33_disturbed_attached_magnet_2cm.csv", kBroad);
   // The magnet is on the board from about 40 s to 98 s: a constant hard iron in 45..95 s.
-  const ReplaySummary s = replay(rec, broad_settings(45.0, 95.0, 20.0));
+  const FusedTrust f = replay_counting_trust(rec, broad_settings(45.0, 95.0, 20.0));
+  const ReplaySummary& s = f.summary;
   ASSERT_TRUE(s.has_truth);
-  EXPECT_LE(s.heading_rmse_deg, 5.0);
-  EXPECT_LE(s.heading_rmse_filter_deg, 5.0);
+  EXPECT_LE(s.heading_rmse_deg, 4.0);
+  EXPECT_LE(s.heading_rmse_filter_deg, 4.0);
   EXPECT_GT(s.heading_rmse_raw_deg, 20.0);  // tens of degrees off without compensation
   const BaselineResult& sphere = baseline(s, "sphere_fit");
   ASSERT_TRUE(sphere.available) << sphere.note;
   EXPECT_LT((s.hard_iron_est_uT - sphere.offset_uT).norm(), 2.0);
   EXPECT_GT(s.hard_iron_est_uT.norm(), 20.0);  // the magnet is really there (about 27 uT)
   EXPECT_EQ(s.dominant_case, ObservabilityCase::kChangingAxis);
+  // The fused heading trusts the filter only while the filter can vouch for itself.
+  ASSERT_GT(f.scored, 5000u);
+  EXPECT_LE(static_cast<double>(f.trusted_wrongly), 0.02 * f.scored) << f.trusted_wrongly << " of " << f.scored;
+  // Innovations no larger than the filter expects (NIS, 3 dof; R here comes from a rest
+  // that ends as the magnet is attached, so it errs large).
+  EXPECT_LT(s.nis_mean, 4.0);
 }
 
 class BroadUndisturbed : public ::testing::TestWithParam<const char*> {};
@@ -78,6 +106,8 @@ TEST_P(BroadUndisturbed, NoWorseThanTheCalibratedMagnetometer) {
   EXPECT_LE(s.heading_rmse_deg, s.heading_rmse_raw_deg + 1.0);
   EXPECT_LT(s.hard_iron_est_uT.norm(), 2.0);
   EXPECT_LT(s.filter_heading_share, 1.0);
+  EXPECT_GT(s.nis_mean, 0.5);
+  EXPECT_LT(s.nis_mean, 12.0);  // 3 dof; the indoor field's non-uniformity shows in fast motion
   EXPECT_GT(s.filter_heading_share, 0.5);
   EXPECT_TRUE(s.gyro_bias.found) << s.gyro_bias.note;
 }
@@ -86,13 +116,12 @@ INSTANTIATE_TEST_SUITE_P(Trials, BroadUndisturbed,
                          ::testing::Values("01_undisturbed_slow_rotation_A", "07_undisturbed_fast_rotation_B"));
 
 // The sunsided gyro's bias (about 4.5 deg/s on x) comes from the unmoved recording; moved
-// recordings have no rest period of their own, so it is applied to them as a value, and
-// the observability floor is told it may be 0.5 deg/s off.
+// recordings have no rest period of their own, so it is applied to them as a value (as a
+// user gives it on the command line), over the replay's defaults for the format.
 ReplaySettings sunsided_settings(const Vec3& bias_rad_s) {
-  ReplaySettings s;
+  ReplaySettings s = replay_defaults("sunsided");
   s.gyro_bias.mode = GyroBiasMode::kValue;
   s.gyro_bias.value_deg_s = bias_rad_s * kDegPerRad;
-  s.observability.residual_bias_deg_s = 0.5;
   return s;
 }
 
@@ -100,7 +129,7 @@ const std::string kUnmoved = "sunsided/unmoved-with-x-pointing-forward";
 
 Vec3 sunsided_bias_or_fail() {
   const Recording rec = io::load_recording(data_dir() + "/" + kUnmoved, io::RecordingFormat::kSunsided);
-  ReplaySettings s;
+  ReplaySettings s = replay_defaults("sunsided");
   Replay r(rec, s);
   EXPECT_TRUE(r.gyro_bias().found) << r.gyro_bias().note;
   return r.gyro_bias().bias_rad_s;
@@ -108,7 +137,7 @@ Vec3 sunsided_bias_or_fail() {
 
 TEST(RealData, SunsidedUnmovedIsUnobservable) {
   LOAD_OR_SKIP(rec, "sunsided/unmoved-with-x-pointing-forward", kSunsided);
-  const ReplaySummary s = replay(rec, ReplaySettings{});
+  const ReplaySummary s = replay(rec, replay_defaults("sunsided"));
   ASSERT_TRUE(s.gyro_bias.found) << s.gyro_bias.note;
   EXPECT_NEAR(deg(s.gyro_bias.bias_rad_s.x()), -4.5, 0.3);  // body x: the sensor's x, sign kept
   EXPECT_EQ(s.dominant_case, ObservabilityCase::kNoRotation);
@@ -117,14 +146,44 @@ TEST(RealData, SunsidedUnmovedIsUnobservable) {
   EXPECT_GT(s.hard_iron_3sigma_uT.minCoeff(), 5.0);    // and the filter says it is blind
 }
 
-TEST(RealData, SunsidedTurnAboutTheVerticalIsSingleAxis) {
+TEST(RealData, SunsidedFullSphereFindsTheHardIron) {
+  LOAD_OR_SKIP(rec, "sunsided/full-sphere", kSunsided);
+  if (!fs::exists(data_dir() + "/" + kUnmoved)) GTEST_SKIP() << "the gyro bias comes from " << kUnmoved << ", absent";
+  const ReplaySummary s = replay(rec, sunsided_settings(sunsided_bias_or_fail()));
+  // Over the run every axis has turned, though most 2 s windows of a hand-held sphere turn
+  // about one axis at a time. The hard iron is near the sphere fit's centre: within 5 uT,
+  // because this magnetometer's soft iron (7 to 12 % on the diagonal, by the ellipsoid fit)
+  // is outside the filter's model of a rigidly turning field and biases it by a few uT,
+  // as it does in the simulator (12 % soft iron: about 1 uT). The filter's own 3-sigma
+  // there is smaller: a known limit (README, "Consistency").
+  EXPECT_EQ(s.observability_rank_max, 6);
+  const BaselineResult& sphere = baseline(s, "sphere_fit");
+  ASSERT_TRUE(sphere.available) << sphere.note;
+  EXPECT_GT(sphere.offset_uT.norm(), 5.0);  // about 0.11 gauss of hard iron
+  EXPECT_LT((s.hard_iron_est_uT - sphere.offset_uT).norm(), 5.0);
+  EXPECT_GT(s.nis_mean, 0.3);
+  EXPECT_LT(s.nis_mean, 6.0);
+}
+
+TEST(RealData, SunsidedTurnAboutTheVerticalIsSingleAxisAndSaysSo) {
   LOAD_OR_SKIP(rec, "sunsided/rotate-ccw-around-z-pointing-up", kSunsided);
   if (!fs::exists(data_dir() + "/" + kUnmoved)) GTEST_SKIP() << "the gyro bias comes from " << kUnmoved << ", absent";
+  if (!fs::exists(data_dir() + "/sunsided/full-sphere")) GTEST_SKIP() << "the reference hard iron comes from full-sphere, absent";
   const Vec3 bias = sunsided_bias_or_fail();
   ReplaySettings s = sunsided_settings(bias);
   const ReplaySummary plain = replay(rec, s);
+  // Two hand-held turns about the vertical wobble by a few degrees; for this uncalibrated
+  // gyro that is within what its errors fake, so the recording reads single-axis ...
   EXPECT_EQ(plain.dominant_case, ObservabilityCase::kSingleAxis);
   EXPECT_GT(plain.case_share[1], 0.7);
+  // ... and the hard iron along the turn's axis (z, the sensor's up) is no better known
+  // than the filter says: its error against the full-sphere estimate is within 3 sigma.
+  const ReplaySummary sphere = replay(io::load_recording(data_dir() + "/sunsided/full-sphere", io::RecordingFormat::kSunsided), s);
+  const double error_z = std::abs(plain.hard_iron_est_uT.z() - sphere.hard_iron_est_uT.z());
+  EXPECT_LE(error_z, plain.hard_iron_3sigma_uT.z() + 2.0) << "error " << error_z << " uT";
+  // The axes that did turn are known: x and y to the same 3-sigma + 2 uT.
+  for (int k = 0; k < 2; ++k)
+    EXPECT_LE(std::abs(plain.hard_iron_est_uT[k] - sphere.hard_iron_est_uT[k]), plain.hard_iron_3sigma_uT[k] + 2.0) << k;
   // With |T| = B (B and dip as the full-sphere recording estimates them) the windows that
   // were single-axis become observable.
   s.filter.field_aid.enabled = true;
@@ -135,21 +194,10 @@ TEST(RealData, SunsidedTurnAboutTheVerticalIsSingleAxis) {
   EXPECT_EQ(aided.dominant_case_aided, ObservabilityCase::kChangingAxis);
 }
 
-TEST(RealData, SunsidedFullSphereFindsTheHardIron) {
-  LOAD_OR_SKIP(rec, "sunsided/full-sphere", kSunsided);
-  if (!fs::exists(data_dir() + "/" + kUnmoved)) GTEST_SKIP() << "the gyro bias comes from " << kUnmoved << ", absent";
-  const ReplaySummary s = replay(rec, sunsided_settings(sunsided_bias_or_fail()));
-  EXPECT_EQ(s.dominant_case, ObservabilityCase::kChangingAxis);
-  const BaselineResult& sphere = baseline(s, "sphere_fit");
-  ASSERT_TRUE(sphere.available) << sphere.note;
-  EXPECT_LT((s.hard_iron_est_uT - sphere.offset_uT).norm(), 0.1 * sphere.offset_uT.norm());
-  EXPECT_GT(sphere.offset_uT.norm(), 5.0);  // about 0.11 gauss of hard iron
-}
-
 TEST(RealData, XioRecordingReplays) {
   LOAD_OR_SKIP(rec, "xio_fusion/sensor_data.csv", kXio);
   EXPECT_GT(rec.mag_repeats_dropped, rec.mag.size());  // 20 Hz magnetometer in 100 Hz rows
-  const ReplaySummary s = replay(rec, ReplaySettings{});
+  const ReplaySummary s = replay(rec, replay_defaults("xio"));
   EXPECT_EQ(s.imu_samples, rec.imu.size());
   EXPECT_TRUE(s.gyro_bias.found);
   EXPECT_NE(s.dominant_case, ObservabilityCase::kChangingAxis);  // motion mostly about the vertical

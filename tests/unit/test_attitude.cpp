@@ -44,7 +44,7 @@ TEST(Attitude, AttitudeFromVectorsRecoversEulerAnglesIncludingDeclination) {
     const EulerZYX e = random_euler(rng, 85.0);
     const Mat3 C = C_nav_body_from_euler(e);
     const Vec3 T_body_uT = C.transpose() * T_nav;
-    const AttitudeEstimate a = attitude_from_vectors(gravity_body(C), T_body_uT, Mat3::Zero(), T_body_uT, kDeclination_rad, rad(2.0));
+    const AttitudeEstimate a = attitude_from_vectors(gravity_body(C), Mat3::Zero(), T_body_uT, Mat3::Zero(), T_body_uT, kDeclination_rad, rad(2.0));
     EXPECT_NEAR(wrap_pi(a.euler.yaw_rad - e.yaw_rad), 0.0, 1e-10) << i;
     EXPECT_NEAR(a.euler.pitch_rad, e.pitch_rad, 1e-12) << i;
     EXPECT_NEAR(wrap_pi(a.euler.roll_rad - e.roll_rad), 0.0, 1e-12) << i;
@@ -82,7 +82,7 @@ TEST(Attitude, RawHeadingWithHardIronIsTheHeadingOfTheOffsetReading) {
     const Vec3 T_body_uT = C.transpose() * T_nav;
     const Vec3 raw_uT = T_body_uT + hard_iron_uT;
     const Vec3 G = gravity_body(C);
-    const AttitudeEstimate a = attitude_from_vectors(G, T_body_uT, Mat3::Zero(), raw_uT, kDeclination_rad, rad(2.0));
+    const AttitudeEstimate a = attitude_from_vectors(G, Mat3::Zero(), T_body_uT, Mat3::Zero(), raw_uT, kDeclination_rad, rad(2.0));
     // The compensated heading is still the truth; the raw one is the offset reading's heading.
     EXPECT_NEAR(wrap_pi(a.euler.yaw_rad - e.yaw_rad), 0.0, 1e-10) << i;
     const double expected_raw = wrap_pi(magnetic_heading(raw_uT, tilt_from_gravity(G)) + kDeclination_rad);
@@ -109,9 +109,53 @@ TEST(Attitude, HeadingSigmaMatchesANumericalJacobian) {
       const double numeric = wrap_pi(magnetic_heading(T + dT, tilt) - magnetic_heading(T - dT, tilt)) / (2 * h);
       Mat3 cov = Mat3::Zero();
       cov(k, k) = 1.0;
-      EXPECT_NEAR(heading_sigma(T, tilt, cov), std::abs(numeric), 1e-7) << i << " axis " << k;
+      EXPECT_NEAR(heading_sigma(T, tilt, cov, gravity_body(C), Mat3::Zero()), std::abs(numeric), 1e-7) << i << " axis " << k;
     }
   }
+}
+
+TEST(Attitude, HeadingSigmaOfGravityMatchesTheTwistOfANumericalAttitude) {
+  // The heading error that matters is the twist about the vertical of C_est C_true^T
+  // (metrics.hpp). Tilting G alone changes the estimated attitude; its twist per unit
+  // change of G, along each axis, must be what J_G = -(T . G / |G|^2) J says.
+  Rng rng(612);
+  for (int i = 0; i < 200; ++i) {
+    const EulerZYX e = random_euler(rng, 75.0);
+    const Mat3 C = C_nav_body_from_euler(e);
+    const Vec3 T = C.transpose() * field_nav_uT();
+    const Vec3 G = gravity_body(C);
+    const Mat3 C0 = C_nav_body_from_euler(attitude_from_vectors(G, Mat3::Zero(), T, Mat3::Zero(), T, 0.0, 1.0).euler);
+    for (int k = 0; k < 3; ++k) {
+      const double h = 1e-4;
+      Vec3 dG = Vec3::Zero();
+      dG[k] = h;
+      auto twist = [&](const Vec3& g) {
+        const Mat3 Ck = C_nav_body_from_euler(attitude_from_vectors(g, Mat3::Zero(), T, Mat3::Zero(), T, 0.0, 1.0).euler);
+        return twist_about_nav_down(Ck * C0.transpose());
+      };
+      const double numeric = (twist(G + dG) - twist(G - dG)) / (2 * h);
+      Mat3 cov = Mat3::Zero();
+      cov(k, k) = 1.0;
+      EXPECT_NEAR(heading_sigma(T, tilt_from_gravity(G), Mat3::Zero(), G, cov), std::abs(numeric), 2e-6)
+          << i << " axis " << k;
+    }
+  }
+}
+
+TEST(Attitude, HeadingSigmaAddsTheSitesDeclinationSigmaButTheFallbackIgnoresIt) {
+  const Mat3 C = C_nav_body_from_euler({rad(30.0), rad(10.0), rad(-5.0)});
+  const Vec3 T = C.transpose() * field_nav_uT();
+  const Vec3 G = gravity_body(C);
+  const AttitudeEstimate plain = attitude_from_vectors(G, Mat3::Zero(), T, Mat3::Identity() * 0.01, T, 0.0, rad(2.0));
+  const AttitudeEstimate site = attitude_from_vectors(G, Mat3::Zero(), T, Mat3::Identity() * 0.01, T, 0.0, rad(2.0), rad(3.0));
+  EXPECT_NEAR(site.heading_sigma_rad, std::hypot(plain.heading_sigma_rad, rad(3.0)), 1e-15);
+  EXPECT_EQ(site.heading_field_sigma_rad, plain.heading_field_sigma_rad);
+  EXPECT_TRUE(site.fused_uses_filter);
+  // A tilt uncertainty raises the heading sigma, not the fallback test (both headings share G).
+  const AttitudeEstimate tilted = attitude_from_vectors(G, Mat3::Identity() * 0.1, T, Mat3::Identity() * 0.01, T, 0.0, rad(2.0));
+  EXPECT_GT(tilted.heading_sigma_rad, 2.0 * plain.heading_sigma_rad);
+  EXPECT_EQ(tilted.heading_field_sigma_rad, plain.heading_field_sigma_rad);
+  EXPECT_TRUE(tilted.fused_uses_filter);
 }
 
 TEST(Attitude, FusedHeadingFallsBackWhileTheFilterIsUnsure) {
@@ -119,11 +163,11 @@ TEST(Attitude, FusedHeadingFallsBackWhileTheFilterIsUnsure) {
   const Vec3 T = C.transpose() * field_nav_uT();
   const Vec3 raw = T + Vec3(15.0, -10.0, 25.0);
   const Vec3 G = gravity_body(C);
-  const AttitudeEstimate sure = attitude_from_vectors(G, T, Mat3::Identity() * 0.01, raw, 0.0, rad(2.0));
+  const AttitudeEstimate sure = attitude_from_vectors(G, Mat3::Zero(), T, Mat3::Identity() * 0.01, raw, 0.0, rad(2.0));
   EXPECT_TRUE(sure.fused_uses_filter);
   EXPECT_EQ(sure.heading_fused_rad, sure.euler.yaw_rad);
   EXPECT_LT(sure.heading_sigma_rad, rad(1.0));
-  const AttitudeEstimate unsure = attitude_from_vectors(G, T, Mat3::Identity() * 100.0, raw, 0.0, rad(2.0));
+  const AttitudeEstimate unsure = attitude_from_vectors(G, Mat3::Zero(), T, Mat3::Identity() * 100.0, raw, 0.0, rad(2.0));
   EXPECT_FALSE(unsure.fused_uses_filter);
   EXPECT_EQ(unsure.heading_fused_rad, unsure.heading_raw_rad);
   EXPECT_GT(unsure.heading_sigma_rad, rad(2.0));

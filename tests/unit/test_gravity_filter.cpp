@@ -1,7 +1,12 @@
-// Gravity channel: convergence to the true gravity vector and equality with a dense 3x3 Kalman filter.
+// Gravity channel: convergence to the true gravity vector, equality with a dense 3x3 Kalman
+// filter for the paper's constant Q, and consistency of the gyro-error model's Q.
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "magcone/gravity_filter.hpp"
 #include "magcone/mag_filter.hpp"
@@ -52,15 +57,25 @@ struct GravityRun {
   double worst_rel_G = 0.0, worst_rel_P = 0.0, worst_anisotropy = 0.0;
 };
 
+MagFilterSettings constant_model() {
+  MagFilterSettings f;
+  f.process_model = ProcessModel::kConstant;
+  return f;
+}
+
 // 20 s of a tumble at 100 Hz, accelerometer at 50 Hz; the filter and the dense reference
-// get the same inputs.
-GravityRun run(const GyroSettings& gyro, const AccelerometerSettings& accel) {
+// (the constant-Q model) get the same inputs.
+GravityRun run(const GyroSettings& gyro, const AccelerometerSettings& accel, const MagFilterSettings& model = constant_model(),
+               std::uint64_t seed = 501, double* nees_mean = nullptr) {
   const MotionProfile motion(tumble());
   SensorSimulator sensors(gyro, accel, MagnetometerSettings{}, Vec3(20.0, 0.0, 45.0));
-  const GravityFilterSettings gs;
-  GravityFilter filter(gs);
+  GravityFilterSettings gs;
+  gs.r_m_s2 = std::max(accel.noise_m_s2, 1e-3);
+  GravityFilter filter(gs, model);
   DenseGravityKalman ref(gs);
-  Rng rng(501);
+  Rng rng(seed);
+  double nees_sum = 0.0;
+  int nees_n = 0;
   const double dt_s = 0.01;
   GravityRun out;
   Mat3 C_prev = motion.at(0.0).C_nav_body;
@@ -70,7 +85,7 @@ GravityRun run(const GyroSettings& gyro, const AccelerometerSettings& accel) {
     const SensorSample s = sensors.sample(t_s, k == 0 ? 0.0 : dt_s, C_prev, C_now, rng);
     if (s.dt_s > 0.0) {
       const Mat3 A = body_vector_transition(s.gyro_body_rad_s, s.dt_s, Propagation::kExact);
-      filter.predict(A);
+      filter.predict(A, s.gyro_body_rad_s, s.dt_s);
       ref.predict(A);
     }
     if (s.has_accel) {
@@ -81,8 +96,21 @@ GravityRun run(const GyroSettings& gyro, const AccelerometerSettings& accel) {
     out.worst_rel_P = std::max(out.worst_rel_P, (filter.P() - ref.P).norm() / ref.P.norm());
     const double p = ref.P.trace() / 3.0;
     out.worst_anisotropy = std::max(out.worst_anisotropy, (ref.P - p * Mat3::Identity()).norm() / p);
+    if (t_s >= 5.0) {
+      const Vec3 e = filter.gravity_body_m_s2() - C_now.transpose() * Vec3(0.0, 0.0, kStandardGravity_m_s2);
+      // |G| = g is held exactly, so the error lies across G: NEES over that plane, 2 dof.
+      const Vec3 d = filter.gravity_body_m_s2().normalized();
+      Eigen::Matrix<double, 3, 2> B;
+      B.col(0) = d.unitOrthogonal();
+      B.col(1) = d.cross(B.col(0));
+      const Eigen::Vector2d e2 = B.transpose() * e;
+      const Eigen::Matrix2d P2 = B.transpose() * filter.P() * B;
+      nees_sum += e2.dot(P2.ldlt().solve(e2));
+      ++nees_n;
+    }
     C_prev = C_now;
   }
+  if (nees_mean) *nees_mean = nees_sum / nees_n;
   const Vec3 G_true = C_prev.transpose() * Vec3(0.0, 0.0, kStandardGravity_m_s2);
   out.final_error_m_s2 = (filter.gravity_body_m_s2() - G_true).norm();
   out.final_angle_deg = deg(angle_between(filter.gravity_body_m_s2(), G_true));
@@ -103,29 +131,73 @@ TEST(GravityFilter, ConvergesToTrueGravityWithNoise) {
   GyroSettings gyro;  // 0.05 deg/s noise
   AccelerometerSettings accel;
   accel.rate_hz = 50.0;  // 0.02 m/s^2 noise
-  const GravityRun r = run(gyro, accel);
-  EXPECT_LT(r.final_error_m_s2, 0.02);
-  EXPECT_LT(r.final_angle_deg, 0.1);
+  for (const MagFilterSettings& model : {constant_model(), MagFilterSettings{}}) {
+    const GravityRun r = run(gyro, accel, model);
+    EXPECT_LT(r.final_error_m_s2, 0.02);
+    EXPECT_LT(r.final_angle_deg, 0.1);
+  }
 }
 
-TEST(GravityFilter, IsotropicCovarianceEqualsDenseFilter) {
+TEST(GravityFilter, GyroErrorModelKeepsTheMagnitudeAndIsConsistent) {
+  // Gyro with a bias, a walk and scale-factor errors the filter's model states the size of:
+  // the mean NEES over 20 seeds across G (2 dof) must sit near 2, where the paper's constant
+  // Q, blind to them, is over-confident (measured: 1.6 against 6.3).
+  GyroSettings gyro;
+  gyro.bias_deg_s = Vec3(0.05, -0.03, 0.04);
+  gyro.bias_walk_deg_s_sqrt_s = 0.003;
+  gyro.scale_factor_error = Vec3(0.005, -0.004, 0.006);
+  AccelerometerSettings accel;
+  accel.rate_hz = 50.0;
+  MagFilterSettings model;
+  model.gyro_model.bias_deg_s = 0.05;
+  model.gyro_model.bias_walk_deg_s_sqrt_s = 0.003;
+  model.gyro_model.scale_factor = 0.006;
+  double derived = 0.0, constant = 0.0;
+  for (int k = 0; k < 20; ++k) {
+    double n = 0.0;
+    run(gyro, accel, model, 900 + k, &n);
+    derived += n / 20;
+    run(gyro, accel, constant_model(), 900 + k, &n);
+    constant += n / 20;
+  }
+  EXPECT_GT(derived, 1.0);
+  EXPECT_LT(derived, 3.0);
+  EXPECT_GT(constant, 4.0);
+}
+
+TEST(GravityFilter, GyroErrorModelHoldsTheMagnitudeOfGravity) {
+  GravityFilter f(GravityFilterSettings{}, MagFilterSettings{});
+  f.update(Vec3(0.3, -0.2, -9.0));
+  EXPECT_NEAR(f.gravity_body_m_s2().norm(), kStandardGravity_m_s2, 1e-12);
+  // Its Q acts across G: a step along G's own axis adds nothing along G.
+  f.update(Vec3(0.0, 0.0, -9.8));
+  const Mat3 P0 = f.P();
+  const Vec3 d = f.gravity_body_m_s2().normalized();
+  f.predict(Mat3::Identity(), Vec3(0.3, 0.1, -0.2), 0.01);
+  const Mat3 dP = f.P() - P0;
+  EXPECT_GT(dP.trace(), 0.0);
+  EXPECT_LT(std::abs(d.dot(dP * d)), 1e-2 * dP.trace());  // only the estimate's own uncertainty adds along G
+}
+
+TEST(GravityFilter, ConstantModelCovarianceIsIsotropicAndEqualsDenseFilter) {
   GyroSettings gyro;
   AccelerometerSettings accel;
   accel.rate_hz = 50.0;
   const GravityRun r = run(gyro, accel);
   // With P0, Q, R multiples of E and A a rotation, the dense filter's P stays p E ...
   EXPECT_LT(r.worst_anisotropy, 1e-12);
-  // ... and the scalar filter reproduces it and its estimate.
-  EXPECT_LT(r.worst_rel_P, 1e-12);
-  EXPECT_LT(r.worst_rel_G, 1e-12);
+  // ... and the filter reproduces it and its estimate (to the rounding of a 3x3 inverse
+  // against P's scale of 10^4 at the start).
+  EXPECT_LT(r.worst_rel_P, 1e-8);
+  EXPECT_LT(r.worst_rel_G, 1e-10);
 }
 
-TEST(GravityFilter, ScalarVarianceRecursion) {
+TEST(GravityFilter, ConstantModelScalarVarianceRecursion) {
   GravityFilterSettings s;
   s.q_m_s2_sq = 1e-4;
   s.r_m_s2 = 0.5;
   s.p0_range_m_s2 = 10.0;
-  GravityFilter f(s);
+  GravityFilter f(s, constant_model());
   EXPECT_DOUBLE_EQ(f.variance_m2_s4(), 100.0);
   EXPECT_EQ(f.gravity_body_m_s2().norm(), 0.0);
   // Update: k = p / (p + r^2), G = k * G_meas, p = (1 - k) p.
@@ -137,15 +209,17 @@ TEST(GravityFilter, ScalarVarianceRecursion) {
   const double p1 = f.variance_m2_s4();
   const Mat3 A = body_vector_transition(Vec3(0.5, -0.2, 0.1), 0.01, Propagation::kExact);
   const Vec3 G1 = f.gravity_body_m_s2();
-  f.predict(A);
+  f.predict(A, Vec3(0.5, -0.2, 0.1), 0.01);
   EXPECT_NEAR(f.variance_m2_s4(), p1 + 1e-4, 1e-14);
   EXPECT_LT((f.gravity_body_m_s2() - A * G1).norm(), 1e-14);
-  // First order: tr(A A^T) / 3 = 1 + 2 |theta|^2 / 3.
+  // First order: A is no rotation, P = p A A^T + q E, whose mean per axis is
+  // p tr(A A^T) / 3 + q = p (1 + 2 |theta|^2 / 3) + q.
   const Vec3 theta = Vec3(0.5, -0.2, 0.1) * 0.01;
   const double p2 = f.variance_m2_s4();
-  f.predict(body_vector_transition(Vec3(0.5, -0.2, 0.1), 0.01, Propagation::kFirstOrder));
+  const Mat3 A1 = body_vector_transition(Vec3(0.5, -0.2, 0.1), 0.01, Propagation::kFirstOrder);
+  f.predict(A1, Vec3(0.5, -0.2, 0.1), 0.01);
   EXPECT_NEAR(f.variance_m2_s4(), p2 * (1.0 + 2.0 * theta.squaredNorm() / 3.0) + 1e-4, 1e-14);
-  EXPECT_EQ((f.P() - f.variance_m2_s4() * Mat3::Identity()).norm(), 0.0);
+  EXPECT_LT((f.P() - (p2 * A1 * A1.transpose() + 1e-4 * Mat3::Identity())).norm(), 1e-14);
   f.reset();
   EXPECT_DOUBLE_EQ(f.variance_m2_s4(), 100.0);
   EXPECT_EQ(f.gravity_body_m_s2().norm(), 0.0);

@@ -1,4 +1,6 @@
-// Magnetometer filter [T; dT]: dense reference, gain and Phi, transitions, covariance health, |T| = B aid.
+// Magnetometer filter [T; dT] in the paper's form (constant Q, x0 = 0, P0 = range^2, no
+// dT walk, full updates): dense reference, gain and Phi, transitions, covariance health,
+// |T| = B aid. The consistent model's additions are tested in test_consistency.cpp.
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
@@ -19,6 +21,16 @@ namespace magcone {
 namespace {
 
 using Mat36 = Eigen::Matrix<double, 3, state::kSize>;
+
+MagFilterSettings paper_settings() {
+  MagFilterSettings s;
+  s.process_model = ProcessModel::kConstant;
+  s.q_uT2 = 4.2e-6;
+  s.hard_iron_walk_uT_sqrt_s = 0.0;
+  s.observable_update = false;
+  s.bounded_prior = false;
+  return s;
+}
 
 // The textbook filter, everything 6x6 and dense, as a reference for the block-structured one.
 // Templated on the scalar so it can also run in long double.
@@ -72,7 +84,7 @@ Vec3 field_nav_uT(double inclination_deg = 66.0) { return field_nav_from_angles(
 // Random gyro steps (1.5 rad/s per axis) with readings of a consistent truth, updates on 3/4 of the steps.
 template <class Scalar>
 ReferenceErrors compare_with_dense(Propagation form, double p0_range_uT) {
-  MagFilterSettings s;
+  MagFilterSettings s = paper_settings();
   s.propagation = form;
   s.q_uT2 = 2e-4;
   s.r_uT = 0.3;
@@ -88,7 +100,7 @@ ReferenceErrors compare_with_dense(Propagation form, double p0_range_uT) {
     const Vec3 gyro_body_rad_s = rng.normal3(1.5);
     const Mat3 A = body_vector_transition(gyro_body_rad_s, dt_s, form);
     T_true_uT = rotation_from_rotvec(-gyro_body_rad_s * dt_s) * T_true_uT;
-    filter.predict(A);
+    filter.predict(A, gyro_body_rad_s, dt_s);
     ref.predict(A);
     if (rng.uniform() < 0.75) {
       const Vec3 mag_body_uT = T_true_uT + hard_iron_uT + rng.normal3(0.3);
@@ -137,14 +149,15 @@ TEST(MagFilter, BlockFilterEqualsLongDoubleReferenceWithDefaultPrior) {
 }
 
 TEST(MagFilter, GainIsPriorPHtSinv) {
-  MagFilterSettings s;
+  MagFilterSettings s = paper_settings();
   s.r_uT = 0.4;
   MagFilter filter(s, 50.0);
   Rng rng(402);
   Mat36 H;
   H << Mat3::Identity(), Mat3::Identity();
   for (int i = 0; i < 200; ++i) {
-    filter.predict(body_vector_transition(rng.normal3(2.0), 0.01, Propagation::kExact));
+    const Vec3 w = rng.normal3(2.0);
+    filter.predict(body_vector_transition(w, 0.01, Propagation::kExact), w, 0.01);
     const StateMat P_prior = filter.P();
     const StateVec x_prior = filter.x();
     const Vec3 mag_body_uT = Vec3(30.0, -10.0, 50.0) + rng.normal3(5.0);
@@ -160,9 +173,9 @@ TEST(MagFilter, GainIsPriorPHtSinv) {
 }
 
 TEST(MagFilter, PhiLayout) {
-  MagFilter filter(MagFilterSettings{}, 50.0);
+  MagFilter filter(paper_settings(), 50.0);
   const Mat3 A = body_vector_transition(Vec3(0.3, -0.7, 1.1), 0.01, Propagation::kFirstOrder);
-  filter.predict(A);
+  filter.predict(A, Vec3(0.3, -0.7, 1.1), 0.01);
   const StateMat Phi = filter.Phi();
   using state::kEarthField;
   using state::kHardIron;
@@ -179,7 +192,7 @@ TEST(MagFilter, PhiLayout) {
 }
 
 TEST(MagFilter, InitialState) {
-  MagFilterSettings s;
+  MagFilterSettings s = paper_settings();
   s.p0_range_uT = 700.0;
   MagFilter filter(s, 50.0);
   EXPECT_EQ(filter.x().norm(), 0.0);
@@ -192,7 +205,7 @@ TEST(MagFilter, InitialState) {
 }
 
 TEST(MagFilter, ExactTransitionPreservesFieldMagnitude) {
-  MagFilterSettings s;
+  MagFilterSettings s = paper_settings();
   s.propagation = Propagation::kExact;
   MagFilter filter(s, 50.0);
   filter.update(Vec3(30.0, -20.0, 40.0));
@@ -200,7 +213,10 @@ TEST(MagFilter, ExactTransitionPreservesFieldMagnitude) {
   const Vec3 hard_iron0_uT = filter.hard_iron_body_uT();
   ASSERT_GT(norm0, 10.0);
   Rng rng(403);
-  for (int i = 0; i < 10000; ++i) filter.predict(body_vector_transition(rng.normal3(3.0), 0.01, Propagation::kExact));
+  for (int i = 0; i < 10000; ++i) {
+    const Vec3 w = rng.normal3(3.0);
+    filter.predict(body_vector_transition(w, 0.01, Propagation::kExact), w, 0.01);
+  }
   EXPECT_NEAR(filter.earth_field_body_uT().norm() / norm0, 1.0, 1e-12);
   EXPECT_EQ((filter.hard_iron_body_uT() - hard_iron0_uT).norm(), 0.0);  // dT block of Phi is E
 }
@@ -215,7 +231,7 @@ TEST(MagFilter, FirstOrderTransitionGrowsTheField) {
   EXPECT_LT((A - (Mat3::Identity() - skew(theta))).norm(), 1e-16);
   EXPECT_LT((A.transpose() * A - (Mat3::Identity() + skew(theta).transpose() * skew(theta))).norm(), 1e-16);
 
-  MagFilterSettings s;
+  MagFilterSettings s = paper_settings();
   s.propagation = Propagation::kFirstOrder;
   MagFilter filter(s, 50.0);
   filter.update(Vec3(40.0, -30.0, 0.0));  // T in the x-y plane, perpendicular to the rate
@@ -223,7 +239,7 @@ TEST(MagFilter, FirstOrderTransitionGrowsTheField) {
   double norm = filter.earth_field_body_uT().norm();
   const double norm0 = norm;
   for (int i = 0; i < 1000; ++i) {
-    filter.predict(A);
+    filter.predict(A, gyro_body_rad_s, dt_s);
     const double next = filter.earth_field_body_uT().norm();
     EXPECT_NEAR(next / norm, growth, 1e-14) << i;
     norm = next;
@@ -316,9 +332,12 @@ HealthReport long_run(bool field_aid) {
   GyroSettings gyro;  // default noise, 100 Hz
   MagnetometerSettings mag;
   SensorSimulator sensors(gyro, AccelerometerSettings{}, mag, T_nav);
-  MagFilterSettings fs;
+  MagFilterSettings fs = paper_settings();
   fs.field_aid.enabled = field_aid;
-  Estimator est(fs, GravityFilterSettings{}, rad(4.0), 50.0, rad(66.0));
+  EstimatorSetup setup;
+  setup.declination_rad = rad(4.0);
+  setup.field_aid_inclination_rad = rad(66.0);
+  Estimator est(fs, GravityFilterSettings{}, ObservabilitySettings{}, setup);
   Rng rng(405);
   const double dt_s = 1.0 / gyro.rate_hz;
   const int steps = static_cast<int>(cycles * 4 * segment_s / dt_s);
@@ -375,7 +394,7 @@ void drive(MagFilter& filter, const MotionSettings& motion_settings, const Vec3&
     const double t_s = k * dt_s;
     const Mat3 C_now = motion.at(t_s).C_nav_body;
     const SensorSample s = sensors.sample(t_s, k == 0 ? 0.0 : dt_s, C_prev, C_now, rng);
-    if (s.dt_s > 0.0) filter.predict(body_vector_transition(s.gyro_body_rad_s, s.dt_s, Propagation::kExact));
+    if (s.dt_s > 0.0) filter.predict(body_vector_transition(s.gyro_body_rad_s, s.dt_s, Propagation::kExact), s.gyro_body_rad_s, s.dt_s);
     if (s.has_mag) filter.update(s.mag_body_uT);
     each(k);
     C_prev = C_now;
@@ -417,7 +436,7 @@ double second_largest_eigenvalue_TT(const MagFilter& f) {
 }
 
 MagFilterSettings aided(double gate_uT) {
-  MagFilterSettings s;
+  MagFilterSettings s = paper_settings();
   s.field_aid.enabled = true;
   s.field_aid.gate_uT = gate_uT;
   return s;
@@ -443,7 +462,7 @@ TEST(MagFilter, FieldAidNeverReadyAtRest) {
 TEST(MagFilter, FieldAidReadyOnlyOnceSecondEigenvalueIsBelowGate) {
   const double gate_uT = 1.0;
   MagFilter filter(aided(gate_uT), 50.0);
-  MagFilter disabled(MagFilterSettings{}, 50.0);
+  MagFilter disabled(paper_settings(), 50.0);
   int first_ready = -1, mismatches = 0, disabled_ready = 0;
   drive(filter, level_spin_about_down(30.0), field_nav_uT(), MagnetometerSettings{}, GyroSettings{}, 2000, [&](int k) {
     const bool expected = second_largest_eigenvalue_TT(filter) <= gate_uT * gate_uT;
@@ -514,7 +533,7 @@ TEST(MagFilter, FieldMagnitudeUpdateMovesTowardB) {
   EXPECT_LT(miss, 1.0);
 
   // With the aid off the call does nothing.
-  MagFilter off(MagFilterSettings{}, B_uT);
+  MagFilter off(paper_settings(), B_uT);
   off.update(Vec3(10.0, 20.0, 30.0));
   const StateVec x = off.x();
   EXPECT_FALSE(off.update_field_magnitude());

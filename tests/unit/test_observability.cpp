@@ -1,5 +1,6 @@
 // Observability over the sliding window (observability.hpp): the paper's three cases, the
-// unobservable direction [a; -a], the |T| = B aid, and a threshold tied to gyro noise.
+// unobservable direction [a; -a], the |T| = B aid, and a threshold tied to the gyro error
+// model (noise, residual bias, scale factor and misalignment over the window's turn).
 #include <Eigen/SVD>
 
 #include "magcone/observability.hpp"
@@ -11,12 +12,20 @@ namespace {
 // Feeds a monitor with gyro readings of a given motion and returns its evaluation.
 constexpr double kMagNoise_uT = 0.3;
 
+GyroErrorModel gyro_model(double noise_rad_s, double bias_deg_s = 0.1) {
+  GyroErrorModel g;
+  g.noise_deg_s = deg(noise_rad_s);
+  g.bias_deg_s = bias_deg_s;
+  return g;
+}
+
 // Gyro samples from from_s to seconds (100 Hz), a magnetometer instant at each.
 ObservabilityResult observe(const MotionSettings& motion, double seconds, double noise_rad_s,
-                            const Vec3& field_body_uT, double aid_weight, double from_s = 0.0) {
+                            const Vec3& field_body_uT, double aid_weight, double from_s = 0.0,
+                            const GyroErrorModel* model = nullptr) {
   ObservabilitySettings settings;
   const double dt = 0.01;
-  ObservabilityMonitor monitor(settings, dt, 100.0, kMagNoise_uT, noise_rad_s, aid_weight);
+  ObservabilityMonitor monitor(settings, dt, 100.0, kMagNoise_uT, model ? *model : gyro_model(noise_rad_s), aid_weight);
   const MotionProfile profile(motion);
   Rng rng(3);
   const int first = static_cast<int>(std::lround(from_s / dt));
@@ -135,20 +144,66 @@ TEST(Observability, SlowRotationIsBelowTheThreshold) {
 TEST(Observability, ThresholdFollowsMagnetometerNoiseWindowAndGyroNoise) {
   ObservabilitySettings s;
   // Resolution term: sigma_M / (sqrt(N) resolution) = 0.3 / (sqrt(200) * 2).
-  const ObservabilityMonitor quiet(s, 0.01, 100.0, 0.3, rad(0.05), 0.0);
+  const ObservabilityMonitor quiet(s, 0.01, 100.0, 0.3, gyro_model(rad(0.05)), 0.0);
   EXPECT_NEAR(quiet.threshold_sv(200), 0.3 / (std::sqrt(200.0) * 2.0), 1e-12);
   // A noisier magnetometer needs more turning; a longer window less.
-  const ObservabilityMonitor noisy_mag(s, 0.01, 100.0, 3.0, rad(0.05), 0.0);
+  const ObservabilityMonitor noisy_mag(s, 0.01, 100.0, 3.0, gyro_model(rad(0.05)), 0.0);
   EXPECT_NEAR(noisy_mag.threshold_sv(200), 10.0 * quiet.threshold_sv(200), 1e-12);
   EXPECT_LT(quiet.threshold_sv(2000), quiet.threshold_sv(200));
-  // Spread floor: 3 * (sigma_w dt sqrt(200) + 0.1 deg/s * 2 s), here 3 * (4.24 + 0.2) deg.
-  const ObservabilityMonitor noisy_gyro(s, 0.01, 100.0, 0.3, rad(30.0), 0.0);
+  // Spread floor of an empty window (span = window_s = 2 s, no turn):
+  // 3 * (sigma_w dt sqrt(200) + 0.1 deg/s * 2 s), here 3 * (4.24 + 0.2) deg.
+  const ObservabilityMonitor noisy_gyro(s, 0.01, 100.0, 0.3, gyro_model(rad(30.0)), 0.0);
   EXPECT_NEAR(noisy_gyro.spread_floor_deg(), 3.0 * (30.0 * 0.01 * std::sqrt(200.0) + 0.2), 1e-9);
   EXPECT_NEAR(noisy_gyro.threshold_sv(200), std::sqrt(1.0 - std::cos(rad(noisy_gyro.spread_floor_deg()))), 1e-12);
   EXPECT_NEAR(quiet.spread_floor_deg(), std::max(s.min_spread_deg, 3.0 * (0.05 * 0.01 * std::sqrt(200.0) + 0.2)), 1e-12);
-  s.residual_bias_deg_s = 0.0;
-  const ObservabilityMonitor calibrated(s, 0.01, 100.0, 0.3, rad(0.05), 0.0);
+  const ObservabilityMonitor calibrated(s, 0.01, 100.0, 0.3, gyro_model(rad(0.05), 0.0), 0.0);
   EXPECT_DOUBLE_EQ(calibrated.spread_floor_deg(), s.min_spread_deg);
+}
+
+TEST(Observability, SpreadFloorGrowsWithTheTurnForScaleFactorAndMisalignment) {
+  // A window that turned Theta: the floor is 3 (s + sqrt(2) m) Theta (plus the noise part).
+  ObservabilitySettings s;
+  GyroErrorModel g = gyro_model(0.0, 0.0);
+  g.scale_factor = 0.01;
+  g.misalignment_rad = 0.005;
+  ObservabilityMonitor m(s, 0.01, 100.0, 0.3, g, 0.0);
+  m.push_measurement();
+  for (int k = 0; k < 200; ++k) {
+    m.push_gyro(Vec3(0.0, 0.0, rad(90.0)), 0.01);  // 180 deg in 2 s
+    m.push_measurement();
+  }
+  const ObservabilityResult r = m.evaluate(2.0, kField);
+  // The window holds the last 200 instants: 199 steps of 0.9 deg between its ends.
+  EXPECT_NEAR(r.turned_deg, 179.1, 1e-9);
+  EXPECT_NEAR(r.spread_floor_deg, 3.0 * (0.01 + std::sqrt(2.0) * 0.005) * 179.1, 1e-6);
+  EXPECT_NEAR(m.spread_floor_deg(), r.spread_floor_deg, 1e-12);
+}
+
+TEST(Observability, HandHeldTurnWithWobbleIsSingleAxisForAConsumerGyro) {
+  // Two turns about the body's down axis by hand: the axis wobbles by a few degrees at
+  // about 1 Hz. With a calibrated gyro the wobble counts as a changing axis; a gyro whose
+  // model states 1 % scale factor and misalignment could fake that much over the turn, so
+  // the window stays single-axis, and its unobservable direction is the turn's axis.
+  MotionSettings m;
+  m.initial_euler_deg = Vec3(0, 0, 0);
+  m.segments[0].type = SegmentType::kHarmonic;
+  m.segments[0].yaw.rate_deg_s = 36.0;
+  m.segments[0].pitch.amplitude_deg = 3.0;
+  m.segments[0].pitch.frequency_hz = 0.9;
+  m.segments[0].roll.amplitude_deg = 2.5;
+  m.segments[0].roll.frequency_hz = 1.3;
+  GyroErrorModel calibrated = gyro_model(rad(0.05), 0.005);
+  const auto r_cal = observe(m, 10.0, rad(0.05), kField, 0.0, 0.0, &calibrated);
+  EXPECT_EQ(r_cal.rank, 6);
+  GyroErrorModel consumer = gyro_model(rad(0.05), 0.05);
+  consumer.scale_factor = 0.01;
+  consumer.misalignment_rad = 0.01;
+  const auto r = observe(m, 10.0, rad(0.05), kField, 0.0, 0.0, &consumer);
+  EXPECT_EQ(r.rank, 5);
+  ASSERT_EQ(r.unobservable_directions.size(), 1u);
+  // [a; -a] / sqrt(2) with a within a few degrees of the body's z axis.
+  EXPECT_GT(std::abs(r.unobservable_directions[0][2]) * std::sqrt(2.0), std::cos(rad(6.0)));
+  EXPECT_GT(std::abs(r.unobservable_directions[0][5]) * std::sqrt(2.0), std::cos(rad(6.0)));
 }
 
 TEST(Observability, ResolutionIsSigmaOverRootNTimesSingularValue) {

@@ -82,8 +82,11 @@ Scenario rest_then_tumble(double rest_s, double tumble_s) {
   return sc;
 }
 
+// The simulation's filter settings (a scenario's gravity channel knows the simulated
+// accelerometer's noise), no bias removal, no noise from rest.
 ReplaySettings plain_settings() {
   ReplaySettings s;
+  s.gravity_filter = Scenario{}.gravity_filter;
   s.gyro_bias.mode = GyroBiasMode::kNone;
   s.noise_from_rest = false;
   return s;

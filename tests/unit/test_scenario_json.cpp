@@ -678,7 +678,7 @@ TEST(ScenarioDefaults, MissingKeysKeepTheDocumentedDefaults) {
   EXPECT_EQ(s.gyro.range_deg_s, 2000.0);
   EXPECT_TRUE(s.filter.field_aid.enabled);
   EXPECT_EQ(s.filter.field_aid.sigma_uT, 0.5);
-  EXPECT_EQ(s.filter.q_uT2, 4.2e-6);
+  EXPECT_EQ(s.filter.q_uT2, 1.27e-7);
   EXPECT_EQ(s.filter.r_uT, 0.3);
   EXPECT_EQ(s.filter.propagation, Propagation::kExact);
   EXPECT_EQ(s.magnetometer.hard_iron_uT, Vec3(15.0, -10.0, 25.0));

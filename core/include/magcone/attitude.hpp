@@ -4,12 +4,22 @@
 //   Y_h = T_y cos(roll) - T_z sin(roll),
 //   heading = atan2(-Y_h, X_h) + declination   (true heading, from true north).
 // sin/cos of pitch and roll come from G directly, so the hot path has no sin/cos calls.
-// The heading's own uncertainty from the filter's covariance of T:
-//   sigma_psi^2 = J P_TT J^T,  J = d(heading)/dT = (Y_h a - X_h b) / (X_h^2 + Y_h^2),
-//   a = (cos(pitch), sin(roll) sin(pitch), cos(roll) sin(pitch)), b = (0, cos(roll), -sin(roll)).
+// The heading's own uncertainty from the covariances of T and of G (taken as independent:
+// they come from different sensors, and their common gyro error, a rotation of both,
+// moves the heading less than the two parts added, so the sum errs on the safe side):
+//   sigma_psi^2 = J P_TT J^T + J_G P_GG J_G^T,
+//   J = d(heading)/dT = (Y_h a - X_h b) / (X_h^2 + Y_h^2),
+//   a = (cos(pitch), sin(roll) sin(pitch), cos(roll) sin(pitch)), b = (0, cos(roll), -sin(roll)),
+//   J_G = d(heading)/dG = -(T . d / |G|) J,  d = G / |G| the down direction;
+// while T's error along its own horizontal part reaches that part's length (3 sigma), the
+// heading can be anything and sigma_psi is that of a uniform angle, pi / sqrt 3 (also its cap).
+// (J_G: a tilt of the down direction by a small rotation eps, perpendicular to d, changes
+// the heading as the opposite rotation of T would, and J is perpendicular to d.)
 // The paper: the filter must not be used while it cannot separate T from dT; an invariant
-// scheme is the fallback. So the fused heading is the filter's while sigma_psi is under a
-// threshold, else the uncompensated magnetometer's.
+// scheme is the fallback. So the fused heading is the filter's while the part of sigma_psi
+// that comes from P_TT (what the filter adds; the tilt and the site's declination affect
+// the uncompensated heading just as much) is under a threshold, else the uncompensated
+// magnetometer's.
 #pragma once
 
 #include "magcone/conventions.hpp"
@@ -28,19 +38,25 @@ Tilt tilt_sincos_from_gravity(const Vec3& gravity_body);
 // Magnetic heading (from magnetic north) of a body-frame field reading levelled by the tilt.
 double magnetic_heading(const Vec3& field_body, const Tilt& tilt);
 
-// 1-sigma of magnetic_heading(field_body, tilt) given the covariance of field_body.
-double heading_sigma(const Vec3& field_body, const Tilt& tilt, const Mat3& field_cov);
+// 1-sigma of magnetic_heading(field_body, tilt(gravity_body)) given the covariances of
+// field_body and gravity_body (gravity_cov may be zero).
+double heading_sigma(const Vec3& field_body, const Tilt& tilt, const Mat3& field_cov, const Vec3& gravity_body,
+                     const Mat3& gravity_cov);
 
 struct AttitudeEstimate {
   EulerZYX euler;                  // yaw is the true heading
   double heading_raw_rad = 0.0;    // same formula on the raw magnetometer (no hard-iron removal)
-  double heading_sigma_rad = 0.0;  // the filter heading's own 1-sigma (from P_TT)
+  double heading_sigma_rad = 0.0;        // the filter heading's 1-sigma: P_TT, P_GG and the site's declination sigma
+  double heading_field_sigma_rad = 0.0;  // the part from P_TT alone (the fallback test)
   double heading_fused_rad = 0.0;  // filter heading when trusted, else heading_raw_rad
   bool fused_uses_filter = false;
 };
 
-// field_cov: covariance of field_body (P_TT); fallback_sigma_rad: trust threshold.
-AttitudeEstimate attitude_from_vectors(const Vec3& gravity_body, const Vec3& field_body, const Mat3& field_cov,
-                                       const Vec3& raw_mag_body, double declination_rad, double fallback_sigma_rad);
+// field_cov: covariance of field_body (P_TT); gravity_cov: of gravity_body;
+// fallback_sigma_rad: trust threshold for heading_field_sigma_rad; declination_sigma_rad:
+// the site's, added in quadrature to heading_sigma_rad.
+AttitudeEstimate attitude_from_vectors(const Vec3& gravity_body, const Mat3& gravity_cov, const Vec3& field_body,
+                                       const Mat3& field_cov, const Vec3& raw_mag_body, double declination_rad,
+                                       double fallback_sigma_rad, double declination_sigma_rad = 0.0);
 
 }  // namespace magcone

@@ -1,23 +1,42 @@
 // The paper's magnetometer Kalman filter. State x = [T; dT] (state_layout.hpp), in uT:
 //   predict:  x_{i+1} = Phi_i x_i,  Phi_i = [[A_i, 0], [0, E]],
 //             A_i = exp(-[w_i x] dt) (exact, Rodrigues) or E - [w_i x] dt (first order),
-//             P_{i+1} = Phi_i P_i Phi_i^T + Gamma Q Gamma^T,  Gamma = [E; 0],  Q = q E;
-//   update:   y_i = mag_body_uT = H x_i + v_i,  H = [E E],  R = r^2 E,
+//             P_{i+1} = Phi_i P_i Phi_i^T + diag(Q_T, q_d dt E),
+//             Q_T = q E (process_model constant: the paper) or the Q that the gyro error
+//             model implies for T (gyro_errors, process_noise.hpp: perpendicular to T,
+//             growing with |T| and the turn); q_d = hard_iron_walk^2 (0 in the paper);
+//   update:   y_i = mag_body_uT = H x_i + v_i,  H = [E E],  R = (r^2 + (s B)^2) E
+//             (s = soft_iron_sigma, B = the map's field: unmodelled soft iron as noise),
 //             S = H P H^T + R,  K = P H^T S^-1,  x += K (y - H x),
 //             P -= K (P H^T)^T, one triangle computed and mirrored so P stays exactly
 //             symmetric (positive definiteness over long runs is tested);
-//   aid:      |T| = B (optional): h(x) = |T|, H_B = [T^T / |T|, 0], R_B = sigma_B^2.
-//             Linearised about T, it is started only once T is pinned down in all but its
-//             weakest direction u (second eigenvalue of P_TT <= gate^2); before that its
-//             information would land in the wrong component and stay there. At the start
-//             the component of T along u is set to the root of |T| = B whose dip best
-//             matches the known inclination (the sum T + dT along u is kept), as soon as
-//             that choice is clear of the estimate's uncertainty.
-// Initial x_0 = 0, P_0 = p0_range^2 E. Every product uses the 3x3 block structure of Phi
-// and H; nothing 6x6 is multiplied densely.
+//             NIS = nu^T S^-1 nu with nu = y - H x (chi-square, 3 dof, when consistent);
+//   observable_update: after the first reading, nothing is learnt along the directions
+//             n_j = [v_j; -u_j] / sqrt 2 the motion has not resolved (the observability
+//             monitor's unobservable directions: along them only the sum T + dT is seen,
+//             the split between T and dT is not):
+//             (1) the update leaves the splits alone, a Schmidt "consider" update
+//             K' = (E - N N^T) K with N = [n_1 ... n_m] (orthonormal), whose covariance by
+//             the Joseph form is exact for that gain, P' = P - K M^T + N (N^T K M^T N) N^T;
+//             a correction of the sum along such an axis goes half to T, half to dT;
+//             (2) the variance of each split n_j given its own sum s_j = [v_j; u_j] / sqrt 2,
+//             c = P_nn - P_ns^2 / P_ss, is then kept at least at its value after the previous
+//             update (adding the shortfall times n n^T, which raises c by exactly that):
+//             gyro noise posing as a turn (it is inside Phi, so the filter takes it for a
+//             known rotation) would otherwise tell it a little about the split at every
+//             step, directly or by correlating the split with the sum (then T alone along
+//             the axis looks known). Refining the sum leaves c alone, adding variance only
+//             ever makes P more cautious, and c is never raised above the prior's n^T P0 n.
+//             The first reading always takes the full update: the prior's split of the sum
+//             (bounded_prior: P0_TT = bound^2/3 E, the covariance of a field of magnitude
+//             bound in an unknown direction) is knowledge, not noise;
+// Initial x_0 = 0, P_0 = p0_range^2 E (bounded_prior: P0_TT as above). Every product uses
+// the 3x3 block structure of Phi and H; nothing 6x6 is multiplied densely.
 #pragma once
 
 #include <Eigen/Core>
+
+#include <vector>
 
 #include "magcone/conventions.hpp"
 #include "magcone/settings.hpp"
@@ -38,7 +57,12 @@ class MagFilter {
   MagFilter(const MagFilterSettings& settings, double field_aid_magnitude_uT);
 
   void reset();
-  void predict(const Mat3& A);
+  // One gyro step: A = body_vector_transition(gyro_body_rad_s, dt_s, propagation); the
+  // rate enters the gyro_errors Q.
+  void predict(const Mat3& A, const Vec3& gyro_body_rad_s, double dt_s);
+  // The directions (unit, orthonormal, [T part; dT part]) the next updates must learn
+  // nothing along (used with observable_update); empty: none.
+  void set_unresolved_directions(const std::vector<StateVec>& directions);
   void update(const Vec3& mag_body_uT);
   // True once the aid's gate condition holds (see the model above).
   bool field_aid_ready() const;
@@ -66,9 +90,15 @@ class MagFilter {
   const GainMat& K() const { return K_; }
   const Vec3& innovation_uT() const { return innovation_uT_; }
   const Mat3& innovation_cov_uT2() const { return S_; }
+  double nis() const { return nis_; }                   // of the last update
+  const Mat3& Q_T() const { return Q_T_; }              // of the last predict, uT^2
+  double correlation_horizon_s() const { return tau_s_; }
+  int projected_directions() const { return static_cast<int>(unresolved_.size()); }
+  bool projected_last_update() const { return projected_last_; }
   double field_aid_innovation_uT() const { return aid_innovation_uT_; }
 
   const MagFilterSettings& settings() const { return settings_; }
+  double measurement_variance_uT2() const;  // R = this times E
   double field_aid_magnitude_uT() const { return aid_B_uT_; }
   // A change of tuning mid-run (the GUI's live settings): x and P are kept, later steps use
   // the new Q, R, propagation form and aid settings. p0_range_uT only matters at reset().
@@ -84,6 +114,14 @@ class MagFilter {
   Vec3 innovation_uT_ = Vec3::Zero();
   Mat3 S_ = Mat3::Identity();
   double aid_innovation_uT_ = 0.0;
+  double nis_ = 0.0;
+  Mat3 Q_T_ = Mat3::Zero();
+  double tau_s_ = 0.0;
+  double elapsed_s_ = 0.0, since_update_s_ = 0.0, update_interval_s_ = 0.0;
+  bool first_update_done_ = false, projected_last_ = false;
+  std::vector<StateVec> unresolved_;  // n_j, orthonormal
+  StateMat P_last_update_ = StateMat::Zero();
+  StateMat P0_ = StateMat::Zero();
 };
 
 }  // namespace magcone

@@ -52,6 +52,7 @@ class RunningMean {
     ++n_;
   }
   double mean() const { return n_ ? sum_ / static_cast<double>(n_) : std::numeric_limits<double>::quiet_NaN(); }
+  std::size_t count() const { return n_; }
 
  private:
   double sum_ = 0.0;

@@ -11,9 +11,13 @@
 //   resolution_i = sigma_M / (sqrt(N) s_i),
 // and the direction counts as observable when s_i exceeds the threshold
 //   s_th = max( sigma_M / (sqrt(N) resolution_uT),  sqrt(1 - cos(spread_floor)) ),
-//   spread_floor = max(min_spread, noise_factor * (sigma_w dt sqrt(M) + b_res window)),
-// i.e. the window resolves it to resolution_uT and the turn exceeds what gyro noise
-// (sigma_w per sample over M gyro steps) and an uncalibrated bias b_res could fake.
+//   spread_floor = max(min_spread, noise_factor * faked),
+//   faked = sigma_w dt sqrt(M) + sqrt(b^2 + walk^2 t) W + (s + sqrt(2) m) Theta_W,
+// i.e. the window resolves it to resolution_uT and the turn exceeds what the filter's gyro
+// error model (GyroErrorModel) could fake over the window: white noise sigma_w per sample
+// over its M gyro steps, the residual bias (b, and the walk grown over the elapsed time
+// t) over its span W, and scale-factor s and misalignment m errors, which tilt the axis of
+// a turn by up to (s + sqrt(2) m) per radian turned, over the window's total turn Theta_W.
 // rank = 3 + the number of observable weak directions.
 // With the |T| = B aid every instant also measures t^T T (t = T/|T|, constant along the
 // window since R_k is a rotation), weighted by w = sigma_M / sigma_B relative to the
@@ -42,6 +46,8 @@ struct ObservabilityResult {
   int window_samples = 0;
   double threshold_sv = 0.0;   // s_th
   double threshold_deg = 0.0;  // the spread that s_th corresponds to: acos(1 - s_th^2)
+  double spread_floor_deg = 0.0;  // the gyro-error floor in it
+  double turned_deg = 0.0;        // total turn over the window (Theta_W)
   // Without the aid.
   int rank = 3;
   ObservabilityCase observability_case = ObservabilityCase::kNoRotation;
@@ -58,14 +64,14 @@ struct ObservabilityResult {
 class ObservabilityMonitor {
  public:
   // gyro_dt_s: gyro step; mag_rate_hz: measurement rate (sets N = window_s * mag_rate_hz);
-  // mag_noise_uT: sigma_M; gyro_noise_rad_s: per-sample gyro noise (for the spread floor);
+  // mag_noise_uT: sigma_M; gyro: the error model behind the spread floor;
   // aid_weight = sigma_M / sigma_B (0 without an aid).
   ObservabilityMonitor(const ObservabilitySettings& settings, double gyro_dt_s, double mag_rate_hz,
-                       double mag_noise_uT, double gyro_noise_rad_s, double aid_weight);
+                       double mag_noise_uT, const GyroErrorModel& gyro, double aid_weight);
 
   void reset();
-  // Live change of the noise levels and the aid's weight (window kept).
-  void set_noise(double mag_noise_uT, double gyro_noise_rad_s, double aid_weight);
+  // Live change of the noise levels, the gyro error model and the aid's weight (window kept).
+  void set_noise(double mag_noise_uT, const GyroErrorModel& gyro, double aid_weight);
   // One gyro step. The exact rotation is used whatever the filter's propagation form, so
   // that the first-order form's growth of |T| does not pose as rotation.
   void push_gyro(const Vec3& gyro_body_rad_s, double dt_s);
@@ -75,8 +81,9 @@ class ObservabilityMonitor {
   bool due(double t_s) const { return t_s + 1e-9 >= next_eval_s_; }
   ObservabilityResult evaluate(double t_s, const Vec3& field_body_estimate_uT);
 
-  double spread_floor_deg() const { return spread_floor_deg_; }
-  // s_th for a window holding n instants.
+  // The floor for the window as it is now (its span, turn and the elapsed time).
+  double spread_floor_deg() const;
+  // s_th for a window holding n instants, with the floor as it is now.
   double threshold_sv(int n) const;
   int capacity() const { return capacity_; }
 
@@ -85,13 +92,19 @@ class ObservabilityMonitor {
   double gyro_dt_s_;
   double mag_noise_uT_;
   double aid_weight_;
-  double spread_floor_deg_;
+  GyroErrorModel gyro_;
   int capacity_;
-  std::vector<Mat3> ring_;
+  struct Instant {
+    Mat3 Pi;            // attitude change from the start, at the instant
+    double t_s;         // elapsed gyro time
+    double turned_rad;  // total angle turned since the start
+  };
+  std::vector<Instant> ring_;
   int head_ = 0;
   int count_ = 0;
   Mat3 sum_ = Mat3::Zero();
   Mat3 Pi_ = Mat3::Identity();
+  double t_s_ = 0.0, turned_rad_ = 0.0;
   double next_eval_s_ = 0.0;
 };
 

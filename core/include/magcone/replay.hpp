@@ -100,6 +100,20 @@ void describe(V& v, ReplaySettings& s) {
   v.object("complementary", s.complementary, Meta{"", 0, 0, "complementary-filter baseline"});
 }
 
+// The defaults for a real recording, by the device its format comes from (the scenario's
+// defaults describe the lab's simulated sensors). For every recording the field's direction
+// indoors is taken as known to 3 deg (filter.declination_sigma_deg: BROAD's lab field varies
+// 40-46 uT in magnitude, so its direction varies by degrees too) and the gyro's white noise
+// is measured over the rest period (noise_from_rest). Then, as 1-sigma sizes:
+//   calibrated IMU (broad: myon aktos-t; xio: x-io NGIMU; generic): bias left after the
+//     rest-period removal 0.005 deg/s, scale factor and misalignment calibrated out (0),
+//     soft iron 1 %;
+//   raw consumer MEMS (sunsided: MPU6050 + HMC5883L, uncalibrated): bias left 0.05 deg/s,
+//     scale factor 1 % and misalignment 1 % (the MPU6050's datasheet tolerances are +-3 %
+//     and +-2 %), soft iron 5 % (the full-sphere recording's ellipsoid fit has entries of
+//     1 to 12 % off the identity).
+ReplaySettings replay_defaults(const std::string& format);
+
 // Heading and inclination errors of one estimate against the reference.
 struct HeadingInclination {
   double heading_rad = 0.0;
@@ -140,6 +154,8 @@ struct ReplaySnapshot {
   Vec3 mag_body_uT = Vec3::Zero();  // latest reading
   EulerZYX euler_est;
   double heading_raw_rad = 0.0;
+  double heading_sigma_rad = 0.0;   // the filter heading's own 1-sigma
+  double nis = 0.0;                 // of the latest magnetometer update
   Vec3 field_body_est_uT = Vec3::Zero();
   Vec3 hard_iron_body_est_uT = Vec3::Zero();
   Vec3 field_3sigma_uT = Vec3::Zero();
@@ -169,6 +185,7 @@ struct ReplaySummary {
   double field_magnitude_est_uT = 0.0;     // |T| at the end
   double field_inclination_est_deg = 0.0;  // dip of T below the estimated horizontal at the end
   double r_uT_used = 0.0;
+  double nis_mean = 0.0;                   // magnetometer NIS (3 dof) from t_from + settle on
   bool field_aid = false;
   ObservabilityResult observability;        // over the last window
   int observability_rank_min = 6, observability_rank_max = 0;  // over the run
@@ -193,7 +210,7 @@ class Replay {
 
   const ReplaySnapshot& snapshot() const { return snapshot_; }
   const Estimator& estimator() const { return estimator_; }
-  const ObservabilityResult& observability() const { return observability_; }
+  const ObservabilityResult& observability() const { return estimator_.observability(); }
   const ReplaySettings& settings() const { return settings_; }
   const GyroBiasReport& gyro_bias() const { return bias_; }
   ReplaySummary summary() const;
@@ -215,7 +232,6 @@ class Replay {
   std::size_t imu_begin_ = 0, imu_end_ = 0, mag_begin_ = 0, mag_end_ = 0;
   std::size_t next_imu_ = 0, next_mag_ = 0, next_truth_ = 0;
   Estimator estimator_;
-  ObservabilityMonitor monitor_;
   ComplementaryFilter complementary_;
   std::optional<SphereFit> sphere_;
   std::optional<EllipsoidFit> ellipsoid_;
@@ -225,7 +241,7 @@ class Replay {
   Vec3 gyro_prev_ = Vec3::Zero();
   std::size_t events_ = 0, imu_done_ = 0, mag_done_ = 0;
   ReplaySnapshot snapshot_;
-  ObservabilityResult observability_;
+  RunningMean nis_;
   int rank_min_ = 6, rank_max_ = 0;
   std::array<std::size_t, 3> case_count_{}, case_count_aided_{};
   // Fused, filter, uncompensated, sphere, ellipsoid, complementary.

@@ -1,5 +1,5 @@
 // Sensor models, seeded (one Rng per simulation, so runs are reproducible):
-//   gyro_body_rad_s  = clip((E + diag(s)) w_mean + b(t) + n_g),  b(t+dt) = b(t) + sigma_bw sqrt(dt) n
+//   gyro_body_rad_s  = clip((E + diag(s) + M) w_mean + b(t) + n_g),  b(t+dt) = b(t) + sigma_bw sqrt(dt) n
 //   accel_body_m_s2  = clip(-G_body + b_a + n_a),                  G_body = C_nav_body^T (0, 0, g)
 //   mag_body_uT      = clip(W_soft T_body + hard_iron_body_uT + n_m), T_body = C_nav_body^T T_nav
 // w_mean is the exact mean rate over the sample interval, log(C_prev^T C_now) / dt, so an

@@ -161,14 +161,16 @@ void describe(V& v, MotionSettings& s) {
 // ---------------------------------------------------------------------------------------
 // Sensors. Each reading is taken at the gyro's sample instants; slower sensors take the
 // samples nearest their own rate.
-// gyro_body_rad_s = (E + diag(scale_factor_error)) * w_mean + bias(t) + n,  n ~ N(0, noise^2),
-// with w_mean the exact mean rate over the sample interval; bias(t) random-walks.
+// gyro_body_rad_s = (E + diag(scale_factor_error) + misalignment) * w_mean + bias(t) + n,
+// n ~ N(0, noise^2), with w_mean the exact mean rate over the sample interval; bias(t)
+// random-walks; misalignment holds the cross-axis coupling (off-diagonal, small angles).
 struct GyroSettings {
   double rate_hz = 100.0;
   Vec3 bias_deg_s = Vec3::Zero();
   double noise_deg_s = 0.05;             // white noise, standard deviation per sample
   double bias_walk_deg_s_sqrt_s = 0.0;   // bias random walk: sigma growth per sqrt(second)
   Vec3 scale_factor_error = Vec3::Zero();  // fraction: 0.01 reads 1 % high
+  Mat3 misalignment = Mat3::Zero();      // cross-axis coupling M (rad), zero diagonal
   double range_deg_s = 2000.0;           // output clipped to +-range per axis
 };
 
@@ -179,6 +181,7 @@ void describe(V& v, GyroSettings& s) {
   v.field("noise_deg_s", s.noise_deg_s, Meta{"deg/s", 0.0, 100.0, "white noise, standard deviation per sample"});
   v.field("bias_walk_deg_s_sqrt_s", s.bias_walk_deg_s_sqrt_s, Meta{"deg/s/sqrt(s)", 0.0, 10.0, "bias random walk intensity"});
   v.field("scale_factor_error", s.scale_factor_error, Meta{"1", -0.5, 0.5, "scale-factor error per axis (0.01 = 1 % high)"});
+  v.field("misalignment", s.misalignment, Meta{"rad", -0.5, 0.5, "cross-axis coupling M (rows; off-diagonal, the diagonal must be 0): w_meas += M w"});
   v.field("range_deg_s", s.range_deg_s, Meta{"deg/s", 1.0, 1e5, "measurement range; readings clip at +-range"});
 }
 
@@ -242,38 +245,101 @@ void describe(V& v, FieldAidSettings& s) {
   v.field("gate_uT", s.gate_uT, Meta{"uT", 1e-3, 1e4, "the aid starts once T is known to this 1-sigma in all but its weakest direction"});
 }
 
+// What the filter assumes about its gyro (1-sigma sizes; none of them is estimated):
+//   w_meas = (E + S + M) w + b(t) + n,  S = diag(scale factor), M = misalignment,
+//   b(t) = b_0 + a random walk, n white. process_noise.hpp turns this into the Q of every
+// body-frame vector the gyro propagates (T, G), and the observability floor uses it to
+// decide which turns gyro errors could have faked.
+struct GyroErrorModel {
+  double noise_deg_s = 0.05;             // white noise per sample
+  double bias_deg_s = 0.0;               // constant bias left after calibration, per axis
+  double bias_walk_deg_s_sqrt_s = 0.0;   // bias random walk (instability)
+  double scale_factor = 0.0;             // scale-factor error per axis, fraction
+  double misalignment_rad = 0.0;         // cross-axis coupling per off-diagonal entry
+};
+
+template <class V>
+void describe(V& v, GyroErrorModel& s) {
+  v.field("noise_deg_s", s.noise_deg_s, Meta{"deg/s", 0.0, 100.0, "white noise, standard deviation per sample"});
+  v.field("bias_deg_s", s.bias_deg_s, Meta{"deg/s", 0.0, 100.0, "1-sigma per axis of the bias left uncorrected"});
+  v.field("bias_walk_deg_s_sqrt_s", s.bias_walk_deg_s_sqrt_s, Meta{"deg/s/sqrt(s)", 0.0, 10.0, "bias random walk intensity"});
+  v.field("scale_factor", s.scale_factor, Meta{"1", 0.0, 0.5, "1-sigma scale-factor error per axis (0.01 = 1 %)"});
+  v.field("misalignment_rad", s.misalignment_rad, Meta{"rad", 0.0, 0.5, "1-sigma cross-axis coupling per off-diagonal entry"});
+}
+
+// Process noise of the body-frame vectors: the paper's constant Q = q E on the T block (and
+// q E on G), or Q derived from the gyro error model (process_noise.hpp).
+enum class ProcessModel { kConstant, kGyroErrors };
+
+inline const Choices<ProcessModel>& process_model_choices() {
+  static const Choices<ProcessModel> c{{{ProcessModel::kConstant, "constant"}, {ProcessModel::kGyroErrors, "gyro_errors"}}};
+  return c;
+}
+
 struct MagFilterSettings {
   Propagation propagation = Propagation::kExact;  // T_{i+1} = exp(-[w x] dt) T_i, or (E - [w x] dt) T_i
-  double q_uT2 = 4.2e-6;      // D_pred: magcone-cli tune-q on the default gyro and field
+  ProcessModel process_model = ProcessModel::kGyroErrors;
+  double q_uT2 = 1.27e-7;     // constant model: D_pred, magcone-cli tune-q on the default gyro and field
+  GyroErrorModel gyro_model;  // gyro_errors model; also the observability floor
+  double hard_iron_walk_uT_sqrt_s = 0.001;  // dT random walk (0: the paper's constant hard iron)
+  // Updates change nothing along directions the motion has not resolved (observability.hpp),
+  // so gyro noise cannot pose as the information that separates T from dT.
+  bool observable_update = true;
+  // P0_TT = field_bound^2 / 3 E (no Earth field exceeds it), instead of p0_range^2 E.
+  bool bounded_prior = true;
+  double field_bound_uT = 70.0;
   double r_uT = 0.3;          // sigma_M: magnetometer noise, R = r^2 E
+  // Soft iron the filter does not model (W_soft - E, per entry) reads as an error of about
+  // sigma B on each axis: R = (r^2 + (sigma B)^2) E, B = the site's field magnitude.
+  double soft_iron_sigma = 0.0;
   double p0_range_uT = 800.0; // P0 = range^2 on every state (x0 = 0)
   FieldAidSettings field_aid;
   double heading_fallback_sigma_deg = 2.0;  // fused heading: filter's only while its 1-sigma is below
+  // The field's direction at the site is known to this (a local anomaly, steel indoors, a
+  // map's error): it adds to the sigma of every magnetic heading alike, so it is left out of
+  // the fallback test, which compares two magnetic headings.
+  double declination_sigma_deg = 0.0;
 };
 
 template <class V>
 void describe(V& v, MagFilterSettings& s) {
   v.choice("propagation", s.propagation, propagation_choices(), Meta{"", 0, 0, "exact (Rodrigues) or first_order (E - [w x] dt, the paper's form)"});
-  v.field("q_uT2", s.q_uT2, Meta{"uT^2", 0.0, 1e4, "Q = q E on the T block: variance of the one-step prediction error (tune-q)"});
+  v.choice("process_model", s.process_model, process_model_choices(), Meta{"", 0, 0, "constant (the paper: Q = q E on T, q_m_s2_sq E on G) or gyro_errors (Q of T and G derived from gyro_model)"});
+  v.field("q_uT2", s.q_uT2, Meta{"uT^2", 0.0, 1e4, "constant model: Q = q E on the T block, the variance of the one-step prediction error (tune-q)"});
+  v.object("gyro_model", s.gyro_model, Meta{"", 0, 0, "the gyro errors the filter assumes (gyro_errors model and observability floor)"});
+  v.field("hard_iron_walk_uT_sqrt_s", s.hard_iron_walk_uT_sqrt_s, Meta{"uT/sqrt(s)", 0.0, 1e3, "random walk of dT, so a changed hard iron is relearnt (0: the paper's constant dT)"});
+  v.field("observable_update", s.observable_update, Meta{"", 0, 0, "no update along directions the motion has not resolved (after the first reading)"});
+  v.field("bounded_prior", s.bounded_prior, Meta{"", 0, 0, "P0 of T from field_bound_uT instead of p0_range_uT"});
+  v.field("field_bound_uT", s.field_bound_uT, Meta{"uT", 1.0, 1e4, "no Earth field exceeds this: P0_TT = bound^2 / 3 E (bounded_prior)"});
   v.field("r_uT", s.r_uT, Meta{"uT", 1e-4, 1e3, "R = r^2 E: magnetometer noise sigma (tune-r)"});
-  v.field("p0_range_uT", s.p0_range_uT, Meta{"uT", 1e-3, 1e5, "P0 = range^2 E (x0 = 0): we know almost nothing"});
+  v.field("soft_iron_sigma", s.soft_iron_sigma, Meta{"1", 0.0, 1.0, "1-sigma of the unmodelled soft iron per matrix entry: R grows by (sigma B)^2, B the site's field"});
+  v.field("p0_range_uT", s.p0_range_uT, Meta{"uT", 1e-3, 1e5, "P0 = range^2 E (x0 = 0): we know almost nothing (dT always, T without bounded_prior)"});
   v.object("field_aid", s.field_aid, Meta{"", 0, 0, "|T| = B magnetic-map aid"});
   v.field("heading_fallback_sigma_deg", s.heading_fallback_sigma_deg, Meta{"deg", 0.0, 180.0, "the fused heading is the filter's while the filter's own heading 1-sigma is below this, else the uncompensated magnetometer's (the paper's invariant fallback)"});
+  v.field("declination_sigma_deg", s.declination_sigma_deg, Meta{"deg", 0.0, 90.0, "1-sigma of the field's direction at the site (local anomaly, indoors): added to the heading sigma, not to the fallback test"});
 }
 
 // Gravity channel: G_body propagated by the same transition as T and corrected by the
 // accelerometer (G_meas = -accel).
 struct GravityFilterSettings {
-  double q_m_s2_sq = 1e-6;     // variance of the one-step prediction error of G
-  double r_m_s2 = 0.5;         // accelerometer sigma as the filter sees it (noise + manoeuvres)
+  double q_m_s2_sq = 1e-6;     // constant model: variance of the one-step prediction error of G
+  double r_m_s2 = 0.5;         // accelerometer sigma as the filter sees it (noise + small manoeuvres)
   double p0_range_m_s2 = 16.0 * kStandardGravity_m_s2;
 };
 
 template <class V>
 void describe(V& v, GravityFilterSettings& s) {
-  v.field("q_m_s2_sq", s.q_m_s2_sq, Meta{"(m/s^2)^2", 0.0, 1e4, "Q = q E: variance of the one-step prediction error of G"});
-  v.field("r_m_s2", s.r_m_s2, Meta{"m/s^2", 1e-4, 1e3, "R = r^2 E: accelerometer sigma including manoeuvre accelerations"});
+  v.field("q_m_s2_sq", s.q_m_s2_sq, Meta{"(m/s^2)^2", 0.0, 1e4, "constant model (filter.process_model): Q = q E, the variance of the one-step prediction error of G"});
+  v.field("r_m_s2", s.r_m_s2, Meta{"m/s^2", 1e-4, 1e3, "R = r^2 E: accelerometer sigma including small manoeuvre accelerations"});
   v.field("p0_range_m_s2", s.p0_range_m_s2, Meta{"m/s^2", 1e-3, 1e5, "P0 = range^2 E (x0 = 0)"});
+}
+
+// The simulated vehicle only rotates about its accelerometer, which then measures gravity
+// and its noise (accelerometer.noise_m_s2 = 0.02) alone: the lab's filter knows that.
+inline GravityFilterSettings simulated_gravity_filter() {
+  GravityFilterSettings g;
+  g.r_m_s2 = 0.02;
+  return g;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -283,7 +349,6 @@ struct ObservabilitySettings {
   double resolution_uT = 2.0;       // observable = one window pins the direction to this
   double min_spread_deg = 0.5;      // and the body turned at least this much about it
   double noise_factor = 3.0;        // spread floor >= noise_factor * (gyro-faked rotation)
-  double residual_bias_deg_s = 0.1; // gyro bias left after calibration, for that floor
   double eval_interval_s = 0.1;
 };
 
@@ -292,24 +357,25 @@ void describe(V& v, ObservabilitySettings& s) {
   v.field("window_s", s.window_s, Meta{"s", 0.05, 600.0, "length of the sliding window of gyro-driven Phi"});
   v.field("resolution_uT", s.resolution_uT, Meta{"uT", 1e-3, 1e4, "a direction is observable when one window would pin it to this 1-sigma, given the magnetometer noise"});
   v.field("min_spread_deg", s.min_spread_deg, Meta{"deg", 0.0, 90.0, "and when the body turned at least this much about it in the window"});
-  v.field("noise_factor", s.noise_factor, Meta{"1", 0.0, 100.0, "that turn must also exceed this many times the rotation gyro errors fake in the window"});
-  v.field("residual_bias_deg_s", s.residual_bias_deg_s, Meta{"deg/s", 0.0, 100.0, "uncalibrated gyro bias assumed in that floor"});
+  v.field("noise_factor", s.noise_factor, Meta{"1", 0.0, 100.0, "that turn must also exceed this many times the rotation the errors of filter.gyro_model fake in the window"});
   v.field("eval_interval_s", s.eval_interval_s, Meta{"s", 0.0, 60.0, "how often the window is analysed (0: every sample)"});
 }
 
 struct MetricsSettings {
   double convergence_threshold_deg = 1.0;
   double final_window_s = 10.0;
+  double consistency_from_s = 10.0;
 };
 
 template <class V>
 void describe(V& v, MetricsSettings& s) {
   v.field("convergence_threshold_deg", s.convergence_threshold_deg, Meta{"deg", 1e-3, 180.0, "heading error that counts as converged (stays below from then on)"});
   v.field("final_window_s", s.final_window_s, Meta{"s", 0.01, 1e7, "final RMS figures are taken over the last this many seconds"});
+  v.field("consistency_from_s", s.consistency_from_s, Meta{"s", 0.0, 1e7, "NEES, NIS and the heading-outside-3-sigma share are averaged from this time on"});
 }
 
 // Q by the paper's Fig. 3 procedure (tuning.hpp): random harmonic Euler trajectories, ideal
-// gyro from the ZYX kinematics, gyro errors added, one-step prediction error of T.
+// gyro = the mean body rate over each step, gyro errors added, one-step prediction error of T.
 struct QTuningSettings {
   int trajectories = 40;
   double duration_s = 20.0;
@@ -340,7 +406,7 @@ struct Scenario {
   AccelerometerSettings accelerometer;
   MagnetometerSettings magnetometer;
   MagFilterSettings filter;
-  GravityFilterSettings gravity_filter;
+  GravityFilterSettings gravity_filter = simulated_gravity_filter();
   ObservabilitySettings observability;
   MetricsSettings metrics;
   QTuningSettings tuning;

@@ -2,9 +2,13 @@
 // snapshot). One step is one gyro sample at t_k = k / gyro.rate_hz, k = 0..N:
 //   truth:   C_k = motion.at(t_k),  T_true = C_k^T T_nav,  G_true = C_k^T (0, 0, g);
 //   sensors: SensorSimulator.sample(t_k, dt, C_{k-1}, C_k)  (k = 0: no gyro step, dt = 0);
-//   filter:  Estimator.step(sample)  (both channels, attitude);
-//   monitor: ObservabilityMonitor, evaluated every eval_interval_s and at the last sample;
-//   metrics: errors against truth, online RMS over the final window and convergence time.
+//   filter:  Estimator.step(sample)  (both channels, the observability window, attitude;
+//            the window is evaluated every eval_interval_s and at the last sample);
+//   metrics: errors against truth, online RMS over the final window and convergence time;
+//            consistency from metrics.consistency_from_s on: NEES = e^T P^-1 e of the six
+//            states (chi-square with 6 dof when P is honest), NIS of the magnetometer
+//            innovations (3 dof), and the share of samples whose heading error is outside
+//            three times the filter's own heading sigma.
 // No globals: everything lives in the Simulation, and reset() replays the same run
 // (with the settings in force at that moment, live changes included).
 #pragma once
@@ -49,12 +53,14 @@ struct Snapshot {
   Vec3 hard_iron_3sigma_uT = Vec3::Zero();
   Vec3 gravity_body_est_m_s2 = Vec3::Zero();
   Vec3 innovation_uT = Vec3::Zero();
+  double nis = 0.0;                  // of the latest magnetometer update
   double P_trace_uT2 = 0.0;
   // Errors.
   AttitudeErrors errors;
   double heading_fused_err_rad = 0.0;
   double hard_iron_err_uT = 0.0;
   double nees = 0.0;
+  bool heading_outside_3sigma = false;  // |heading error| > 3 heading_sigma_rad
   bool observability_updated = false;
 };
 
@@ -68,6 +74,12 @@ struct Summary {
   double roll_err_final_rms_deg = 0.0;
   double tilt_err_final_rms_deg = 0.0;
   double nees_final_mean = 0.0;
+  // Over [metrics.consistency_from_s, end]:
+  double consistency_from_s = 0.0;
+  double nees_mean = 0.0;                     // 6 dof
+  double nis_mean = 0.0;                      // 3 dof
+  double heading_outside_3sigma_share = 0.0;  // of the filter heading
+  double heading_nees_mean = 0.0;             // (heading error / heading sigma)^2, 1 dof
   Vec3 hard_iron_true_uT = Vec3::Zero();
   Vec3 hard_iron_est_uT = Vec3::Zero();
   Vec3 hard_iron_3sigma_uT = Vec3::Zero();
@@ -118,7 +130,7 @@ class Simulation {
   const Scenario& scenario() const { return scenario_; }
   const Snapshot& snapshot() const { return snapshot_; }
   const Estimator& estimator() const { return estimator_; }
-  const ObservabilityResult& observability() const { return observability_; }
+  const ObservabilityResult& observability() const { return estimator_.observability(); }
   const MotionProfile& motion() const { return motion_; }
   const Vec3& field_nav_uT() const { return field_nav_uT_; }
   Summary summary() const;
@@ -134,16 +146,15 @@ class Simulation {
   MotionProfile motion_;
   SensorSimulator sensors_;
   Estimator estimator_;
-  ObservabilityMonitor monitor_;
   Rng rng_;
   std::size_t samples_ = 0;
   Mat3 C_prev_ = Mat3::Identity();
   Snapshot snapshot_;
-  ObservabilityResult observability_;
   // Online metrics.
   double final_from_s_ = 0.0;
   RunningRms heading_rms_, heading_raw_rms_, heading_fused_rms_, pitch_rms_, roll_rms_, tilt_rms_;
-  RunningMean nees_mean_, fused_share_;
+  RunningMean nees_mean_, fused_share_, consistency_nees_, consistency_nis_, consistency_outside_,
+      consistency_heading_nees_;
   ConvergenceTracker convergence_;
 };
 

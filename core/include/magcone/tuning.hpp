@@ -3,11 +3,17 @@
 //   sigma = max_k |m_k - mean(m)| / 3,   r_uT = the largest of the three (R = r^2 E).
 // Q (paper's Fig. 3): for each of n random trajectories of harmonic Euler angles
 //   angle(t) = angle0 + A sin(2 pi f t + phase),  A ~ U(0, A_max), f ~ U(0, f_max), phase ~ U(0, 2 pi),
-// the ideal gyro w_i comes from the ZYX kinematics at t_i, the gyro's errors are added
-//   w~_i = (E + diag(s)) w_i + b_i + n_i,
+// the ideal gyro w_i is the mean body rate over [t_i, t_i+1] (log(C_i^T C_i+1) / dt: a gyro
+// integrates over its sample interval, as the simulator's does), the gyro's errors are added
+//   w~_i = (E + diag(s) + M) w_i + b_i + n_i,
 // T is predicted one step, T^_{i+1} = A(w~_i, dt) T_i with T_i = C_i^T T_nav the truth, and
 // e_i = T^_{i+1} - T_{i+1}. Per trajectory D = mean over steps and axes of e^2 (the zero-mean
 // error power Q stands for); q_uT2 = the mean of D over trajectories, spread = their std.
+// What it measures: for white gyro noise sigma_w, e = [T x] n dt has mean square
+// (2/3) |T|^2 sigma_w^2 dt^2 per axis, the isotropic average of the gyro_errors model's Q
+// (process_noise.hpp), which keeps its direction (perpendicular to T) and follows |T| and
+// the turn. Constant errors (bias, scale factor) enter D as if they were white, which a
+// filter using q = D takes for fresh noise every step.
 #pragma once
 
 #include <cstddef>

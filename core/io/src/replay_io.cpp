@@ -98,6 +98,7 @@ Json replay_summary_to_json(const ReplaySummary& s) {
               {"field_magnitude_est_uT", s.field_magnitude_est_uT},
               {"field_inclination_est_deg", detail::nullable(s.field_inclination_est_deg)},
               {"r_uT_used", s.r_uT_used},
+              {"nis_mean", detail::nullable(s.nis_mean)},
               {"field_aid", s.field_aid},
               {"observability", observability_to_json(s.observability)},
               {"observability_rank_min", s.observability_rank_min},
@@ -113,6 +114,7 @@ Json replay_summary_to_json(const ReplaySummary& s) {
 void write_replay_csv_header(std::ostream& os) {
   os << "t_s,has_mag,yaw_est_deg,pitch_est_deg,roll_est_deg,heading_raw_deg,has_truth,yaw_true_deg,pitch_true_deg,"
         "roll_true_deg,heading_err_deg,inclination_err_deg,heading_err_raw_deg,heading_err_fused_deg,fused_uses_filter,"
+        "heading_sigma_deg,nis,"
         "T_est_x_uT,T_est_y_uT,T_est_z_uT,T_3sigma_x_uT,T_3sigma_y_uT,T_3sigma_z_uT,"
         "dT_est_x_uT,dT_est_y_uT,dT_est_z_uT,dT_3sigma_x_uT,dT_3sigma_y_uT,dT_3sigma_z_uT,"
         "mag_x_uT,mag_y_uT,mag_z_uT,obs_rank,obs_rank_aided\n";
@@ -130,6 +132,7 @@ void write_replay_csv_row(std::ostream& os, const ReplaySnapshot& s, const Obser
   row.num(if_truth(deg(s.error.heading_rad))).num(if_truth(deg(s.error.inclination_rad)));
   row.num(if_truth(deg(s.error_raw.heading_rad))).num(if_truth(deg(s.error_fused.heading_rad)));
   row.integer(s.fused_uses_filter ? 1 : 0);
+  row.num(deg(s.heading_sigma_rad)).num(s.has_mag ? s.nis : nan);
   row.vec(s.field_body_est_uT).vec(s.field_3sigma_uT).vec(s.hard_iron_body_est_uT).vec(s.hard_iron_3sigma_uT);
   row.vec(s.mag_body_uT).integer(obs.rank).integer(obs.rank_aided);
   row.end();

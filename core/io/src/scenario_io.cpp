@@ -251,6 +251,11 @@ Json summary_to_json(const Summary& s) {
               {"roll_err_final_rms_deg", detail::nullable(s.roll_err_final_rms_deg)},
               {"tilt_err_final_rms_deg", detail::nullable(s.tilt_err_final_rms_deg)},
               {"nees_final_mean", detail::nullable(s.nees_final_mean)},
+              {"consistency_from_s", s.consistency_from_s},
+              {"nees_mean", detail::nullable(s.nees_mean)},
+              {"nis_mean", detail::nullable(s.nis_mean)},
+              {"heading_nees_mean", detail::nullable(s.heading_nees_mean)},
+              {"heading_outside_3sigma_share", detail::nullable(s.heading_outside_3sigma_share)},
               {"hard_iron_true_uT", detail::vec_json(s.hard_iron_true_uT)},
               {"hard_iron_est_uT", detail::vec_json(s.hard_iron_est_uT)},
               {"hard_iron_3sigma_uT", detail::vec_json(s.hard_iron_3sigma_uT)},
@@ -269,7 +274,7 @@ void write_csv_header(std::ostream& os) {
         "T_3sigma_x_uT,T_3sigma_y_uT,T_3sigma_z_uT,"
         "dT_true_x_uT,dT_true_y_uT,dT_true_z_uT,dT_est_x_uT,dT_est_y_uT,dT_est_z_uT,"
         "dT_3sigma_x_uT,dT_3sigma_y_uT,dT_3sigma_z_uT,hard_iron_err_uT,"
-        "mag_x_uT,mag_y_uT,mag_z_uT,innovation_x_uT,innovation_y_uT,innovation_z_uT,P_trace_uT2,nees,"
+        "mag_x_uT,mag_y_uT,mag_z_uT,innovation_x_uT,innovation_y_uT,innovation_z_uT,P_trace_uT2,nees,nis,"
         "obs_rank,obs_rank_aided,obs_case,obs_sv1,obs_sv2,obs_sv3,obs_sv4,obs_sv5,obs_sv6,"
         "obs_spread1_deg,obs_spread2_deg,obs_spread3_deg\n";
 }
@@ -285,7 +290,7 @@ void write_csv_row(std::ostream& os, const Snapshot& s, const ObservabilityResul
   row.num(deg(s.errors.pitch_rad)).num(deg(s.errors.roll_rad)).num(deg(s.errors.tilt_rad));
   row.vec(s.field_body_true_uT).vec(s.field_body_est_uT).vec(s.field_3sigma_uT);
   row.vec(s.hard_iron_body_true_uT).vec(s.hard_iron_body_est_uT).vec(s.hard_iron_3sigma_uT);
-  row.num(s.hard_iron_err_uT).vec(s.mag_body_uT).vec(s.innovation_uT).num(s.P_trace_uT2).num(s.nees);
+  row.num(s.hard_iron_err_uT).vec(s.mag_body_uT).vec(s.innovation_uT).num(s.P_trace_uT2).num(s.nees).num(s.nis);
   row.integer(obs.rank).integer(obs.rank_aided).text(case_name(obs.observability_case));
   for (double v : obs.singular_values) row.num(v);
   for (double v : obs.spread_deg) row.num(v);

@@ -1,0 +1,55 @@
+// Q of a gyro-propagated body-frame vector from the gyro error model (process_noise.hpp).
+#include "magcone/process_noise.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace magcone {
+
+GyroErrorRates gyro_error_rates(const GyroErrorModel& m, const Vec3& w, double elapsed_s) {
+  GyroErrorRates r;
+  const double n = rad(m.noise_deg_s);
+  r.white_rad2_s2.setConstant(n * n);
+  const double b = rad(m.bias_deg_s), walk = rad(m.bias_walk_deg_s_sqrt_s);
+  const double bias_var = b * b + walk * walk * std::max(0.0, elapsed_s);
+  const Vec3 w2 = w.cwiseAbs2();
+  const double w2_sum = w2.sum();
+  const double s2 = m.scale_factor * m.scale_factor, m2 = m.misalignment_rad * m.misalignment_rad;
+  for (int k = 0; k < 3; ++k) r.correlated_rad2_s2[k] = bias_var + s2 * w2[k] + m2 * (w2_sum - w2[k]);
+  return r;
+}
+
+double correlation_horizon_s(const Vec3& v, const Vec3& C, double r_meas, double dt_meas_s, double dt_s,
+                             double max_s) {
+  // Drift speed per axis of v under a rate error of covariance diag(C): |[v x] e|^2 shared
+  // by the two axes across v.
+  const double u2 = (v.squaredNorm() * C.sum() - v.cwiseAbs2().dot(C)) / 2.0;
+  const double r_c = r_meas * r_meas * dt_meas_s;
+  if (!(u2 > 0.0) || !(r_c > 0.0)) return max_s;
+  return std::clamp(std::cbrt(4.0 * r_c / u2), dt_s, max_s);
+}
+
+Vec3 rotation_error_variance(const GyroErrorRates& rates, double dt_s, double tau_s) {
+  return rates.white_rad2_s2 * (dt_s * dt_s) + rates.correlated_rad2_s2 * (tau_s * dt_s);
+}
+
+Mat3 vector_process_noise(const Vec3& v, const Mat3& P, const Vec3& s) {
+  // [v x] diag(s) [v x]^T, written out (symmetric).
+  const double x = v.x(), y = v.y(), z = v.z();
+  Mat3 Q;
+  Q(0, 0) = s[1] * z * z + s[2] * y * y;
+  Q(1, 1) = s[0] * z * z + s[2] * x * x;
+  Q(2, 2) = s[0] * y * y + s[1] * x * x;
+  Q(0, 1) = Q(1, 0) = -s[2] * x * y;
+  Q(0, 2) = Q(2, 0) = -s[1] * x * z;
+  Q(1, 2) = Q(2, 1) = -s[0] * y * z;
+  // The expectation over the estimate's error e ~ N(0, P).
+  const double trP = P.trace(), trS = s.sum();
+  const Mat3 PS = P * s.asDiagonal();
+  Q.diagonal().array() += trP * trS - PS.trace();
+  Q -= trP * Mat3(s.asDiagonal()) + trS * P;
+  Q += PS + PS.transpose();
+  return Q;
+}
+
+}  // namespace magcone

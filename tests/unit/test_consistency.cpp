@@ -1,0 +1,164 @@
+// The filter knows what it does not know (mag_filter.hpp, process_noise.hpp): NEES and NIS
+// near their degrees of freedom over fixed seeds, with the simulated gyro's errors stated
+// to the filter only as sizes; no learning from noise at rest or along a spin axis; and the
+// paper's constant Q, for contrast, over-confident with the fused heading following it.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "magcone/monte_carlo.hpp"
+#include "test_support.hpp"
+
+namespace magcone {
+namespace {
+
+using test::load_preset;
+
+// The paper's filter: constant Q (its tune-q value), full updates, P0 = range^2, dT fixed.
+void make_paper(Scenario& s) {
+  s.filter.process_model = ProcessModel::kConstant;
+  s.filter.observable_update = false;
+  s.filter.bounded_prior = false;
+  s.filter.hard_iron_walk_uT_sqrt_s = 0.0;
+}
+
+// A gyro with the errors of a decent MEMS part, and a filter that knows their sizes only.
+void add_gyro_errors(Scenario& s, bool tell_the_filter) {
+  s.gyro.bias_deg_s = Vec3(0.05, -0.03, 0.04);
+  s.gyro.bias_walk_deg_s_sqrt_s = 0.003;
+  s.gyro.scale_factor_error = Vec3(0.005, -0.004, 0.006);
+  if (!tell_the_filter) return;
+  s.filter.gyro_model.bias_deg_s = 0.05;
+  s.filter.gyro_model.bias_walk_deg_s_sqrt_s = 0.003;
+  s.filter.gyro_model.scale_factor = 0.006;
+}
+
+TEST(Consistency, TumbleNominalNeesNisAndHeadingSigma) {
+  Scenario s = load_preset("tumble");
+  s.metrics.consistency_from_s = 10.0;
+  const MonteCarloSummary m = run_seeds(s, 10, 1);
+  // Six states: the mean over 10 runs of 50 s sits near 6 (measured 4.9).
+  EXPECT_GE(m.nees_mean, 4.0);
+  EXPECT_LE(m.nees_mean, 8.5);
+  EXPECT_GT(m.nis_mean, 2.7);  // 3 dof (measured 2.99)
+  EXPECT_LT(m.nis_mean, 3.3);
+  EXPECT_LE(m.heading_outside_3sigma_share, 0.02);
+  // Accuracy does not regress for the honesty.
+  EXPECT_LT(m.heading_rms_deg, 0.1);
+  EXPECT_LT(m.hard_iron_err_rms_uT, 0.05);
+}
+
+TEST(Consistency, TumbleWithUnknownGyroErrorsStaysConsistent) {
+  Scenario s = load_preset("tumble");
+  add_gyro_errors(s, true);
+  const MonteCarloSummary m = run_seeds(s, 10, 1);
+  EXPECT_GE(m.nees_mean, 3.0);  // measured 6.4
+  EXPECT_LE(m.nees_mean, 12.0);
+  EXPECT_LE(m.heading_outside_3sigma_share, 0.02);
+  EXPECT_LT(m.heading_rms_deg, 0.5);
+}
+
+TEST(Consistency, ThePapersConstantQIsOverConfidentAndTheFusedHeadingFollowsIt) {
+  Scenario s = load_preset("tumble");
+  add_gyro_errors(s, false);
+  make_paper(s);
+  const MonteCarloSummary m = run_seeds(s, 10, 1);
+  EXPECT_GT(m.nees_mean, 50.0);  // measured 150 over 50 s, 2000 over 300 s
+  EXPECT_GT(m.heading_outside_3sigma_share, 0.3);
+  // The filter claims a heading sigma far under the fallback threshold, so the fused
+  // heading is the filter's: it inherits the error the filter does not own up to.
+  for (const Summary& r : m.summaries) EXPECT_EQ(r.fused_filter_share, 1.0);
+}
+
+TEST(Consistency, RestNeitherWandersNorLearnsTheSplit) {
+  Scenario s = load_preset("static");
+  s.duration_s = 600.0;
+  s.motion.segments[0].duration_s = 600.0;
+  Simulation sim(s);
+  double max_T_uT = 0.0, max_dT_move_uT = 0.0;
+  Vec3 dT_at_1s = Vec3::Zero();
+  bool have = false;
+  RunningRms fused, raw;
+  while (sim.step()) {
+    const Snapshot& n = sim.snapshot();
+    if (n.t_s < 1.0) continue;
+    if (!have) {
+      dT_at_1s = n.hard_iron_body_est_uT;
+      have = true;
+    }
+    max_T_uT = std::max(max_T_uT, n.field_body_est_uT.norm());
+    max_dT_move_uT = std::max(max_dT_move_uT, (n.hard_iron_body_est_uT - dT_at_1s).norm());
+    fused.add(n.heading_fused_err_rad);
+    raw.add(n.errors.heading_raw_rad);
+  }
+  EXPECT_LE(max_T_uT, 100.0);       // measured 0.2 uT
+  EXPECT_LT(max_dT_move_uT, 10.0);  // measured 0.06 uT
+  EXPECT_GE(sim.snapshot().hard_iron_3sigma_uT.minCoeff(), 20.0);  // measured 122 uT
+  EXPECT_LE(deg(fused.rms()), deg(raw.rms()) + 1.0);
+  EXPECT_EQ(sim.summary().fused_filter_share, 0.0);
+}
+
+TEST(Consistency, SpinAboutXNeverLearnsTheAxisFromGyroNoise) {
+  // 10^7 steps: the unobservable direction [x; -x] keeps its uncertainty for good.
+  Scenario s = load_preset("spin-x");
+  s.duration_s = 100000.0;
+  s.motion.segments[0].duration_s = s.duration_s;
+  Simulation sim(s);
+  RunningRms fused, raw;
+  while (sim.step()) {
+    const Snapshot& n = sim.snapshot();
+    if (n.t_s < s.duration_s - 10000.0) continue;
+    fused.add(n.heading_fused_err_rad);
+    raw.add(n.errors.heading_raw_rad);
+  }
+  EXPECT_GE(sim.snapshot().hard_iron_3sigma_uT.x(), 10.0);  // measured 122 uT
+  EXPECT_LE(deg(fused.rms()), deg(raw.rms()) + 1.0);
+}
+
+TEST(Consistency, UnobservablePresetsStayHonest) {
+  // The paper's other cases, 10 seeds each: NEES within a margin of 6 and NIS of 3.
+  for (const char* name : {"static", "spin-x", "spin-z-level", "spin-x-field-aid", "rest-spin-tumble"}) {
+    const MonteCarloSummary m = run_seeds(load_preset(name), 10, 1);
+    EXPECT_GT(m.nees_mean, 2.0) << name;
+    EXPECT_LT(m.nees_mean, 9.0) << name;
+    EXPECT_GT(m.nis_mean, 2.6) << name;
+    EXPECT_LT(m.nis_mean, 3.4) << name;
+    EXPECT_LE(m.heading_outside_3sigma_share, 0.02) << name;
+  }
+}
+
+TEST(Consistency, AHardIronStepIsRelearntWithTheWalk) {
+  // A constant hard iron that jumps by 10 uT (a part magnetised) after 3 minutes: with the
+  // dT random walk (0.001 uT/sqrt(s): a memory of sqrt(r^2 dt / q) = 30 s) the filter follows,
+  // to 1.5 uT a minute later; with the paper's constant dT its P_dd has shrunk like 1/t and
+  // it is still far off (measured 7.5 uT).
+  auto run = [](double walk) {
+    Scenario s = load_preset("tumble");
+    s.duration_s = 240.0;
+    s.motion.segments[0].duration_s = 240.0;
+    s.filter.hard_iron_walk_uT_sqrt_s = walk;
+    Simulation sim(s);
+    while (sim.time_s() < 180.0 - 1e-9) sim.step();
+    Scenario stepped = sim.scenario();
+    stepped.magnetometer.hard_iron_uT += Vec3(10.0, 0.0, 0.0);
+    sim.apply_live(stepped);
+    sim.run();
+    return sim.summary().hard_iron_err_uT;
+  };
+  const double with_walk = run(0.001), without = run(0.0);
+  EXPECT_LT(with_walk, 2.5);
+  EXPECT_GT(without, 2.0 * with_walk);
+}
+
+TEST(Consistency, FirstOrderPhiIsBiasedAndTheNeesShowsIt) {
+  // E - [w x] dt grows |T| every step (mag_filter tests); the honest Q does not cover that
+  // bias, so the NEES of the first-order form stands out against the exact one's.
+  Scenario exact = load_preset("tumble");
+  Scenario first = exact;
+  first.filter.propagation = Propagation::kFirstOrder;
+  const MonteCarloSummary e = run_seeds(exact, 5, 1), f = run_seeds(first, 5, 1);
+  EXPECT_GT(f.nees_mean, 3.0 * e.nees_mean);
+}
+
+}  // namespace
+}  // namespace magcone
