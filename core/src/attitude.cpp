@@ -31,26 +31,41 @@ double magnetic_heading(const Vec3& T, const Tilt& t) {
   return std::atan2(-Y_h, X_h);
 }
 
-double heading_sigma(const Vec3& T, const Tilt& t, const Mat3& cov, const Vec3& G, const Mat3& G_cov) {
+namespace {
+
+struct HeadingSigmas {
+  double field_rad;  // from T's covariance alone
+  double total_rad;  // and the tilt's
+};
+
+HeadingSigmas heading_sigmas(const Vec3& T, const Tilt& t, const Mat3& cov, const Vec3& G, const Mat3& G_cov) {
+  const double uniform = kPi / std::sqrt(3.0);
   const Vec3 a(t.cos_pitch, t.sin_roll * t.sin_pitch, t.cos_roll * t.sin_pitch);
   const Vec3 b(0.0, t.cos_roll, -t.sin_roll);
   const double X_h = a.dot(T), Y_h = b.dot(T);
   const double h2 = X_h * X_h + Y_h * Y_h;
-  if (!(h2 > 0.0)) return kPi;
+  if (!(h2 > 0.0)) return {uniform, uniform};
   const Vec3 J = (Y_h * a - X_h * b) / h2;
   // Linear only while the horizontal field is known to better than its own length: with an
   // error along T_h as large as |T_h| the horizontal part can vanish or flip, and the heading
   // is anywhere (1-sigma of a uniform angle, pi / sqrt 3).
   const Vec3 radial = (X_h * a + Y_h * b) / std::sqrt(h2);
-  if (3.0 * std::sqrt(std::max(0.0, radial.dot(cov * radial))) >= std::sqrt(h2)) return kPi / std::sqrt(3.0);
-  double var = J.dot(cov * J);
+  if (9.0 * std::max(0.0, radial.dot(cov * radial)) >= h2) return {uniform, uniform};
+  const double var_field = std::max(0.0, J.dot(cov * J));
+  double var_tilt = 0.0;
   const double g2 = G.squaredNorm();
   if (g2 > 0.0) {
     // d = G/|G|: J_G = -(T . d / |G|) J, so its variance is (T . G / |G|^2)^2 J^T P_GG J.
     const double k = T.dot(G) / g2;
-    var += k * k * J.dot(G_cov * J);
+    var_tilt = k * k * std::max(0.0, J.dot(G_cov * J));
   }
-  return std::min(kPi / std::sqrt(3.0), std::sqrt(std::max(0.0, var)));
+  return {std::min(uniform, std::sqrt(var_field)), std::min(uniform, std::sqrt(var_field + var_tilt))};
+}
+
+}  // namespace
+
+double heading_sigma(const Vec3& T, const Tilt& t, const Mat3& cov, const Vec3& G, const Mat3& G_cov) {
+  return heading_sigmas(T, t, cov, G, G_cov).total_rad;
 }
 
 AttitudeEstimate attitude_from_vectors(const Vec3& gravity_body, const Mat3& gravity_cov, const Vec3& field_body,
@@ -62,9 +77,9 @@ AttitudeEstimate attitude_from_vectors(const Vec3& gravity_body, const Mat3& gra
   a.euler.roll_rad = t.roll_rad;
   a.euler.yaw_rad = wrap_pi(magnetic_heading(field_body, t) + declination_rad);
   a.heading_raw_rad = wrap_pi(magnetic_heading(raw_mag_body, t) + declination_rad);
-  a.heading_field_sigma_rad = heading_sigma(field_body, t, field_cov, gravity_body, Mat3::Zero());
-  a.heading_sigma_rad =
-      std::hypot(heading_sigma(field_body, t, field_cov, gravity_body, gravity_cov), declination_sigma_rad);
+  const HeadingSigmas sig = heading_sigmas(field_body, t, field_cov, gravity_body, gravity_cov);
+  a.heading_field_sigma_rad = sig.field_rad;
+  a.heading_sigma_rad = declination_sigma_rad > 0.0 ? std::hypot(sig.total_rad, declination_sigma_rad) : sig.total_rad;
   a.fused_uses_filter = a.heading_field_sigma_rad <= fallback_sigma_rad;
   a.heading_fused_rad = a.fused_uses_filter ? a.euler.yaw_rad : a.heading_raw_rad;
   return a;

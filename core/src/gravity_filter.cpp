@@ -44,7 +44,7 @@ void GravityFilter::update(const Vec3& accel_body_m_s2) {
   since_update_s_ = 0.0;
   Mat3 S = P_;
   S.diagonal().array() += settings_.r_m_s2 * settings_.r_m_s2;
-  const Mat3 K = P_ * S.inverse();
+  const Mat3 K = P_ * symmetric_inverse3(S);
   G_ += K * (-accel_body_m_s2 - G_);
   const Mat3 P = P_ - K * P_;
   P_ = 0.5 * (P + P.transpose());

@@ -83,25 +83,6 @@ void MagFilter::predict(const Mat3& A, const Vec3& gyro_body_rad_s, double dt_s)
   if (walk > 0.0) P_.diagonal().segment<3>(kHardIron).array() += walk * walk * dt_s;
 }
 
-namespace {
-
-// Inverse of a symmetric 3x3 matrix by its adjugate: one division and no square roots,
-// where a Cholesky factor would chain three of each. S >= R = r^2 E keeps it well posed.
-Mat3 symmetric_inverse3(const Mat3& S) {
-  const double c00 = S(1, 1) * S(2, 2) - S(1, 2) * S(1, 2);
-  const double c01 = S(0, 2) * S(1, 2) - S(0, 1) * S(2, 2);
-  const double c02 = S(0, 1) * S(1, 2) - S(0, 2) * S(1, 1);
-  const double c11 = S(0, 0) * S(2, 2) - S(0, 2) * S(0, 2);
-  const double c12 = S(0, 1) * S(0, 2) - S(0, 0) * S(1, 2);
-  const double c22 = S(0, 0) * S(1, 1) - S(0, 1) * S(0, 1);
-  const double inv_det = 1.0 / (S(0, 0) * c00 + S(0, 1) * c01 + S(0, 2) * c02);
-  Mat3 inv;
-  inv << c00, c01, c02, c01, c11, c12, c02, c12, c22;
-  return inv * inv_det;
-}
-
-}  // namespace
-
 void MagFilter::update(const Vec3& mag_body_uT) {
   if (since_update_s_ > 0.0)
     update_interval_s_ = update_interval_s_ > 0.0 ? 0.9 * update_interval_s_ + 0.1 * since_update_s_ : since_update_s_;

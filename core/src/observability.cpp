@@ -2,7 +2,6 @@
 #include "magcone/observability.hpp"
 
 #include <Eigen/Eigenvalues>
-#include <Eigen/SVD>
 
 #include <algorithm>
 #include <limits>
@@ -124,8 +123,19 @@ ObservabilityResult ObservabilityMonitor::evaluate(double t_s, const Vec3& field
   r.threshold_deg = deg(std::acos(std::max(-1.0, 1.0 - s_threshold * s_threshold)));
   // Sbar = (1/N) sum_k Pi_k Pi_e^T: attitude changes seen from the current body axes.
   const Mat3 Sbar = (sum_ / count_) * Pi_.transpose();
-  const Eigen::JacobiSVD<Mat3> svd(Sbar, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Vec3 c = svd.singularValues().cwiseMin(1.0);  // descending
+  // Its SVD from the eigenvectors V of Sbar^T Sbar (closed form for 3x3: a few hundred
+  // operations where a Jacobi SVD takes thousands): c = sqrt(eigenvalue), u = Sbar v / c.
+  // Only the weak directions' u are used, and there c is near 1.
+  Eigen::SelfAdjointEigenSolver<Mat3> eig3;
+  eig3.computeDirect(Sbar.transpose() * Sbar);  // ascending
+  Vec3 c;
+  Mat3 V, U;
+  for (int i = 0; i < 3; ++i) {
+    c[i] = std::min(1.0, std::sqrt(std::max(0.0, eig3.eigenvalues()[2 - i])));  // descending
+    V.col(i) = eig3.eigenvectors().col(2 - i);
+    const Vec3 Sv = Sbar * V.col(i);
+    U.col(i) = Sv.norm() > 1e-9 ? Vec3(Sv.normalized()) : Vec3(V.col(i));
+  }
   const double sqrt_n = std::sqrt(static_cast<double>(count_));
   r.rank = 3;
   for (int i = 0; i < 3; ++i) r.singular_values[i] = std::sqrt(1.0 + c[i]);
@@ -139,7 +149,7 @@ ObservabilityResult ObservabilityMonitor::evaluate(double t_s, const Vec3& field
       ++r.rank;
     } else {
       StateVec d;
-      d << svd.matrixV().col(i), -svd.matrixU().col(i);
+      d << V.col(i), -U.col(i);
       r.unobservable_directions.push_back(d / std::sqrt(2.0));
     }
   }

@@ -23,7 +23,9 @@ double correlation_horizon_s(const Vec3& v, const Vec3& C, double r_meas, double
                              double max_s) {
   // Drift speed per axis of v under a rate error of covariance diag(C): |[v x] e|^2 shared
   // by the two axes across v.
-  const double u2 = (v.squaredNorm() * C.sum() - v.cwiseAbs2().dot(C)) / 2.0;
+  const double c_sum = C.sum();
+  if (!(c_sum > 0.0)) return max_s;  // nothing correlated (the common case: skip the cube root)
+  const double u2 = (v.squaredNorm() * c_sum - v.cwiseAbs2().dot(C)) / 2.0;
   const double r_c = r_meas * r_meas * dt_meas_s;
   if (!(u2 > 0.0) || !(r_c > 0.0)) return max_s;
   return std::clamp(std::cbrt(4.0 * r_c / u2), dt_s, max_s);

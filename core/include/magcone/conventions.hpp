@@ -52,6 +52,22 @@ inline Mat3 skew(const Vec3& v) {
   return m;
 }
 
+// Inverse of a symmetric 3x3 matrix by its adjugate: one division and no square roots,
+// where a Cholesky factor would chain three of each. Innovation covariances S >= R = r^2 E
+// keep it well posed.
+inline Mat3 symmetric_inverse3(const Mat3& S) {
+  const double c00 = S(1, 1) * S(2, 2) - S(1, 2) * S(1, 2);
+  const double c01 = S(0, 2) * S(1, 2) - S(0, 1) * S(2, 2);
+  const double c02 = S(0, 1) * S(1, 2) - S(0, 2) * S(1, 1);
+  const double c11 = S(0, 0) * S(2, 2) - S(0, 2) * S(0, 2);
+  const double c12 = S(0, 1) * S(0, 2) - S(0, 0) * S(1, 2);
+  const double c22 = S(0, 0) * S(1, 1) - S(0, 1) * S(0, 1);
+  const double inv_det = 1.0 / (S(0, 0) * c00 + S(0, 1) * c01 + S(0, 2) * c02);
+  Mat3 inv;
+  inv << c00, c01, c02, c01, c11, c12, c02, c12, c22;
+  return inv * inv_det;
+}
+
 // Rotation by angle |rotvec| about rotvec (Rodrigues), exact for any angle:
 //   R = E + a [v x] + b [v x]^2,  a = sin(t)/t, b = (1 - cos(t))/t^2,  t = |v|,
 // with [v x]^2 = v v^T - t^2 E. Below t = 0.05 rad (every step of a gyro at 100 Hz under
