@@ -7,6 +7,7 @@
 #include <algorithm>
 
 #include "magcone/monte_carlo.hpp"
+#include "magcone/replay.hpp"
 #include "test_support.hpp"
 
 namespace magcone {
@@ -159,6 +160,49 @@ TEST(Consistency, FirstOrderPhiIsBiasedAndTheNeesShowsIt) {
   const MonteCarloSummary e = run_seeds(exact, 5, 1), f = run_seeds(first, 5, 1);
   EXPECT_GT(f.nees_mean, 3.0 * e.nees_mean);
 }
+
+// A hand-held turn about one sensor axis, as a user records one (two turns in 20 s, the
+// hand wobbling by a few degrees), with an uncalibrated consumer gyro and the filter the
+// replay gives such a recording (replay_defaults("sunsided")): the turn reads single-axis,
+// and the hard iron along the axis is no better known than the filter says.
+class HandHeldTurn : public ::testing::TestWithParam<int> {};
+
+TEST_P(HandHeldTurn, ReadsSingleAxisAndOwnsUpToTheAxis) {
+  const int axis = GetParam();
+  Scenario s = load_preset("spin-x");
+  s.duration_s = 24.0;
+  s.motion.initial_euler_deg = Vec3(20.0, 5.0, -10.0);
+  MotionSegment turn;
+  turn.type = SegmentType::kHarmonic;
+  turn.duration_s = 24.0;
+  HarmonicAngle* angles[3] = {&turn.roll, &turn.pitch, &turn.yaw};  // about body x, y, z
+  angles[axis]->rate_deg_s = 36.0;
+  angles[(axis + 1) % 3]->amplitude_deg = 3.0;
+  angles[(axis + 1) % 3]->frequency_hz = 0.9;
+  angles[(axis + 2) % 3]->amplitude_deg = 2.5;
+  angles[(axis + 2) % 3]->frequency_hz = 1.3;
+  s.motion.segments = {turn};
+  s.gyro.noise_deg_s = 0.13;
+  s.gyro.bias_deg_s = Vec3(0.04, -0.03, 0.05);
+  s.gyro.scale_factor_error = Vec3(0.012, -0.008, 0.01);
+  s.gyro.misalignment << 0.0, 0.008, -0.01, -0.006, 0.0, 0.009, 0.01, -0.007, 0.0;
+  s.filter = replay_defaults("sunsided").filter;
+  s.filter.gyro_model.noise_deg_s = 0.13;
+  s.filter.declination_sigma_deg = 0.0;
+  Simulation sim(s);
+  int single = 0, evaluations = 0;
+  while (sim.step()) {
+    if (!sim.snapshot().observability_updated || !sim.observability().valid) continue;
+    ++evaluations;
+    single += sim.observability().observability_case == ObservabilityCase::kSingleAxis ? 1 : 0;
+  }
+  EXPECT_GT(single, evaluations * 7 / 10) << single << " of " << evaluations;
+  const Summary r = sim.summary();
+  const double error = std::abs(r.hard_iron_est_uT[axis] - r.hard_iron_true_uT[axis]);
+  EXPECT_LE(error, r.hard_iron_3sigma_uT[axis] + 2.0) << "axis " << axis;
+}
+
+INSTANTIATE_TEST_SUITE_P(AboutEachSensorAxis, HandHeldTurn, ::testing::Values(0, 1, 2));
 
 }  // namespace
 }  // namespace magcone
