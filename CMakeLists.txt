@@ -29,8 +29,8 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 
 set(MAGCONE_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
-# The app's presets (assets/scenarios), in the order of its picker and keys 1-6.
-set(MAGCONE_PRESET_ORDER static spin-z-level spin-x spin-x-field-aid tumble rest-spin-tumble)
+# The app's presets (assets/scenarios), in the order of its picker and keys 1-8.
+set(MAGCONE_PRESET_ORDER static spin-z-level spin-x spin-x-field-aid tumble rest-spin-tumble paper-overconfident gyro-errors)
 
 add_subdirectory(core)
 add_subdirectory(app)

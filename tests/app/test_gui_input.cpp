@@ -202,6 +202,11 @@ TEST(GuiKeyboard, DigitLoadsPresetAndTabCyclesTheSidePanel) {
   EXPECT_EQ(app.lab.preset_name(), "spin-x");
   app.key_press('1');
   EXPECT_EQ(app.lab.preset_name(), "static");
+  app.key_press('7');
+  EXPECT_EQ(app.lab.preset_name(), "paper-overconfident");
+  app.key_press('8');
+  EXPECT_EQ(app.lab.preset_name(), "gyro-errors");
+  app.key_press('1');
   ASSERT_EQ(app.ui.right_tab, magcone::gui::RightTab::kLesson);
   app.key_press(kTab);
   app.frame();
@@ -225,7 +230,8 @@ TEST(GuiFrame, EveryPresetAndTabDrawsWithoutErrors) {
   // draw_app on every preset and tab, with the history of a few seconds: ImGui asserts
   // (begin/end mismatches, ID stack) would abort here; the widgets the tests aim at exist.
   ImGuiApp app;
-  for (const char* preset : {"static", "spin-z-level", "spin-x", "spin-x-field-aid", "tumble", "rest-spin-tumble"}) {
+  for (const char* preset : {"static", "spin-z-level", "spin-x", "spin-x-field-aid", "tumble", "rest-spin-tumble",
+                             "paper-overconfident", "gyro-errors"}) {
     SCOPED_TRACE(preset);
     ASSERT_TRUE(app.lab.load_preset(preset));
     app.lab.run_until(3.0);

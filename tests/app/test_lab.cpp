@@ -334,8 +334,9 @@ TEST(LabHistory, RingKeepsTheLastSpan) {
 
 TEST(LabPresets, EveryPresetLoadsAndRuns) {
   const auto& presets = magcone::lab::embedded_presets();
-  ASSERT_EQ(presets.size(), 6u);
-  const char* expected[] = {"static", "spin-z-level", "spin-x", "spin-x-field-aid", "tumble", "rest-spin-tumble"};
+  ASSERT_EQ(presets.size(), 8u);
+  const char* expected[] = {"static",           "spin-z-level",        "spin-x",     "spin-x-field-aid", "tumble",
+                            "rest-spin-tumble", "paper-overconfident", "gyro-errors"};
   Lab lab;
   EXPECT_EQ(lab.preset_name(), "rest-spin-tumble") << "the default preset";
   for (std::size_t i = 0; i < presets.size(); ++i) {

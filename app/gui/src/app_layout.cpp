@@ -26,7 +26,7 @@ const char* kShortcuts =
     "S, Right   one step\n"
     "R          reset to t = 0\n"
     "+ / -      speed x2 / x0.5\n"
-    "1 ... 6    presets in order\n"
+    "1 ... 8    presets in order\n"
     "C          cone: raw / compensated\n"
     "Tab        next side tab\n"
     "Ctrl + / - bigger / smaller UI\n"
