@@ -52,7 +52,7 @@ void ObservabilityMonitor::set_noise(double mag_noise_uT, const GyroErrorModel& 
   gyro_ = gyro;
 }
 
-double ObservabilityMonitor::spread_floor_deg() const {
+SpreadFloor ObservabilityMonitor::spread_floor() const {
   double span_s = settings_.window_s, turned_rad = 0.0;
   if (count_ >= 2) {
     const Instant& oldest = ring_[count_ == capacity_ ? head_ : 0];
@@ -61,10 +61,14 @@ double ObservabilityMonitor::spread_floor_deg() const {
   }
   const double gyro_steps = std::max(1.0, span_s / gyro_dt_s_);
   const double walk = rad(gyro_.bias_walk_deg_s_sqrt_s), bias = rad(gyro_.bias_deg_s);
-  const double faked_rad = rad(gyro_.noise_deg_s) * gyro_dt_s_ * std::sqrt(gyro_steps) +
-                           std::sqrt(bias * bias + walk * walk * t_s_) * span_s +
-                           (gyro_.scale_factor + std::sqrt(2.0) * gyro_.misalignment_rad) * turned_rad;
-  return std::max(settings_.min_spread_deg, deg(settings_.noise_factor * faked_rad));
+  const double k = settings_.noise_factor;
+  SpreadFloor f;
+  f.window_span_s = span_s;
+  f.noise_deg = deg(k * rad(gyro_.noise_deg_s) * gyro_dt_s_ * std::sqrt(gyro_steps));
+  f.bias_deg = deg(k * std::sqrt(bias * bias + walk * walk * t_s_) * span_s);
+  f.scale_misalignment_deg = deg(k * (gyro_.scale_factor + std::sqrt(2.0) * gyro_.misalignment_rad) * turned_rad);
+  f.total_deg = std::max(settings_.min_spread_deg, f.noise_deg + f.bias_deg + f.scale_misalignment_deg);
+  return f;
 }
 
 double ObservabilityMonitor::threshold_sv(int n) const {
@@ -116,7 +120,8 @@ ObservabilityResult ObservabilityMonitor::evaluate(double t_s, const Vec3& field
   }
   const double s_threshold = threshold_sv(count_);
   r.threshold_sv = s_threshold;
-  r.spread_floor_deg = spread_floor_deg();
+  r.floor = spread_floor();
+  r.spread_floor_deg = r.floor.total_deg;
   {
     const Instant& oldest = ring_[count_ == capacity_ ? head_ : 0];
     r.turned_deg = deg(turned_rad_ - oldest.turned_rad);

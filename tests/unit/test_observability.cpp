@@ -155,6 +155,10 @@ TEST(Observability, ThresholdFollowsMagnetometerNoiseWindowAndGyroNoise) {
   const ObservabilityMonitor noisy_gyro(s, 0.01, 100.0, 0.3, gyro_model(rad(30.0)), 0.0);
   EXPECT_NEAR(noisy_gyro.spread_floor_deg(), 3.0 * (30.0 * 0.01 * std::sqrt(200.0) + 0.2), 1e-9);
   EXPECT_NEAR(noisy_gyro.threshold_sv(200), std::sqrt(1.0 - std::cos(rad(noisy_gyro.spread_floor_deg()))), 1e-12);
+  const SpreadFloor parts = noisy_gyro.spread_floor();
+  EXPECT_NEAR(parts.noise_deg, 3.0 * 30.0 * 0.01 * std::sqrt(200.0), 1e-9);
+  EXPECT_NEAR(parts.bias_deg, 3.0 * 0.2, 1e-9);
+  EXPECT_EQ(parts.scale_misalignment_deg, 0.0);
   EXPECT_NEAR(quiet.spread_floor_deg(), std::max(s.min_spread_deg, 3.0 * (0.05 * 0.01 * std::sqrt(200.0) + 0.2)), 1e-12);
   const ObservabilityMonitor calibrated(s, 0.01, 100.0, 0.3, gyro_model(rad(0.05), 0.0), 0.0);
   EXPECT_DOUBLE_EQ(calibrated.spread_floor_deg(), s.min_spread_deg);
@@ -177,6 +181,12 @@ TEST(Observability, SpreadFloorGrowsWithTheTurnForScaleFactorAndMisalignment) {
   EXPECT_NEAR(r.turned_deg, 179.1, 1e-9);
   EXPECT_NEAR(r.spread_floor_deg, 3.0 * (0.01 + std::sqrt(2.0) * 0.005) * 179.1, 1e-6);
   EXPECT_NEAR(m.spread_floor_deg(), r.spread_floor_deg, 1e-12);
+  // What the floor is made of (the lab's observability panel shows it): here the turn alone.
+  EXPECT_NEAR(r.floor.scale_misalignment_deg, r.spread_floor_deg, 1e-9);
+  EXPECT_EQ(r.floor.noise_deg, 0.0);
+  EXPECT_EQ(r.floor.bias_deg, 0.0);
+  EXPECT_NEAR(r.floor.window_span_s, 1.99, 1e-9);
+  EXPECT_DOUBLE_EQ(r.floor.total_deg, r.spread_floor_deg);
 }
 
 TEST(Observability, HandHeldTurnWithWobbleIsSingleAxisForAConsumerGyro) {

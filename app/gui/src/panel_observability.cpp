@@ -25,6 +25,29 @@ std::string direction_words(const Vec3& v) {
   return buf;
 }
 
+// The gyro-error floor: a direction counts only when the body turned about it by more than
+// noise_factor times what the filter's gyro model could fake over the window, and what that
+// is made of. With a consumer gyro the scale-factor and misalignment part grows with the
+// turn, which is why a wobbling hand-held turn about one axis still reads single-axis.
+void draw_spread_floor(const lab::Lab& lab, const ObservabilityResult& r) {
+  if (!r.valid) return;
+  const ObservabilitySettings& os = lab.replaying() ? lab.recording()->settings().observability : lab.running().observability;
+  const SpreadFloor& f = r.floor;
+  const double sum = f.noise_deg + f.bias_deg + f.scale_misalignment_deg;
+  ImGui::Text("Gyro-error floor: %.2f deg", f.total_deg);
+  help_marker(
+      "A weak direction counts as observable only when the body turned about it by more than this floor: "
+      "noise_factor times the rotation the gyro errors the filter assumes (filter.gyro_model) could fake over the "
+      "window. White noise and the residual bias grow with the window's length; scale-factor and misalignment "
+      "errors grow with the turn itself, so a long hand-held turn about one axis, whose wobble is a few degrees, "
+      "reads single-axis with a consumer gyro.");
+  ImGui::TextDisabled("= %g x what the gyro model fakes:", os.noise_factor);
+  ImGui::TextDisabled("  noise %.2f + bias %.2f deg over %.2f s", f.noise_deg, f.bias_deg, f.window_span_s);
+  ImGui::TextDisabled("  + scale factor, misalignment %.2f deg", f.scale_misalignment_deg);
+  ImGui::TextDisabled("    of the %.0f deg turned in the window", r.turned_deg);
+  if (sum < f.total_deg) ImGui::TextDisabled("  (sum below the minimum turn, %.2f deg)", os.min_spread_deg);
+}
+
 }  // namespace
 
 std::string observability_sentence(const ObservabilityResult& r) {
@@ -62,12 +85,10 @@ void draw_observability(const lab::Lab& lab, UiState& ui) {
   ImGui::TextWrapped("%s", observability_sentence(r).c_str());
   if (aided && r.rank_aided > r.rank)
     wrapped_coloured(colour::kFilter, "The aid adds the field magnitude: the direction along T becomes observable.");
-  {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "Window: %d instants; threshold s_th = %.3g (%.2f deg of turn)", r.window_samples,
-                  r.threshold_sv, r.threshold_deg);
-    wrapped_coloured(ImGui::GetColorU32(ImGuiCol_TextDisabled), buf);
-  }
+  // One short line each: ImGui wraps at a decimal point, which would split a number.
+  ImGui::TextDisabled("Window: %d instants over %.2f s", r.window_samples, r.floor.window_span_s);
+  ImGui::TextDisabled("Threshold s_th = %.3g (%.2f deg of turn)", r.threshold_sv, r.threshold_deg);
+  draw_spread_floor(lab, r);
 
   // Singular values on a log axis, with the threshold line.
   const ImVec2 p0 = ImGui::GetCursorScreenPos();

@@ -41,6 +41,17 @@ const char* case_name(ObservabilityCase c);         // "no_rotation", "single_ax
 const char* case_description(ObservabilityCase c);  // a sentence for people
 ObservabilityCase case_from_rank(int rank);
 
+// The spread floor's terms, each times noise_factor (deg): what white noise, the residual
+// bias (with its walk) and the scale-factor and misalignment errors could fake over the
+// window. total_deg = max(min_spread, their sum) = spread_floor_deg.
+struct SpreadFloor {
+  double noise_deg = 0.0;
+  double bias_deg = 0.0;
+  double scale_misalignment_deg = 0.0;
+  double window_span_s = 0.0;  // W, the window's time span
+  double total_deg = 0.0;
+};
+
 struct ObservabilityResult {
   bool valid = false;   // at least two instants in the window
   int window_samples = 0;
@@ -48,6 +59,7 @@ struct ObservabilityResult {
   double threshold_deg = 0.0;  // the spread that s_th corresponds to: acos(1 - s_th^2)
   double spread_floor_deg = 0.0;  // the gyro-error floor in it
   double turned_deg = 0.0;        // total turn over the window (Theta_W)
+  SpreadFloor floor;              // what the floor is made of
   // Without the aid.
   int rank = 3;
   ObservabilityCase observability_case = ObservabilityCase::kNoRotation;
@@ -82,7 +94,8 @@ class ObservabilityMonitor {
   ObservabilityResult evaluate(double t_s, const Vec3& field_body_estimate_uT);
 
   // The floor for the window as it is now (its span, turn and the elapsed time).
-  double spread_floor_deg() const;
+  double spread_floor_deg() const { return spread_floor().total_deg; }
+  SpreadFloor spread_floor() const;
   // s_th for a window holding n instants, with the floor as it is now.
   double threshold_sv(int n) const;
   int capacity() const { return capacity_; }
