@@ -11,12 +11,15 @@
 #include <gtest/gtest.h>
 
 #include "magcone/io/scenario_io.hpp"
+#include "magcone/lab/chi_square.hpp"
+#include "magcone/lab/filter_model.hpp"
 #include "magcone/lab/lab.hpp"
 #include "magcone/lab/presets.hpp"
 
 namespace {
 
 using magcone::lab::ChangeKind;
+using magcone::lab::FilterModel;
 using magcone::lab::Lab;
 using magcone::lab::Series;
 namespace fs = std::filesystem;
@@ -330,6 +333,144 @@ TEST(LabHistory, RingKeepsTheLastSpan) {
   EXPECT_EQ(ts.size(), ts.capacity());
   EXPECT_NEAR(ts.back() - ts[0], 5.0, 0.02);
   for (std::size_t i = 1; i < ts.size(); ++i) ASSERT_LE(ts[i - 1], ts[i]);
+}
+
+// Mean of a recorded series over the samples with t > t_from (the history records every
+// step at 100 Hz, so this is the mean over the steps the Lab's running mean saw).
+double recorded_mean(const Lab& lab, Series k, double t_from) {
+  const auto& t = lab.history().t_s();
+  const auto& v = lab.history().series(k);
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] > t_from && std::isfinite(v[i])) {
+      sum += v[i];
+      ++n;
+    }
+  return n ? sum / n : NAN;
+}
+
+TEST(LabHistory, RecordsNeesAndNisWithTheirWindowMeansAndTheMeanBand) {
+  Lab lab = lab_on("tumble");
+  ASSERT_EQ(lab.history().record_every(), 1);
+  lab.run_until(25.0);
+  const auto& h = lab.history();
+  const double w = h.consistency_window_s();
+  ASSERT_EQ(w, 10.0);
+  const double t = lab.sim().time_s();
+  const float nees = h.series(Series::kNees).back(), nis = h.series(Series::kNis).back();
+  EXPECT_NEAR(nees, lab.sim().snapshot().nees, 1e-3 * lab.sim().snapshot().nees);
+  EXPECT_NEAR(nis, lab.sim().snapshot().nis, 1e-3 * lab.sim().snapshot().nis);
+  EXPECT_GT(nees, 0.0f);
+  EXPECT_GT(nis, 0.0f);
+  // The running means are the means over the window's steps (every step is recorded here).
+  const double nees_mean = h.series(Series::kNeesMean).back(), nis_mean = h.series(Series::kNisMean).back();
+  EXPECT_NEAR(nees_mean, recorded_mean(lab, Series::kNees, t - w - 1e-6), 1e-3 * nees_mean);
+  EXPECT_NEAR(nis_mean, recorded_mean(lab, Series::kNis, t - w - 1e-6), 1e-3 * nis_mean);
+  // The tumble's filter is honest: its NIS mean over 10 s of 100 Hz updates sits in the
+  // band of such a mean, which is about 3 +- 1.96 sqrt(6 / N).
+  EXPECT_EQ(h.nis_mean_count(), 1001u);
+  const double lo = h.series(Series::kNisMeanLo).back(), hi = h.series(Series::kNisMeanHi).back();
+  EXPECT_NEAR(hi - lo, 2.0 * 1.96 * std::sqrt(6.0 / 1001.0), 0.01);
+  EXPECT_LT(lo, nis_mean);
+  EXPECT_GT(hi, nis_mean);
+  EXPECT_LT(nees_mean, 14.45) << "inside the single-sample band, let alone the mean's";
+  // While the window fills the band is wider: after 0.5 s of updates.
+  Lab fresh = lab_on("tumble");
+  fresh.run_until(0.5);
+  const auto& f = fresh.history();
+  EXPECT_EQ(f.nis_mean_count(), 51u);
+  EXPECT_GT(f.series(Series::kNisMeanHi).back() - f.series(Series::kNisMeanLo).back(), 3.0 * (hi - lo));
+}
+
+TEST(LabHistory, TheOverConfidentPaperFilterShowsInTheNees) {
+  Lab lab = lab_on("paper-overconfident");
+  lab.run_until(60.0);
+  // The paper's Q on a gyro with bias, walk and scale-factor errors: NEES in the hundreds
+  // and more; the innovations alone cannot tell (NIS about 3).
+  EXPECT_GT(lab.history().series(Series::kNeesMean).back(), 100.0f);
+  const float nis = lab.history().series(Series::kNisMean).back();
+  EXPECT_GT(nis, 2.0f);
+  EXPECT_LT(nis, 5.0f);
+}
+
+TEST(LabHistory, ARestartClearsTheRunningMeans) {
+  Lab lab = lab_on("paper-overconfident");
+  lab.run_until(30.0);
+  ASSERT_GT(lab.history().series(Series::kNeesMean).back(), 100.0f);
+  lab.restart();
+  lab.run_until(0.2);
+  EXPECT_EQ(lab.history().nis_mean_count(), 21u);
+  EXPECT_LT(lab.history().series(Series::kNeesMean).back(), 100.0f) << "no sample of the earlier run is averaged in";
+}
+
+TEST(ChiSquare, BandsAreTheQuantiles) {
+  using magcone::lab::chi_square_band95;
+  using magcone::lab::chi_square_mean_band95;
+  EXPECT_NEAR(chi_square_band95(6).lo, 1.2373, 1e-4);
+  EXPECT_NEAR(chi_square_band95(6).hi, 14.4494, 1e-4);
+  EXPECT_NEAR(chi_square_band95(3).lo, 0.2158, 1e-4);
+  EXPECT_NEAR(chi_square_band95(3).hi, 9.3484, 1e-4);
+  // Above the table, Wilson-Hilferty: chi-square(11) 2.5 % and 97.5 % are 3.8157, 21.9200;
+  // chi-square(30) 16.7908, 46.9792.
+  EXPECT_NEAR(chi_square_band95(11).lo, 3.8157, 0.01 * 3.8157);
+  EXPECT_NEAR(chi_square_band95(11).hi, 21.9200, 0.002 * 21.92);
+  EXPECT_NEAR(chi_square_band95(30).lo, 16.7908, 0.002 * 16.79);
+  EXPECT_NEAR(chi_square_band95(30).hi, 46.9792, 0.002 * 46.98);
+  // The mean of one sample is the sample; of many, nearly normal around the dof.
+  EXPECT_DOUBLE_EQ(chi_square_mean_band95(3, 1).hi, chi_square_band95(3).hi);
+  const auto m = chi_square_mean_band95(3, 1000);
+  EXPECT_NEAR(m.lo, 3.0 - 1.96 * std::sqrt(6.0 / 1000.0), 0.005);
+  EXPECT_NEAR(m.hi, 3.0 + 1.96 * std::sqrt(6.0 / 1000.0), 0.005);
+}
+
+TEST(LabFilterModel, PresetsAndTheSwitch) {
+  EXPECT_EQ(magcone::lab::filter_model(lab_on("paper-overconfident").running().filter), FilterModel::kPaper);
+  EXPECT_EQ(magcone::lab::filter_model(lab_on("gyro-errors").running().filter), FilterModel::kConsistent);
+  EXPECT_EQ(magcone::lab::filter_model(lab_on("tumble").running().filter), FilterModel::kConsistent);
+  magcone::MagFilterSettings f;
+  f.observable_update = false;
+  EXPECT_EQ(magcone::lab::filter_model(f), FilterModel::kMixed);
+  magcone::lab::set_filter_model(f, FilterModel::kPaper);
+  EXPECT_EQ(f.process_model, magcone::ProcessModel::kConstant);
+  EXPECT_FALSE(f.observable_update);
+  EXPECT_FALSE(f.bounded_prior);
+  EXPECT_EQ(f.hard_iron_walk_uT_sqrt_s, 0.0);
+  magcone::lab::set_filter_model(f, FilterModel::kConsistent);
+  EXPECT_EQ(magcone::lab::filter_model(f), FilterModel::kConsistent);
+  EXPECT_EQ(f.hard_iron_walk_uT_sqrt_s, magcone::MagFilterSettings{}.hard_iron_walk_uT_sqrt_s);
+  f.hard_iron_walk_uT_sqrt_s = 0.05;  // a walk the user chose survives the switch
+  magcone::lab::set_filter_model(f, FilterModel::kConsistent);
+  EXPECT_EQ(f.hard_iron_walk_uT_sqrt_s, 0.05);
+}
+
+TEST(LabEdit, PaperSwitchIsLiveAndItsBoundedPriorActsAtReset) {
+  Lab lab = lab_on("gyro-errors");
+  // The bounded prior at t = 0: P0_TT = 70^2 / 3, so the first reading is split mostly
+  // into dT (P_TT stays near its prior), where P0 = 800^2 on both would halve it.
+  EXPECT_LT(lab.estimator().mag().P()(0, 0), 2000.0);
+  lab.run_until(5.0);
+  const double t_before = lab.sim().time_s();
+  const unsigned run_before = lab.run_id();
+  magcone::lab::set_filter_model(lab.edited().filter, FilterModel::kPaper);
+  EXPECT_EQ(lab.classify(), ChangeKind::kLive);
+  EXPECT_EQ(lab.edited_changed(), ChangeKind::kLive) << lab.message();
+  EXPECT_NE(lab.message().find("next Reset"), std::string::npos) << lab.message();
+  EXPECT_DOUBLE_EQ(lab.sim().time_s(), t_before);
+  EXPECT_EQ(lab.run_id(), run_before);
+  const auto& used = lab.sim().estimator().mag().settings();
+  EXPECT_EQ(used.process_model, magcone::ProcessModel::kConstant);
+  EXPECT_FALSE(used.observable_update);
+  EXPECT_FALSE(used.bounded_prior);
+  EXPECT_EQ(used.hard_iron_walk_uT_sqrt_s, 0.0);
+  // The next steps use the paper's Q = q E.
+  ASSERT_TRUE(lab.step_once());
+  EXPECT_NEAR(lab.estimator().mag().Q_T()(0, 0), lab.running().filter.q_uT2, 1e-15);
+  EXPECT_EQ(lab.estimator().mag().Q_T()(0, 1), 0.0);
+  // Reset: the run starts again with P0 = 800^2 on T as well.
+  lab.restart();
+  EXPECT_GT(lab.estimator().mag().P()(0, 0), 1e5);
+  EXPECT_EQ(magcone::lab::filter_model(lab.running().filter), FilterModel::kPaper);
 }
 
 TEST(LabPresets, EveryPresetLoadsAndRuns) {

@@ -13,6 +13,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "magcone/lab/filter_model.hpp"
 #include "magcone/lab/lab.hpp"
 #include "magcone/lab/presets.hpp"
 #include "magcone/simulation.hpp"
@@ -117,6 +118,77 @@ TEST(LabRecording, BadFilesAndFormatsLeaveTheLabAsItWasAndNameTheProblem) {
     EXPECT_DOUBLE_EQ(lab.time_s(), t);
   }
   EXPECT_NE(lab.message().find("broad"), std::string::npos) << "a wrong format lists the right ones: " << lab.message();
+}
+
+TEST(LabRecording, ConsistencySeriesOfAReplay) {
+  const fs::path csv = write_generic("tumble", "nis.csv", true, 20.0);
+  Lab lab;
+  ASSERT_TRUE(lab.load_recording(csv.string())) << lab.message();
+  lab.run_until(lab.begin_s() + 15.0);
+  const auto& h = lab.history();
+  // No recording knows the true state: no NEES. The NIS is the replay filter's own.
+  EXPECT_FALSE(std::isfinite(h.series(Series::kNees).back()));
+  EXPECT_FALSE(std::isfinite(h.series(Series::kNeesMean).back()));
+  EXPECT_NEAR(h.series(Series::kNis).back(), lab.snapshot().nis, 1e-3 * lab.snapshot().nis);
+  // Every event of this log carries a reading: 10 s of them at 100 Hz in the mean.
+  EXPECT_NEAR(static_cast<double>(h.nis_mean_count()), 1001.0, 1.0);
+  EXPECT_LT(h.series(Series::kNisMeanLo).back(), h.series(Series::kNisMeanHi).back());
+  // The generic defaults allow 1 % of unmodelled soft iron, R = r^2 + (0.01 B)^2, which this
+  // simulated log does not have: the NIS mean says R is too large, 3 r^2 / R.
+  const double r2 = 0.3 * 0.3, R = r2 + 0.5 * 0.5;
+  ASSERT_EQ(lab.recording()->settings().filter.soft_iron_sigma, 0.01);
+  EXPECT_NEAR(h.series(Series::kNisMean).back(), 3.0 * r2 / R, 0.15 * 3.0 * r2 / R);
+  EXPECT_LT(h.series(Series::kNisMean).back(), h.series(Series::kNisMeanLo).back());
+  // Told there is none, the filter's innovations are as large as it predicts.
+  lab.replay_settings().filter.soft_iron_sigma = 0.0;
+  ASSERT_TRUE(lab.reload_recording());
+  lab.run_until(lab.begin_s() + 15.0);
+  const float m = lab.history().series(Series::kNisMean).back();
+  EXPECT_GT(m, 2.5f);
+  EXPECT_LT(m, 3.5f);
+}
+
+TEST(LabRecording, ALoadStartsFromTheDevicesDefaultsAndKeepsTheUsersChoices) {
+  // The pure rule: the device's model of its errors, the user's window, site and choices.
+  ReplaySettings user;
+  user.t_from_s = 12.0;
+  user.settle_s = 3.0;
+  user.earth_field.magnitude_uT = 44.0;
+  user.gyro_bias.mode = GyroBiasMode::kNone;
+  user.filter.field_aid.enabled = true;
+  user.filter.gyro_model.bias_deg_s = 0.7;  // a device setting: replaced
+  lab::set_filter_model(user.filter, lab::FilterModel::kPaper);
+  const ReplaySettings s = lab::with_device_defaults(user, "sunsided");
+  const ReplaySettings d = replay_defaults("sunsided");
+  EXPECT_EQ(s.filter.gyro_model.bias_deg_s, d.filter.gyro_model.bias_deg_s);
+  EXPECT_EQ(s.filter.gyro_model.scale_factor, d.filter.gyro_model.scale_factor);
+  EXPECT_EQ(s.filter.soft_iron_sigma, d.filter.soft_iron_sigma);
+  EXPECT_EQ(s.filter.declination_sigma_deg, d.filter.declination_sigma_deg);
+  EXPECT_EQ(s.t_from_s, 12.0);
+  EXPECT_EQ(s.settle_s, 3.0);
+  EXPECT_EQ(s.earth_field.magnitude_uT, 44.0);
+  EXPECT_EQ(s.gyro_bias.mode, GyroBiasMode::kNone);
+  EXPECT_TRUE(s.filter.field_aid.enabled);
+  EXPECT_EQ(lab::filter_model(s.filter), lab::FilterModel::kPaper);
+  EXPECT_NE(lab::with_device_defaults(user, "broad").filter.gyro_model.bias_deg_s, d.filter.gyro_model.bias_deg_s);
+
+  // Through the Lab: a load takes the generic defaults, a reload keeps the panel's edits,
+  // and a load that fails leaves the settings as they were.
+  const fs::path csv = write_generic("tumble", "defaults.csv", true, 10.0);
+  Lab lab;
+  lab.replay_settings().earth_field.magnitude_uT = 47.0;
+  lab.replay_settings().filter.gyro_model.bias_deg_s = 0.7;
+  ASSERT_TRUE(lab.load_recording(csv.string())) << lab.message();
+  EXPECT_EQ(lab.replay_settings().filter.gyro_model.bias_deg_s, replay_defaults("generic").filter.gyro_model.bias_deg_s);
+  EXPECT_EQ(lab.replay_settings().filter.soft_iron_sigma, replay_defaults("generic").filter.soft_iron_sigma);
+  EXPECT_EQ(lab.replay_settings().earth_field.magnitude_uT, 47.0);
+  EXPECT_EQ(lab.recording()->settings().filter.soft_iron_sigma, replay_defaults("generic").filter.soft_iron_sigma)
+      << "the replay runs with them";
+  lab.replay_settings().filter.gyro_model.bias_deg_s = 0.2;
+  ASSERT_TRUE(lab.reload_recording());
+  EXPECT_EQ(lab.recording()->settings().filter.gyro_model.bias_deg_s, 0.2);
+  EXPECT_FALSE(lab.load_recording((temp_dir() / "missing.csv").string()));
+  EXPECT_EQ(lab.replay_settings().filter.gyro_model.bias_deg_s, 0.2);
 }
 
 TEST(LabRecording, FormatGuessFollowsPathAndHeader) {

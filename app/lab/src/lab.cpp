@@ -60,8 +60,13 @@ ChangeKind Lab::edited_changed() {
   const ChangeKind kind = classify();
   try {
     if (kind == ChangeKind::kLive) {
+      const MagFilterSettings& before = running().filter;
+      const bool prior_changed = before.bounded_prior != edited_.filter.bounded_prior ||
+                                 (edited_.filter.bounded_prior && before.field_bound_uT != edited_.filter.field_bound_uT);
       sim_->apply_live(edited_);
-      set_message("applied on the fly at t = " + std::to_string(sim_->time_s()).substr(0, 6) + " s", false);
+      set_message("applied on the fly at t = " + std::to_string(sim_->time_s()).substr(0, 6) + " s" +
+                      (prior_changed ? "; the bounded prior acts from the next Reset" : ""),
+                  false);
     } else if (kind == ChangeKind::kRestart) {
       const bool was_playing = playing_;
       if (!start(edited_, "edit")) return ChangeKind::kNone;
@@ -168,27 +173,46 @@ bool Lab::load_recording(const std::string& path, const std::string& format) {
     set_message(e.what(), true);
     return false;
   }
-  return start_recording(std::move(rec), path);
+  const std::string device = rec.format;
+  return start_recording(std::move(rec), path, with_device_defaults(replay_settings_, device));
 }
 
 bool Lab::reload_recording() {
   if (!recording_) return false;
   const std::string source = recording_->recording().source;  // recording_ is replaced
-  return start_recording(recording_->recording(), source);
+  return start_recording(recording_->recording(), source, replay_settings_);
 }
 
-bool Lab::start_recording(Recording rec, const std::string& source) {
+ReplaySettings with_device_defaults(const ReplaySettings& current, const std::string& format) {
+  ReplaySettings next = replay_defaults(format);
+  next.t_from_s = current.t_from_s;
+  next.t_to_s = current.t_to_s;
+  next.settle_s = current.settle_s;
+  next.earth_field = current.earth_field;
+  next.gyro_bias = current.gyro_bias;
+  next.filter.field_aid.enabled = current.filter.field_aid.enabled;
+  next.filter.propagation = current.filter.propagation;
+  next.filter.process_model = current.filter.process_model;
+  next.filter.observable_update = current.filter.observable_update;
+  next.filter.bounded_prior = current.filter.bounded_prior;
+  next.filter.hard_iron_walk_uT_sqrt_s = current.filter.hard_iron_walk_uT_sqrt_s;
+  return next;
+}
+
+bool Lab::start_recording(Recording rec, const std::string& source, const ReplaySettings& settings) {
   std::unique_ptr<RecordingRun> next;
   try {
-    next = std::make_unique<RecordingRun>(std::move(rec), replay_settings_);
+    next = std::make_unique<RecordingRun>(std::move(rec), settings);
   } catch (const std::exception& e) {
     set_message(source + ": " + e.what(), true);
     return false;
   }
+  replay_settings_ = settings;
   const bool was_playing = playing_;
   recording_ = std::move(next);
   history_ = History(recording_->nominal_rate_hz(), settings_.history);
-  history_.on_step(recording_->snapshot(), recording_->observability(), field_aid_enabled());
+  history_.on_step(recording_->snapshot(), recording_->observability(), field_aid_enabled(),
+                     recording_->snapshot().sensors.has_mag);
   carry_steps_ = 0.0;
   playing_ = was_playing;
   ++run_id_;
@@ -242,9 +266,12 @@ void Lab::set_speed(double x) {
 
 void Lab::do_step() {
   if (recording_) {
-    if (recording_->step()) history_.on_step(recording_->snapshot(), recording_->observability(), field_aid_enabled());
+    if (recording_->step())
+      history_.on_step(recording_->snapshot(), recording_->observability(), field_aid_enabled(),
+                       recording_->snapshot().sensors.has_mag);
   } else if (sim_->step()) {
-    history_.on_step(sim_->snapshot(), sim_->observability(), running().filter.field_aid.enabled);
+    history_.on_step(sim_->snapshot(), sim_->observability(), running().filter.field_aid.enabled,
+                     sim_->snapshot().sensors.has_mag);
   }
 }
 
@@ -282,8 +309,11 @@ void Lab::restart() {
   history_.clear();
   carry_steps_ = 0.0;
   ++run_id_;
-  if (recording_) history_.on_step(recording_->snapshot(), recording_->observability(), field_aid_enabled());
-  else do_step();
+  if (recording_)
+    history_.on_step(recording_->snapshot(), recording_->observability(), field_aid_enabled(),
+                     recording_->snapshot().sensors.has_mag);
+  else
+    do_step();
 }
 
 void Lab::set_message(std::string text, bool error) {

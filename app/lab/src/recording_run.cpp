@@ -64,6 +64,7 @@ void RecordingRun::fill_snapshot() {
   s.t_s = r.t_s;
   s.segment = 0;
   copy_estimate(replay_->estimator(), s);
+  s.sensors.has_mag = r.has_mag;  // this event corrected the filter (its NIS is new)
   s.hard_iron_body_true_uT = kNaN3;
   s.hard_iron_err_uT = kNaN;
   s.nees = kNaN;

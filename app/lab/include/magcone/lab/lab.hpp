@@ -33,6 +33,13 @@ struct LabSettings {
   HistorySettings history;
 };
 
+// replay_defaults(format) (the filter's model of that device: gyro errors, soft iron,
+// declination sigma) with what the user chose and a new file does not change kept from
+// current: the replay window and settle time, the site's field, the gyro-bias removal,
+// the |T| = B aid, the propagation form and the paper / consistent parts of the filter
+// (filter_model.hpp).
+ReplaySettings with_device_defaults(const ReplaySettings& current, const std::string& format);
+
 class Lab {
  public:
   explicit Lab(const LabSettings& settings = LabSettings{});  // starts the default preset, paused
@@ -70,7 +77,9 @@ class Lab {
   void close_recording();
   bool replaying() const { return recording_ != nullptr; }
   const RecordingRun* recording() const { return recording_.get(); }
-  // Window, earth field, aid and gyro-bias settings of the next load or reload.
+  // The settings of the next reload (the panels edit them). Loading a recording starts from
+  // with_device_defaults(these, its format): the device's filter defaults, the user's
+  // window, site, gyro-bias removal, aid and choice of filter kept.
   ReplaySettings& replay_settings() { return replay_settings_; }
   const ReplaySettings& replay_settings() const { return replay_settings_; }
 
@@ -112,7 +121,7 @@ class Lab {
 
  private:
   bool start(const Scenario& scenario, const std::string& source);
-  bool start_recording(Recording recording, const std::string& source);
+  bool start_recording(Recording recording, const std::string& source, const ReplaySettings& settings);
   void do_step();
   void set_message(std::string text, bool error);
 
