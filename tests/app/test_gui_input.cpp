@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "imgui_harness.hpp"
+#include "magcone/lab/filter_model.hpp"
 #include "magcone/wmm.hpp"
 #include "recording_fixture.hpp"
 
@@ -100,6 +101,93 @@ TEST(GuiMouse, AidCheckboxTogglesTheFilterLive) {
   EXPECT_TRUE(app.lab.running().filter.field_aid.enabled);
   EXPECT_TRUE(app.lab.sim().estimator().mag().settings().field_aid.enabled);
   EXPECT_DOUBLE_EQ(app.lab.sim().time_s(), t_before);
+}
+
+TEST(GuiMouse, ThePaperConsistentSwitchRetunesTheRunningFilterLive) {
+  using magcone::lab::FilterModel;
+  ImGuiApp app;
+  ASSERT_TRUE(app.lab.load_preset("gyro-errors"));
+  app.lab.run_until(4.0);
+  const double t_before = app.lab.sim().time_s();
+  const unsigned run_before = app.lab.run_id();
+  app.frames(2);
+  const auto hi = app.rect("hard iron x");
+  const auto paper = app.scroll_to("Paper's filter", cx(hi), cy(hi));
+  ASSERT_EQ(magcone::lab::filter_model(app.lab.running().filter), FilterModel::kConsistent);
+  app.click(paper.x0 + 6.0f, cy(paper));
+  EXPECT_EQ(magcone::lab::filter_model(app.lab.running().filter), FilterModel::kPaper) << "clicked at " << describe(paper);
+  const auto& used = app.lab.sim().estimator().mag().settings();
+  EXPECT_EQ(used.process_model, magcone::ProcessModel::kConstant) << "the running filter takes it";
+  EXPECT_FALSE(used.observable_update);
+  EXPECT_EQ(used.hard_iron_walk_uT_sqrt_s, 0.0);
+  EXPECT_DOUBLE_EQ(app.lab.sim().time_s(), t_before) << "live: no restart";
+  EXPECT_EQ(app.lab.run_id(), run_before);
+  EXPECT_NE(app.lab.message().find("next Reset"), std::string::npos) << app.lab.message();
+  // And back.
+  const auto consistent = app.scroll_to("Consistent model", cx(hi), cy(hi));
+  app.click(consistent.x0 + 6.0f, cy(consistent));
+  EXPECT_EQ(magcone::lab::filter_model(app.lab.running().filter), FilterModel::kConsistent) << describe(consistent);
+  EXPECT_EQ(app.lab.sim().estimator().mag().settings().process_model, magcone::ProcessModel::kGyroErrors);
+  // One part alone: the switch then reads neither.
+  const auto update = app.scroll_to("observable update", cx(hi), cy(hi));
+  app.click(update.x0 + 6.0f, cy(update));
+  EXPECT_FALSE(app.lab.running().filter.observable_update) << describe(update);
+  EXPECT_EQ(magcone::lab::filter_model(app.lab.running().filter), FilterModel::kMixed);
+  EXPECT_DOUBLE_EQ(app.lab.sim().time_s(), t_before);
+}
+
+TEST(GuiMouse, GyroModelSliderAndTheBoundedPriorCheckbox) {
+  ImGuiApp app;
+  ASSERT_TRUE(app.lab.load_preset("tumble"));
+  app.lab.run_until(2.0);
+  const double t_before = app.lab.sim().time_s();
+  app.frames(2);
+  const auto hi = app.rect("hard iron x");
+  const auto bias = app.scroll_to("bias##gm", cx(hi), cy(hi));
+  ASSERT_EQ(app.lab.running().filter.gyro_model.bias_deg_s, 0.0);
+  app.drag(bias.x0 + 2.0f, cy(bias), bias.x0 + 0.8f * (bias.x1 - bias.x0), cy(bias));
+  const double b = app.lab.running().filter.gyro_model.bias_deg_s;
+  EXPECT_GT(b, 0.01) << describe(bias);
+  EXPECT_LE(b, 1.0);
+  EXPECT_EQ(app.lab.sim().estimator().mag().settings().gyro_model.bias_deg_s, b);
+  EXPECT_DOUBLE_EQ(app.lab.sim().time_s(), t_before) << "the gyro model is live";
+  // The bounded prior is kept on the fly and used from the next Reset.
+  const auto prior = app.scroll_to("bounded prior", cx(hi), cy(hi));
+  app.click(prior.x0 + 6.0f, cy(prior));
+  EXPECT_FALSE(app.lab.running().filter.bounded_prior) << describe(prior);
+  EXPECT_DOUBLE_EQ(app.lab.sim().time_s(), t_before);
+  EXPECT_NE(app.lab.message().find("next Reset"), std::string::npos) << app.lab.message();
+}
+
+TEST(GuiFrame, ConsistencyPlotsInTheLastColumnOnLogAxes) {
+  ImGuiApp app;
+  std::map<std::string, magcone::gui::PlotRange> ranges;
+  app.ui.plot_ranges = &ranges;
+  ASSERT_TRUE(app.lab.load_preset("paper-overconfident"));
+  app.lab.run_until(60.0);
+  app.frames(2);
+  const auto nees = app.rect("plot NEES"), nis = app.rect("plot NIS"), dtz = app.rect("plot dT z");
+  expect_on_screen(nees, 0.27f * 1280.0f, 1280.0f);
+  expect_on_screen(nis, 0.27f * 1280.0f, 1280.0f);
+  EXPECT_GT(nees.x0, dtz.x1) << "NEES right of dT z: " << describe(nees) << " " << describe(dtz);
+  EXPECT_NEAR(nees.x0, nis.x0, 1.0f) << "NIS below NEES";
+  EXPECT_LT(nees.y1, nis.y0);
+  // log10 axes: the paper's filter's NEES reaches the thousands and its band (1.2 to 14.4)
+  // is on the same plot; its NIS stays near 3.
+  ASSERT_TRUE(ranges.count("NEES"));
+  EXPECT_GT(ranges["NEES"].y_hi, 3.0f);
+  EXPECT_LT(ranges["NEES"].y_lo, std::log10(1.24f));
+  EXPECT_LT(ranges["NIS"].y_hi, 2.0f);
+  // The honest tumble: no thousands.
+  ASSERT_TRUE(app.lab.load_preset("tumble"));
+  app.lab.run_until(40.0);
+  app.frames(2);
+  EXPECT_LT(ranges["NEES"].y_hi, 2.0f);
+  EXPECT_GT(ranges["NEES"].y_hi, std::log10(14.4f));
+  // The heading error's range follows the filter and its 3-sigma band, not the raw error.
+  const float raw = std::abs(app.lab.history().series(magcone::lab::Series::kHeadingErrRawDeg).back());
+  ASSERT_GT(raw, 2.0f);
+  EXPECT_LT(ranges["heading error"].y_hi, 2.0f);
 }
 
 TEST(GuiMouse, ClickingTheLocationPadMovesTheVehicleAndTheField) {
@@ -236,7 +324,8 @@ TEST(GuiFrame, EveryPresetAndTabDrawsWithoutErrors) {
     ASSERT_TRUE(app.lab.load_preset(preset));
     app.lab.run_until(3.0);
     draw_every_tab(app, {"hard iron x", "play", "speed", "view3d", "time window", "Q (q)", "R (sigma)", "|T| = B aid",
-                         "tab Lesson", "tab Observability", "tab Inside the filter"});
+                         "Paper's filter", "Consistent model", "bias##gm", "bounded prior", "dT walk", "plot NEES",
+                         "plot NIS", "tab Lesson", "tab Observability", "tab Inside the filter"});
   }
   EXPECT_GT(ImGui::GetDrawData()->TotalVtxCount, 1000);
 }
@@ -248,7 +337,7 @@ TEST(GuiFrame, ARecordingReplaysInTheSamePanelsAndBackReturnsToTheSimulation) {
   ASSERT_TRUE(app.lab.load_recording(csv.string())) << app.lab.message();
   app.lab.run_until(app.lab.begin_s() + 10.0);
   draw_every_tab(app, {"play", "view3d", "time window", "from", "to", "|T| = B aid", "Back to the simulation",
-                       "plot dT x", "plot heading error"});
+                       "plot dT x", "plot heading error", "plot NEES", "plot NIS", "Paper's filter"});
   EXPECT_FALSE(app.rects.count("hard iron x")) << "the scenario's settings are not shown while replaying";
   // The replay's aid, clicked: the recording replays again from its start with the aid.
   const auto hi = app.rect("from");
@@ -258,6 +347,13 @@ TEST(GuiFrame, ARecordingReplaysInTheSamePanelsAndBackReturnsToTheSimulation) {
   EXPECT_TRUE(app.lab.replay_settings().filter.field_aid.enabled) << describe(aid);
   EXPECT_TRUE(app.lab.field_aid_enabled());
   EXPECT_GT(app.lab.run_id(), run_before);
+  // The replay's filter: the paper's, replayed from the start.
+  const auto paper = app.scroll_to("Paper's filter", cx(hi), cy(hi));
+  const unsigned run_aid = app.lab.run_id();
+  app.click(paper.x0 + 6.0f, cy(paper));
+  EXPECT_EQ(magcone::lab::filter_model(app.lab.replay_settings().filter), magcone::lab::FilterModel::kPaper) << describe(paper);
+  EXPECT_EQ(app.lab.recording()->settings().filter.process_model, magcone::ProcessModel::kConstant);
+  EXPECT_GT(app.lab.run_id(), run_aid);
   const auto back = app.scroll_to("Back to the simulation", cx(hi), cy(hi));
   app.click(cx(back), cy(back));
   EXPECT_FALSE(app.lab.replaying());

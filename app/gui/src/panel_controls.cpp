@@ -5,6 +5,7 @@
 #include <string>
 
 #include "magcone/gui/panels.hpp"
+#include "magcone/lab/filter_model.hpp"
 #include "magcone/lab/presets.hpp"
 #include "location_pad.hpp"
 #include "widgets.hpp"
@@ -142,6 +143,95 @@ bool earth_section(UiState& ui, EarthFieldSettings& f, const EarthFieldSettings&
   return changed;
 }
 
+// A double shown in another unit (percent, mrad) on a slider.
+bool scaled_slider(UiState& ui, const char* label, double& v, double factor, double lo, double hi, const char* fmt, Apply a,
+                   bool log, const char* tooltip) {
+  double shown = v * factor;
+  if (!slider(ui, label, shown, lo, hi, fmt, a, log, tooltip)) return false;
+  v = shown / factor;
+  return true;
+}
+
+// What the filter assumes and does beyond the paper (issue 10): the paper / consistent
+// switch, then each part on its own. live: the marks of a running simulation (a replay
+// applies everything by replaying again). rest_noise_deg_s > 0: a replay measured the
+// gyro's white noise over its rest period, which replaces the model's noise.
+bool filter_model_section(UiState& ui, MagFilterSettings& f, bool live, double rest_noise_deg_s = 0.0) {
+  const Apply now = live ? Apply::kLive : Apply::kRestart;
+  const Apply at_reset = live ? Apply::kAtReset : Apply::kRestart;
+  bool changed = false;
+  const lab::FilterModel model = lab::filter_model(f);
+  int pick = model == lab::FilterModel::kPaper ? 0 : model == lab::FilterModel::kConsistent ? 1 : -1;
+  static const char* kSwitchTip =
+      "Paper's filter: Q = q E, every update learns, P0 = range^2 on T, a constant dT.\n"
+      "Consistent model: Q from the gyro error model below, no learning along directions the motion has not "
+      "resolved, the bounded prior on T, a slow dT walk.\n"
+      "Sets those four together; the propagation form, q, R and the gyro model's sizes stay. The bounded prior "
+      "only acts when the run starts again (Reset).";
+  if (radio(ui, "Paper's filter", pick, 0, kSwitchTip)) {
+    lab::set_filter_model(f, lab::FilterModel::kPaper);
+    changed = true;
+  }
+  same_line_if_fits("Consistent model");
+  if (radio(ui, "Consistent model", pick, 1, kSwitchTip)) {
+    lab::set_filter_model(f, lab::FilterModel::kConsistent);
+    changed = true;
+  }
+  apply_tag(now);
+  if (model == lab::FilterModel::kMixed)
+    wrapped_coloured(ImGui::GetColorU32(ImGuiCol_TextDisabled), "(mixed: the parts below match neither)");
+
+  int pm = f.process_model == ProcessModel::kConstant ? 0 : 1;
+  const char* kQTip =
+      "Q = q E: the paper's constant process noise on T (and q E on G), tuned by tune-q for white gyro noise only.\n"
+      "From gyro errors: Q of T and G derived from the gyro error model below, perpendicular to T, growing with |T| "
+      "and the turn.";
+  if (radio(ui, "Q = q E", pm, 0, kQTip)) changed = true;
+  same_line_if_fits("Q from gyro errors");
+  if (radio(ui, "Q from gyro errors", pm, 1, kQTip)) changed = true;
+  apply_tag(now);
+  f.process_model = pm == 0 ? ProcessModel::kConstant : ProcessModel::kGyroErrors;
+  ImGui::BeginDisabled(f.process_model != ProcessModel::kConstant);
+  changed |= slider(ui, "Q (q)", f.q_uT2, 1e-8, 1.0, "%.2e uT2", now, true,
+                    "Q = q E on the T block (Q = q E only): one-step prediction error variance (magcone-cli tune-q)");
+  ImGui::EndDisabled();
+  if (ImGui::TreeNodeEx("Gyro error model (1-sigma)", ImGuiTreeNodeFlags_DefaultOpen)) {
+    wrapped_coloured(ImGui::GetColorU32(ImGuiCol_TextDisabled), "what the filter assumes; it estimates none of them");
+    if (rest_noise_deg_s > 0.0) {
+      ImGui::TextDisabled("noise: %.3f deg/s, measured at rest", rest_noise_deg_s);
+    } else {
+      changed |= slider(ui, "noise##gm", f.gyro_model.noise_deg_s, 0.0, 1.0, "%.3f deg/s", now, true,
+                        "white noise per sample (Q's white part, and the observability floor)");
+    }
+    changed |= slider(ui, "bias##gm", f.gyro_model.bias_deg_s, 0.0, 1.0, "%.3f deg/s", now, true,
+                      "bias left uncorrected, per axis: a constant rotation error that adds up");
+    changed |= slider(ui, "bias walk##gm", f.gyro_model.bias_walk_deg_s_sqrt_s, 0.0, 0.05, "%.4f deg/s/rt s", now, true,
+                      "bias instability: the bias wanders by this per square root of a second");
+    changed |= scaled_slider(ui, "scale factor##gm", f.gyro_model.scale_factor, 100.0, 0.0, 5.0, "%.2f %%", now, false,
+                             "scale-factor error per axis: a turn of 360 deg reads this much too far or short");
+    changed |= scaled_slider(ui, "misalignment##gm", f.gyro_model.misalignment_rad, 1000.0, 0.0, 50.0, "%.1f mrad", now,
+                             false, "cross-axis coupling per off-diagonal entry: a turn about x leaks into y and z");
+    ImGui::TreePop();
+  }
+  changed |= checkbox(ui, "observable update", f.observable_update, now,
+                      "no learning along the T/dT splits the observability window has not resolved: at rest or spinning "
+                      "about one axis, gyro noise cannot pose as information");
+  changed |= checkbox(ui, "bounded prior", f.bounded_prior, at_reset,
+                      "P0 of T from the largest Earth field (bound^2 / 3 E) instead of P0 range^2: the first reading "
+                      "then splits into T and dT sensibly. Acts when the run starts again.");
+  if (f.bounded_prior)
+    changed |= slider(ui, "field bound", f.field_bound_uT, 20.0, 200.0, "%.0f uT", at_reset, false,
+                      "no Earth field exceeds this (about 70 uT anywhere on Earth)");
+  changed |= slider(ui, "dT walk", f.hard_iron_walk_uT_sqrt_s, 0.0, 0.1, "%.4f uT/rt s", now, true,
+                    "random walk of the hard iron, so a changed dT is relearnt (0: the paper's constant dT)");
+  changed |= scaled_slider(ui, "soft-iron sigma", f.soft_iron_sigma, 100.0, 0.0, 20.0, "%.1f %%", now, false,
+                           "soft iron the filter does not model, per matrix entry: R grows by (sigma B)^2");
+  changed |= slider(ui, "decl. sigma", f.declination_sigma_deg, 0.0, 20.0, "%.1f deg", now, false,
+                    "how well the field's direction at the site is known (local anomaly, indoors): added to the heading "
+                    "sigma, not to the fallback test");
+  return changed;
+}
+
 const char* const kFormats[] = {"auto", "broad", "sunsided", "xio", "generic"};
 
 // Loading a recording: its format (or auto) and, natively, a path; in the browser a file
@@ -217,6 +307,11 @@ void replay_section(lab::Lab& lab, UiState& ui) {
   if (ImGui::CollapsingHeader("Earth field at the recording site", ImGuiTreeNodeFlags_DefaultOpen))
     changed |= earth_section(ui, rs.earth_field, run.settings().earth_field);
   const GyroBiasReport& b = run.gyro_bias();
+  if (ImGui::CollapsingHeader("Filter##replay", ImGuiTreeNodeFlags_DefaultOpen)) {
+    ImGui::TextDisabled("starts from the defaults for %s recordings", rec.format.c_str());
+    const double rest_noise = rs.noise_from_rest && b.found ? run.settings().filter.gyro_model.noise_deg_s : 0.0;
+    changed |= filter_model_section(ui, rs.filter, false, rest_noise);
+  }
   ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
   if (b.found)
     ImGui::TextWrapped("gyro bias removed: (%.2f, %.2f, %.2f) deg/s from rest %.1f-%.1f s", deg(b.bias_rad_s.x()),
@@ -281,10 +376,14 @@ void draw_controls(lab::Lab& lab, UiState& ui) {
   ImGui::TextUnformatted("Marks:");
   apply_tag(Apply::kLive);
   ImGui::SameLine(0, 2);
-  ImGui::TextDisabled("live (applies on the fly)");
+  ImGui::TextDisabled("live");
   apply_tag(Apply::kRestart);
   ImGui::SameLine(0, 2);
   ImGui::TextDisabled("restarts");
+  apply_tag(Apply::kAtReset);
+  ImGui::SameLine(0, 2);
+  ImGui::TextDisabled("at Reset");
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("hover a mark for what it means");
 
   ImGui::BeginChild("settings", ImVec2(0, 0), false);
   if (lab.replaying()) {
@@ -332,7 +431,15 @@ void draw_controls(lab::Lab& lab, UiState& ui) {
                       "gyro white noise sigma per sample");
     changed |= vec3_sliders(ui, "gyro bias", s.gyro.bias_deg_s, -5.0, 5.0, "%.2f deg/s", Apply::kLive,
                             "constant gyro bias; the paper's filter does not estimate it");
-    changed |= slider(ui, "bias walk", s.gyro.bias_walk_deg_s_sqrt_s, 0.0, 0.5, "%.3f deg/s/rt s", Apply::kLive);
+    changed |= slider(ui, "bias walk", s.gyro.bias_walk_deg_s_sqrt_s, 0.0, 0.5, "%.3f deg/s/rt s", Apply::kLive, false,
+                      "the true bias wanders by this per square root of a second");
+    Vec3 sf = s.gyro.scale_factor_error * 100.0;
+    if (vec3_sliders(ui, "gyro scale", sf, -5.0, 5.0, "%.2f %%", Apply::kLive,
+                     "true scale-factor error per axis (1 % reads a turn 1 % too far)")) {
+      s.gyro.scale_factor_error = sf / 100.0;
+      changed = true;
+    }
+    ImGui::TextDisabled("cross-axis coupling: JSON only (gyro.misalignment)");
     changed |= slider(ui, "accel noise", s.accelerometer.noise_m_s2, 0.0, 2.0, "%.2f m/s2", Apply::kLive);
     changed |= slider(ui, "gyro rate", s.gyro.rate_hz, 10.0, 1000.0, "%.0f Hz", Apply::kRestart, true,
                       "gyro sample rate = filter step rate");
@@ -350,8 +457,7 @@ void draw_controls(lab::Lab& lab, UiState& ui) {
     record_item(ui, "propagation");
     apply_tag(Apply::kLive);
     f.propagation = prop == 0 ? Propagation::kExact : Propagation::kFirstOrder;
-    changed |= slider(ui, "Q (q)", f.q_uT2, 1e-8, 1.0, "%.2e uT2", Apply::kLive, true,
-                      "Q = q E on the T block: one-step prediction error variance (magcone-cli tune-q)");
+    changed |= filter_model_section(ui, f, true);
     changed |= slider(ui, "R (sigma)", f.r_uT, 0.01, 10.0, "%.3f uT", Apply::kLive, true,
                       "R = sigma^2 E: the magnetometer noise the filter assumes");
     changed |= slider(ui, "P0 range", f.p0_range_uT, 1.0, 2000.0, "%.0f uT", Apply::kRestart, true,

@@ -1,7 +1,13 @@
-// Plots panel: eight time plots of the run's history on a shared time window.
+// Plots panel: ten time plots of the run's history on a shared time window, the
+// consistency pair (NEES, NIS) in the last column.
 #include <algorithm>
+#include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "magcone/gui/panels.hpp"
+#include "magcone/lab/chi_square.hpp"
 #include "plot.hpp"
 #include "widgets.hpp"
 
@@ -11,15 +17,108 @@ using lab::Series;
 
 namespace {
 
+PlotSpec make_spec(const char* title, const char* unit, std::vector<PlotLine> lines, std::vector<PlotBand> bands = {},
+                   float min_span = 1.0f) {
+  PlotSpec p;
+  p.title = title;
+  p.unit = unit;
+  p.lines = std::move(lines);
+  p.bands = std::move(bands);
+  p.min_span = min_span;
+  return p;
+}
+
 // dT per axis: estimate with its 3-sigma band, and the truth where it is known (a
 // recording never knows the true hard iron, so its plots have no truth line).
 PlotSpec hard_iron_spec(int axis, bool with_truth) {
   static const char* titles[3] = {"dT x", "dT y", "dT z"};
   const auto off = [axis](Series base) { return static_cast<Series>(static_cast<int>(base) + axis); };
-  PlotSpec p{titles[axis], "uT", {}, {}, false, false, 0, 1, 1.0f};
-  p.bands.push_back({true, off(Series::kHardIronEstXuT), off(Series::kHardIron3SigmaXuT), 1.0f, with_alpha(colour::kFilter, 55)});
+  PlotSpec p = make_spec(titles[axis], "uT", {});
+  p.bands.push_back(around_band(true, off(Series::kHardIronEstXuT), off(Series::kHardIron3SigmaXuT), 1.0f,
+                                with_alpha(colour::kFilter, 55), "filter's 3-sigma"));
   if (with_truth) p.lines.push_back({off(Series::kHardIronTrueXuT), colour::kTruth, "truth"});
   p.lines.push_back({off(Series::kHardIronEstXuT), colour::kFilter, "estimate"});
+  return p;
+}
+
+// The filter's, the uncompensated and the fused heading errors, with the filter's own
+// +-3-sigma band about zero. The y range follows the filter, the fused heading and the band,
+// so an error outside its band shows however large the uncompensated error is.
+PlotSpec heading_spec() {
+  PlotSpec p = make_spec("heading error", "deg",
+                         {{Series::kHeadingErrRawDeg, colour::kRaw, "raw", 1.0f, false},
+                          {Series::kHeadingErrFilterDeg, colour::kFilter, "filter"},
+                          {Series::kHeadingErrFusedDeg, colour::kFused, "fused"}},
+                         {around_band(false, Series::kHeadingSigmaDeg, Series::kHeadingSigmaDeg, 3.0f,
+                                      with_alpha(colour::kFilter, 55), "filter's 3-sigma")});
+  p.range_includes_bands = true;
+  p.range_limit = 180.0f;
+  p.help =
+      "Scaled to the filter and fused errors and the filter's 3-sigma band, so an error outside its own band "
+      "shows; the raw (uncompensated) error is clipped at the edges when it is larger.";
+  return p;
+}
+
+PlotSpec log_spec(PlotSpec p) {
+  p.log_y = true;
+  return p;
+}
+
+PlotSpec rank_spec() {
+  PlotSpec p = make_spec("observability rank", "of 6",
+                         {{Series::kRank, colour::kRaw, "motion"}, {Series::kRankAided, colour::kFilter, "with aid"}});
+  p.fixed_y = true;
+  p.y_min = 2.5f;
+  p.y_max = 6.5f;
+  return p;
+}
+
+// NEES and NIS on log axes, so that an over-confident filter's thousands stay on the same
+// plot as an honest 6 or 3. Labels carry the mean's window (a Lab setting).
+struct ConsistencyLabels {
+  std::string nees_mean, nis_mean, nis_mean_band;
+};
+
+PlotSpec nees_spec(const ConsistencyLabels& labels) {
+  PlotSpec p = make_spec("NEES", "6 dof", {});
+  p.log_y = true;
+  const lab::Band95 one = lab::chi_square_band95(6.0);
+  p.bands.push_back(constant_band(static_cast<float>(one.lo), static_cast<float>(one.hi), with_alpha(colour::kTruth, 50),
+                                  "95 % of single samples (chi-square, 6 dof)"));
+  p.refs.push_back({6.0f, with_alpha(colour::kTruth, 200)});
+  p.lines.push_back({Series::kNees, colour::kFilter, "NEES"});
+  p.lines.push_back({Series::kNeesMean, colour::kFused, labels.nees_mean.c_str()});
+  p.range_includes_bands = true;
+  p.range_limit = 1e9f;
+  p.log_floor = 1e-2f;
+  p.empty_note = "needs the true state: simulation only";
+  p.help =
+      "NEES = e' P^-1 e, e = estimate - truth of [T; dT]: near 6 when P is honest, far above when the filter is "
+      "over-confident. Shaded: where 95 % of single samples fall; dashed: 6. The mean has no band: one run's "
+      "NEES samples are correlated (the error drifts slowly), so their mean's band is wider than for independent "
+      "samples.";
+  return p;
+}
+
+PlotSpec nis_spec(const ConsistencyLabels& labels) {
+  PlotSpec p = make_spec("NIS", "3 dof", {});
+  p.log_y = true;
+  const lab::Band95 one = lab::chi_square_band95(3.0);
+  p.bands.push_back(constant_band(static_cast<float>(one.lo), static_cast<float>(one.hi), with_alpha(colour::kTruth, 40),
+                                  "95 % of single samples (chi-square, 3 dof)"));
+  p.bands.push_back(between_band(Series::kNisMeanLo, Series::kNisMeanHi, with_alpha(colour::kFused, 90),
+                                 labels.nis_mean_band.c_str()));
+  p.refs.push_back({3.0f, with_alpha(colour::kTruth, 200)});
+  p.lines.push_back({Series::kNis, colour::kFilter, "NIS"});
+  p.lines.push_back({Series::kNisMean, colour::kFused, labels.nis_mean.c_str()});
+  p.range_includes_bands = true;
+  p.range_limit = 1e9f;
+  p.log_floor = 1e-2f;
+  p.help =
+      "NIS = nu' S^-1 nu of each magnetometer update: near 3 when the innovations are as large as the filter "
+      "predicts. A consistent filter's innovations are white, so the mean over N updates has the narrow light band "
+      "(chi-square(3N) / N, 95 %). NIS only checks what the reading sees, T + dT: a filter can be wrong about the "
+      "split (NEES far off) with a NIS that looks fine.";
   return p;
 }
 
@@ -31,49 +130,53 @@ void draw_plots(const lab::Lab& lab, UiState& ui) {
   ImGui::SliderFloat("time window", &ui.plot_window_s, 1.0f, std::max(1.0f, max_window), "%.0f s");
   record_item(ui, "time window");
   ImGui::SameLine();
-  ImGui::TextDisabled("hover a plot to read values; shaded: filter's own 3-sigma");
+  ImGui::TextDisabled("hover a plot to read values; shaded: filter's own 3-sigma, chi-square 95 %%");
 
   static const PlotSpec specs_static[] = {
-      {"heading error", "deg",
-       {{Series::kHeadingErrRawDeg, colour::kRaw, "raw"},
-        {Series::kHeadingErrFilterDeg, colour::kFilter, "filter"},
-        {Series::kHeadingErrFusedDeg, colour::kFused, "fused"}},
-       {{false, Series::kHeadingSigmaDeg, Series::kHeadingSigmaDeg, 3.0f, with_alpha(colour::kFilter, 45)}},
-       false, false, 0, 1, 1.0f},
-      {"pitch, roll error", "deg",
-       {{Series::kPitchErrDeg, colour::kAxisY, "pitch"}, {Series::kRollErrDeg, colour::kAxisX, "roll"}},
-       {}, false, false, 0, 1, 0.2f},
-      {"P trace", "uT^2", {{Series::kPTraceuT2, colour::kFilter, "trace P"}}, {}, true, false, 0, 1, 1.0f},
-      {"innovation", "uT",
-       {{Series::kInnovationXuT, colour::kAxisX, "x"},
-        {Series::kInnovationYuT, colour::kAxisY, "y"},
-        {Series::kInnovationZuT, colour::kAxisZ, "z"}},
-       {}, false, false, 0, 1, 1.0f},
-      {"observability rank", "of 6",
-       {{Series::kRank, colour::kRaw, "motion"}, {Series::kRankAided, colour::kFilter, "with aid"}},
-       {}, false, true, 2.5f, 6.5f, 1.0f},
+      heading_spec(),
+      make_spec("pitch, roll error", "deg",
+                {{Series::kPitchErrDeg, colour::kAxisY, "pitch"}, {Series::kRollErrDeg, colour::kAxisX, "roll"}}, {}, 0.2f),
+      log_spec(make_spec("P trace", "uT^2", {{Series::kPTraceuT2, colour::kFilter, "trace P"}})),
+      make_spec("innovation", "uT",
+                {{Series::kInnovationXuT, colour::kAxisX, "x"},
+                 {Series::kInnovationYuT, colour::kAxisY, "y"},
+                 {Series::kInnovationZuT, colour::kAxisZ, "z"}}),
+      rank_spec(),
   };
   static const PlotSpec hard_iron_sim[3] = {hard_iron_spec(0, true), hard_iron_spec(1, true), hard_iron_spec(2, true)};
   static const PlotSpec hard_iron_rec[3] = {hard_iron_spec(0, false), hard_iron_spec(1, false), hard_iron_spec(2, false)};
   const PlotSpec* hard_iron = lab.replaying() ? hard_iron_rec : hard_iron_sim;
-  const PlotSpec* grid[8] = {&specs_static[0], &hard_iron[0], &hard_iron[1], &hard_iron[2],
-                             &specs_static[1], &specs_static[2], &specs_static[3], &specs_static[4]};
+  char buf[96];
+  const double w = lab.history().consistency_window_s();
+  ConsistencyLabels labels;
+  std::snprintf(buf, sizeof buf, "%g s mean", w);
+  labels.nees_mean = labels.nis_mean = buf;
+  std::snprintf(buf, sizeof buf, "95 %% of a %g s mean for a consistent filter (N = %zu updates)", w,
+                lab.history().nis_mean_count());
+  labels.nis_mean_band = buf;
+  const PlotSpec nees = nees_spec(labels), nis = nis_spec(labels);
+  // Row-major in two rows of five: NEES above NIS in the last column.
+  const PlotSpec* grid[10] = {&specs_static[0], &hard_iron[0], &hard_iron[1], &hard_iron[2], &nees,
+                              &specs_static[1], &specs_static[2], &specs_static[3], &specs_static[4], &nis};
+  constexpr int kPlots = 10;
 
-  // Two rows of four when wide, or when four rows of two would be too flat to read; never
+  // Two rows of five when wide, or when five rows of two would be too flat to read; never
   // flatter than min_h (the panel scrolls then).
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const float gap = 4.0f * ui.scale();
   const float fs = ImGui::GetFontSize();
   const float min_h = 5.5f * fs;
   const bool wide = avail.x > 900.0f * ui.scale();
-  const bool flat_in_four_rows = (avail.y - 3.0f * gap) / 4.0f < 7.0f * fs;
-  const int cols = wide || (flat_in_four_rows && avail.x / 4.0f > 11.0f * fs) ? 4 : 2;
-  const int rows = 8 / cols;
+  const bool flat_in_five_rows = (avail.y - 4.0f * gap) / 5.0f < 7.0f * fs;
+  const int cols = wide || (flat_in_five_rows && avail.x / 5.0f > 10.0f * fs) ? 5 : 2;
+  const int rows = kPlots / cols;
   const ImVec2 cell((avail.x - gap * (cols - 1)) / cols, std::max(min_h, (avail.y - gap * (rows - 1)) / rows));
   const float t_now = static_cast<float>(lab.time_s());
   ImGui::PushStyleVar(ImGuiStyleVar_ItemSpacing, ImVec2(gap, gap));
-  for (int i = 0; i < 8; ++i) {
-    if (i % cols != 0) ImGui::SameLine();
+  for (int k = 0; k < kPlots; ++k) {
+    // Five columns: row-major. Two columns: the same pairs, read down (grid[c] beside grid[c + 5]).
+    const int i = cols == 5 ? k : (k % 2 == 0 ? k / 2 : 5 + k / 2);
+    if (k % cols != 0) ImGui::SameLine();
     draw_plot(lab.history(), *grid[i], ui, cell, t_now);
   }
   ImGui::PopStyleVar();

@@ -1,6 +1,8 @@
 // Time plots (plot.hpp).
 #include "plot.hpp"
 
+#include "widgets.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -44,6 +46,39 @@ struct Column {
 
 }  // namespace
 
+PlotBand around_band(bool has_centre, lab::Series centre, lab::Series half_width, float scale, ImU32 colour,
+                     const char* label) {
+  PlotBand b;
+  b.kind = PlotBand::Kind::kAround;
+  b.has_centre = has_centre;
+  b.centre = centre;
+  b.half_width = half_width;
+  b.scale = scale;
+  b.colour = colour;
+  b.label = label;
+  return b;
+}
+
+PlotBand between_band(lab::Series lo, lab::Series hi, ImU32 colour, const char* label) {
+  PlotBand b;
+  b.kind = PlotBand::Kind::kBetween;
+  b.centre = lo;
+  b.half_width = hi;
+  b.colour = colour;
+  b.label = label;
+  return b;
+}
+
+PlotBand constant_band(float lo, float hi, ImU32 colour, const char* label) {
+  PlotBand b;
+  b.kind = PlotBand::Kind::kConstant;
+  b.lo = lo;
+  b.hi = hi;
+  b.colour = colour;
+  b.label = label;
+  return b;
+}
+
 void draw_plot(const lab::History& h, const PlotSpec& spec, UiState& ui, ImVec2 size, float t_now_s) {
   const float s = ui.scale();
   ImGui::PushID(spec.title);
@@ -74,30 +109,51 @@ void draw_plot(const lab::History& h, const PlotSpec& spec, UiState& ui, ImVec2 
   const std::size_t n = t.size();
   const int cols = std::max(1, static_cast<int>(aw));
   auto col_of = [&](float tv) { return std::clamp(static_cast<int>((tv - t_begin) / window * cols), 0, cols - 1); };
-  auto tr = [&](float v) { return spec.log_y ? std::log10(std::max(v, 1e-30f)) : v; };
+  const float floor_v = spec.log_y ? spec.log_floor : 0.0f;
+  auto tr = [&](float v) { return spec.log_y ? std::log10(std::max(v, floor_v)) : v; };
 
   // Reduce every line and band to per-column min/max.
   std::vector<std::vector<Column>> line_cols(spec.lines.size(), std::vector<Column>(cols));
   std::vector<std::vector<Column>> band_cols(spec.bands.size(), std::vector<Column>(cols));
-  Column range;
+  Column range, any_line;
   for (std::size_t i = i0; i < n; ++i) {
     const int c = col_of(t[i]);
     for (std::size_t l = 0; l < spec.lines.size(); ++l) {
-      const float v = tr(spec.lines[l].scale * h.series(spec.lines[l].series)[i]);
+      const float raw = spec.lines[l].scale * h.series(spec.lines[l].series)[i];
+      if (!std::isfinite(raw)) continue;
+      const float v = tr(raw);
       line_cols[l][c].add(v);
-      range.add(v);
+      any_line.add(v);
+      if (spec.lines[l].in_range) range.add(v);
     }
     for (std::size_t b = 0; b < spec.bands.size(); ++b) {
       const auto& bd = spec.bands[b];
-      const float centre = bd.has_centre ? h.series(bd.centre)[i] : 0.0f;
-      const float hw = bd.scale * h.series(bd.half_width)[i];
-      band_cols[b][c].add(centre - hw);
-      band_cols[b][c].add(centre + hw);
+      float lo = bd.lo, hi = bd.hi;
+      if (bd.kind == PlotBand::Kind::kAround) {
+        const float centre = bd.has_centre ? h.series(bd.centre)[i] : 0.0f;
+        const float hw = bd.scale * h.series(bd.half_width)[i];
+        lo = centre - hw;
+        hi = centre + hw;
+      } else if (bd.kind == PlotBand::Kind::kBetween) {
+        lo = h.series(bd.centre)[i];
+        hi = h.series(bd.half_width)[i];
+      }
+      if (!std::isfinite(lo) || !std::isfinite(hi)) continue;
+      band_cols[b][c].add(lo);
+      band_cols[b][c].add(hi);
+      if (spec.range_includes_bands) {
+        range.add(tr(lo));
+        range.add(tr(hi));
+      }
     }
   }
   float y_lo = spec.fixed_y ? tr(spec.y_min) : range.any() ? range.lo : 0.0f;
   float y_hi = spec.fixed_y ? tr(spec.y_max) : range.any() ? range.hi : 1.0f;
   if (!spec.fixed_y) {
+    const float limit = spec.log_y ? std::log10(spec.range_limit) : spec.range_limit;
+    y_lo = std::max(y_lo, spec.log_y ? tr(floor_v) : -limit);
+    y_hi = std::min(y_hi, limit);
+    if (y_hi < y_lo) y_hi = y_lo;
     const float span = std::max(y_hi - y_lo, spec.log_y ? 1.0f : spec.min_span);
     const float mid = 0.5f * (y_lo + y_hi);
     y_lo = mid - 0.55f * span;
@@ -117,14 +173,19 @@ void draw_plot(const lab::History& h, const PlotSpec& spec, UiState& ui, ImVec2 
     const float py = y_of(static_cast<float>(y));
     dl->AddLine(ImVec2(a0.x, py), ImVec2(a1.x, py), grid);
     char buf[32];
-    if (spec.log_y)
-      std::snprintf(buf, sizeof buf, "1e%d", static_cast<int>(std::lround(y)));
+    const int e = static_cast<int>(std::lround(y));
+    if (spec.log_y && e >= -2 && e <= 4)
+      std::snprintf(buf, sizeof buf, "%g", std::pow(10.0, e));  // 0.01 ... 10000 read at a glance
+    else if (spec.log_y)
+      std::snprintf(buf, sizeof buf, "1e%d", e);
     else
       std::snprintf(buf, sizeof buf, "%g", std::abs(y) < 1e-9 * ystep ? 0.0 : y);
     const float tw = ImGui::CalcTextSize(buf).x;
     dl->AddText(ImVec2(a0.x - tw - 3 * s, py - 0.5f * fs), label, buf);
   }
-  const double tstep = nice_step(window, 5);
+  // As many time ticks as their labels leave room for.
+  const float tlabel_w = ImGui::CalcTextSize("000s").x + 6.0f * s;
+  const double tstep = nice_step(window, std::clamp(static_cast<int>(aw / (1.3f * tlabel_w)), 2, 6));
   for (double tv = std::ceil(t_begin / tstep) * tstep; tv <= t_end + 1e-6; tv += tstep) {
     const float px = a0.x + static_cast<float>((tv - t_begin) / window) * aw;
     dl->AddLine(ImVec2(px, a0.y), ImVec2(px, a1.y), grid);
@@ -134,39 +195,67 @@ void draw_plot(const lab::History& h, const PlotSpec& spec, UiState& ui, ImVec2 
     dl->AddText(ImVec2(std::min(px - 0.5f * tw, p1.x - tw), a1.y + 1), label, buf);  // last one stays inside
   }
   dl->PushClipRect(a0, a1, true);
-  // Bands as column rectangles, then lines as min/max polylines.
+  // Bands as column rectangles, reference lines dashed, then lines as min/max polylines.
   for (std::size_t b = 0; b < spec.bands.size(); ++b)
     for (int c = 0; c < cols; ++c)
       if (band_cols[b][c].any())
         dl->AddRectFilled(ImVec2(a0.x + c, y_of(tr(band_cols[b][c].hi))), ImVec2(a0.x + c + 1.0f, y_of(tr(band_cols[b][c].lo))),
                           spec.bands[b].colour);
+  for (const PlotRef& r : spec.refs) {
+    const float py = y_of(tr(r.y));
+    for (float x = a0.x; x < a1.x; x += 8.0f * s) dl->AddLine(ImVec2(x, py), ImVec2(std::min(x + 4.0f * s, a1.x), py), r.colour, s);
+  }
   std::vector<ImVec2> pts;
+  const float thickness = std::max(1.0f, std::round(1.5f * s));
   for (std::size_t l = 0; l < spec.lines.size(); ++l) {
+    const PlotLine& line = spec.lines[l];
+    // A line the range ignores is context, not the subject: drawn fainter.
+    const ImU32 line_colour = line.in_range ? line.colour : with_alpha(line.colour, 150);
     pts.clear();
+    auto flush = [&]() {
+      if (pts.size() >= 2) dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), line_colour, 0, thickness);
+      pts.clear();
+    };
     for (int c = 0; c < cols; ++c) {
       const Column& col = line_cols[l][c];
       if (!col.any()) continue;
       const float x = a0.x + c + 0.5f;
+      // A line the range ignores is broken where it leaves the range, with faint marks on
+      // the edge it left by, so a clipped stretch never reads as data.
+      if (!line.in_range && (col.hi < y_lo || col.lo > y_hi)) {
+        flush();
+        if (c % 3 == 0) {
+          const float py = col.lo > y_hi ? a1.y - ah_data : a1.y - 1.0f;
+          dl->AddRectFilled(ImVec2(x - 0.5f * thickness, py - thickness), ImVec2(x + 0.5f * thickness, py + thickness),
+                            with_alpha(line.colour, 110));
+        }
+        continue;
+      }
       pts.emplace_back(x, y_of(col.lo));
       if (col.hi > col.lo) pts.emplace_back(x, y_of(col.hi));
     }
-    if (pts.size() >= 2) dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), spec.lines[l].colour, 0, std::max(1.0f, std::round(1.5f * s)));
+    flush();
+  }
+  if (!any_line.any() && spec.empty_note) {
+    const ImVec2 ts = ImGui::CalcTextSize(spec.empty_note, nullptr, false, aw - 8 * s);
+    dl->AddText(nullptr, 0.0f, ImVec2(a0.x + 0.5f * (aw - ts.x), a0.y + 0.5f * (ah - ts.y)), label, spec.empty_note, nullptr,
+                aw - 8 * s);
   }
   // Legend inside the plot area, top left.
   float lx = a0.x + 4 * s;
   const float ly = a0.y + 2 * s;
   for (const auto& l : spec.lines) {
     const float tw = ImGui::CalcTextSize(l.label).x;
-    if (lx + tw + 14 * s > a1.x) break;
-    dl->AddRectFilled(ImVec2(lx - 2 * s, ly), ImVec2(lx + tw + 12 * s, ly + fs), IM_COL32(15, 16, 20, 190));
-    dl->AddRectFilled(ImVec2(lx, ly + 0.3f * fs), ImVec2(lx + 7 * s, ly + 0.3f * fs + 7 * s), l.colour);
-    dl->AddText(ImVec2(lx + 10 * s, ly), l.colour, l.label);
-    lx += tw + 16 * s;
+    if (lx + tw + 9 * s > a1.x) break;
+    dl->AddRectFilled(ImVec2(lx - 2 * s, ly), ImVec2(lx + tw + 9 * s, ly + fs), IM_COL32(15, 16, 20, 190));
+    dl->AddRectFilled(ImVec2(lx, ly + 0.3f * fs), ImVec2(lx + 6 * s, ly + 0.3f * fs + 6 * s), l.colour);
+    dl->AddText(ImVec2(lx + 8 * s, ly), l.colour, l.label);
+    lx += tw + 12 * s;
   }
   dl->PopClipRect();
   dl->AddRect(a0, a1, IM_COL32(80, 84, 96, 255));
 
-  // Hover read-out: values at the sample nearest the mouse.
+  // Hover read-out: values at the sample nearest the mouse, and what the bands mean.
   if (hovered && n > i0) {
     const float mx = ImGui::GetIO().MousePos.x;
     if (mx >= a0.x && mx <= a1.x) {
@@ -175,14 +264,24 @@ void draw_plot(const lab::History& h, const PlotSpec& spec, UiState& ui, ImVec2 
       if (i > i0 && std::abs(t[i - 1] - tm) < std::abs(t[i] - tm)) --i;
       dl->AddLine(ImVec2(mx, a0.y), ImVec2(mx, a1.y), IM_COL32(200, 200, 200, 120));
       ImGui::BeginTooltip();
+      ImGui::PushTextWrapPos(fs * 26.0f);
+      if (spec.help) ImGui::TextDisabled("%s", spec.help);
       ImGui::Text("t = %.2f s", t[i]);
       for (const auto& l : spec.lines) {
         ImGui::PushStyleColor(ImGuiCol_Text, ImGui::ColorConvertU32ToFloat4(l.colour));
         ImGui::Text("%s: %.4g %s", l.label, l.scale * h.series(l.series)[i], spec.unit);
         ImGui::PopStyleColor();
       }
-      for (const auto& bd : spec.bands)
-        ImGui::TextDisabled("band half-width: %.4g %s", bd.scale * h.series(bd.half_width)[i], spec.unit);
+      for (const auto& bd : spec.bands) {
+        const char* what = bd.label && bd.label[0] ? bd.label : "band";
+        if (bd.kind == PlotBand::Kind::kAround)
+          ImGui::TextDisabled("%s: +-%.4g %s", what, bd.scale * h.series(bd.half_width)[i], spec.unit);
+        else if (bd.kind == PlotBand::Kind::kBetween)
+          ImGui::TextDisabled("%s: %.4g to %.4g", what, h.series(bd.centre)[i], h.series(bd.half_width)[i]);
+        else
+          ImGui::TextDisabled("%s: %.4g to %.4g", what, bd.lo, bd.hi);
+      }
+      ImGui::PopTextWrapPos();
       ImGui::EndTooltip();
     }
   }

@@ -1,6 +1,7 @@
 // Widget helpers (widgets.hpp).
 #include "widgets.hpp"
 
+#include <algorithm>
 #include <string>
 
 namespace magcone::gui {
@@ -20,13 +21,16 @@ void apply_tag(Apply a) {
   const ImVec2 centre(p.x + 0.3f * fs, p.y + 0.5f * ImGui::GetFrameHeight());
   if (a == Apply::kLive)
     dl->AddCircleFilled(centre, 0.22f * fs, c);
+  else if (a == Apply::kAtReset)
+    dl->AddCircle(centre, 0.2f * fs, c, 0, std::max(1.0f, 0.09f * fs));
   else
     dl->AddTriangleFilled(ImVec2(centre.x - 0.24f * fs, centre.y - 0.24f * fs),
                           ImVec2(centre.x + 0.24f * fs, centre.y), ImVec2(centre.x - 0.24f * fs, centre.y + 0.24f * fs), c);
   ImGui::Dummy(ImVec2(0.6f * fs, ImGui::GetFrameHeight()));
   if (ImGui::IsItemHovered())
-    ImGui::SetTooltip(a == Apply::kLive ? "live: applies on the fly, the run goes on"
-                                        : "restart: the run starts again from t = 0");
+    ImGui::SetTooltip(a == Apply::kLive      ? "live: applies on the fly, the run goes on"
+                      : a == Apply::kAtReset ? "at Reset: kept now, used when the run starts again (Reset, R); the run goes on"
+                                             : "restart: the run starts again from t = 0");
 }
 
 void same_line_if_fits(const char* next_label) {
@@ -88,6 +92,13 @@ bool checkbox(UiState& ui, const char* label, bool& v, Apply a, const char* tool
   tip(tooltip);
   apply_tag(a);
   return changed;
+}
+
+bool radio(UiState& ui, const char* label, int& v, int value, const char* tooltip) {
+  const bool clicked = ImGui::RadioButton(label, &v, value);
+  record_item(ui, label);
+  tip(tooltip);
+  return clicked;
 }
 
 void wrapped_coloured(ImU32 c, const char* text) {

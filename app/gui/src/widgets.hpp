@@ -8,7 +8,9 @@
 
 namespace magcone::gui {
 
-enum class Apply { kLive, kRestart };
+// kAtReset: taken on the fly but only used when the run starts again (Reset, or any
+// restart), like the filter's initial covariance: the run goes on meanwhile.
+enum class Apply { kLive, kRestart, kAtReset };
 
 // ImGui 1.86 indexes io.KeysDown by the platform's key codes; both platforms (GLFW native,
 // Emscripten's GLFW) use GLFW's, which are ASCII for letters and digits.
@@ -44,7 +46,8 @@ inline ImVec4 to_vec4(ImU32 c) { return ImGui::ColorConvertU32ToFloat4(c); }
 // Records the last item's rectangle under `label` when the UI state asks for it.
 void record_item(UiState& ui, const char* label);
 
-// A small coloured mark after a widget: a green dot (live) or an orange triangle (restart).
+// A small coloured mark after a widget: a green dot (live), an orange triangle (restart) or
+// an orange ring (at the next Reset).
 void apply_tag(Apply a);
 // Width of a value widget that leaves room for the mark and a short label.
 float value_width();
@@ -55,6 +58,8 @@ bool slider(UiState& ui, const char* label, double& v, double lo, double hi, con
             bool log = false, const char* tooltip = nullptr);
 bool slider_int(UiState& ui, const char* label, int& v, int lo, int hi, Apply a, const char* tooltip = nullptr);
 bool checkbox(UiState& ui, const char* label, bool& v, Apply a, const char* tooltip = nullptr);
+// A radio button for one value of `v`; records its rectangle under the label.
+bool radio(UiState& ui, const char* label, int& v, int value, const char* tooltip = nullptr);
 
 // SameLine() when a checkbox or radio button labelled `next_label` still fits on the current
 // line, so toolbars wrap instead of running off a narrow (or scaled-up) window.
