@@ -163,8 +163,9 @@ EMSCRIPTEN_KEEPALIVE const char* magcone_scenario_json() {
 }
 
 // What the app is doing, for the page's tests: time, run state, the running scenario's
-// hard iron, truth and estimate, the plot history, the last message, widget rectangles (in
-// canvas pixels) and the y ranges the plots were drawn with. Valid until the next call.
+// hard iron, truth and estimate, the last sample's NEES and NIS, the plot history, the last
+// message, widget rectangles (in canvas pixels) and the y ranges the plots were drawn with.
+// Valid until the next call.
 EMSCRIPTEN_KEEPALIVE const char* magcone_state_json() {
   using nlohmann::json;
   if (!g.lab) return "{}";
@@ -188,6 +189,8 @@ EMSCRIPTEN_KEEPALIVE const char* magcone_state_json() {
   j["hard_iron_true_uT"] = magcone::web::vec(snap.hard_iron_body_true_uT);
   j["hard_iron_est_uT"] = magcone::web::vec(snap.hard_iron_body_est_uT);
   j["heading_error_deg"] = magcone::deg(snap.heading_fused_err_rad);
+  j["nees"] = snap.nees;  // null while replaying (no true state)
+  j["nis"] = snap.nis;
   const auto& h = lab.history();
   j["history_size"] = h.size();
   if (h.size() > 0) {
@@ -195,7 +198,9 @@ EMSCRIPTEN_KEEPALIVE const char* magcone_state_json() {
     j["history_last"] = {
         {"t_s", h.t_s()[last]},
         {"hard_iron_true_x_uT", h.series(magcone::lab::Series::kHardIronTrueXuT)[last]},
-        {"hard_iron_est_x_uT", h.series(magcone::lab::Series::kHardIronEstXuT)[last]}};
+        {"hard_iron_est_x_uT", h.series(magcone::lab::Series::kHardIronEstXuT)[last]},
+        {"nees_mean", h.series(magcone::lab::Series::kNeesMean)[last]},
+        {"nis_mean", h.series(magcone::lab::Series::kNisMean)[last]}};
   }
   j["message"] = g.ui->notice.empty() ? lab.message() : g.ui->notice;
   j["message_is_error"] = g.ui->notice.empty() ? lab.message_is_error() : g.ui->notice_is_error;

@@ -182,6 +182,10 @@ const tests = {
     check(s1.playing && s1.t_s > s0.t_s + 0.5, `the default preset is running: t ${s0.t_s} then ${s1.t_s}`);
     check(s1.preset === DEFAULT_PRESET, `the default preset ${DEFAULT_PRESET} is loaded (got "${s1.preset}")`);
     check(s1.history_size > 50, `the plots have history (${s1.history_size} points)`);
+    check(s1.nees > 0 && s1.nis > 0 && s1.history_last.nis_mean > 0,
+          `the consistency figures are reported (NEES ${s1.nees}, NIS ${s1.nis}, NIS mean ${s1.history_last.nis_mean})`);
+    check(s1.plots["NEES"] && s1.plots["NIS"] && s1.plots["NEES"][1] > s1.plots["NEES"][0],
+          `the NEES and NIS plots are drawn (ranges ${JSON.stringify([s1.plots["NEES"], s1.plots["NIS"]])})`);
     const loadingShown = await page.evaluate(() => getComputedStyle(document.getElementById("loading")).display !== "none");
     check(!loadingShown, "the loading indicator is hidden after the first frame");
     const shot = path.join(artifactDir, "magcone-web.png");
@@ -347,6 +351,7 @@ const tests = {
     const later = await until(page, (x) => x.history_size > s.history_size + 50, "the plots to fill");
     check(later.items["Back to the simulation"], "the replay's controls are shown");
     check(!later.items["hard iron x"], "the scenario's settings are hidden while replaying");
+    check(later.nees === null && later.nis > 0 && later.plots["NIS"], `a replay has a NIS (${later.nis}) and no NEES (${later.nees})`);
     await page.screenshot({ path: path.join(artifactDir, "magcone-web-recording.png") });
     await page.setInputFiles("#recording-picker", { name: "notes.csv", mimeType: "text/csv", buffer: Buffer.from("hello,world\n1,2\n") });
     const bad = await until(page, (x) => x.message_is_error, "the bad file's message");
