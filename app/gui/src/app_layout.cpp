@@ -108,8 +108,10 @@ void draw_lesson(const lab::Lab& lab, UiState& ui) {
       "yellow circle is the estimated pitch, cutting the cone in two candidates; gravity picks "
       "the unique one (white). Toggle the raw cone to see how the hard iron moves it.");
   ImGui::TextWrapped(
-      "Plots: heading error of the filter, the uncompensated magnetometer and the fused heading; "
-      "dT per axis against the truth with the filter's 3-sigma band.");
+      "Plots: heading error of the filter, the uncompensated magnetometer and the fused heading, "
+      "with the filter's own 3-sigma band; dT per axis against the truth with its 3-sigma band. "
+      "NEES and NIS (last column): is the filter honest about its uncertainty? An honest one stays "
+      "in the shaded chi-square bands, near 6 and 3; an over-confident one climbs far above them.");
   ImGui::TextWrapped("Observability: which combinations of T and dT the motion lets the filter see.");
   (void)ui;
 }

@@ -166,10 +166,13 @@ void draw_plot(const lab::History& h, const PlotSpec& spec, UiState& ui, ImVec2 
   const float ah_data = ah > 3.0f * legend_h ? ah - legend_h : ah;
   auto y_of = [&](float v) { return a1.y - (std::clamp(v, y_lo, y_hi) - y_lo) / (y_hi - y_lo) * ah_data; };
 
+  // With no data only the note says why: a band, a scale or a legend of nothing would
+  // read as data.
+  const bool empty = !any_line.any() && spec.empty_note;
   // Grid and tick labels.
   const ImU32 grid = IM_COL32(50, 54, 64, 255), label = IM_COL32(160, 160, 170, 255);
   const double ystep = spec.log_y ? std::max(1.0, std::round(nice_step(y_hi - y_lo, 4))) : nice_step(y_hi - y_lo, 4);
-  for (double y = std::ceil(y_lo / ystep) * ystep; y <= y_hi; y += ystep) {
+  for (double y = std::ceil(y_lo / ystep) * ystep; y <= y_hi && !empty; y += ystep) {
     const float py = y_of(static_cast<float>(y));
     dl->AddLine(ImVec2(a0.x, py), ImVec2(a1.x, py), grid);
     char buf[32];
@@ -196,12 +199,12 @@ void draw_plot(const lab::History& h, const PlotSpec& spec, UiState& ui, ImVec2 
   }
   dl->PushClipRect(a0, a1, true);
   // Bands as column rectangles, reference lines dashed, then lines as min/max polylines.
-  for (std::size_t b = 0; b < spec.bands.size(); ++b)
+  for (std::size_t b = 0; b < spec.bands.size() && !empty; ++b)
     for (int c = 0; c < cols; ++c)
       if (band_cols[b][c].any())
         dl->AddRectFilled(ImVec2(a0.x + c, y_of(tr(band_cols[b][c].hi))), ImVec2(a0.x + c + 1.0f, y_of(tr(band_cols[b][c].lo))),
                           spec.bands[b].colour);
-  for (const PlotRef& r : spec.refs) {
+  for (const PlotRef& r : empty ? std::vector<PlotRef>{} : spec.refs) {
     const float py = y_of(tr(r.y));
     for (float x = a0.x; x < a1.x; x += 8.0f * s) dl->AddLine(ImVec2(x, py), ImVec2(std::min(x + 4.0f * s, a1.x), py), r.colour, s);
   }
@@ -236,7 +239,7 @@ void draw_plot(const lab::History& h, const PlotSpec& spec, UiState& ui, ImVec2 
     }
     flush();
   }
-  if (!any_line.any() && spec.empty_note) {
+  if (empty) {
     const ImVec2 ts = ImGui::CalcTextSize(spec.empty_note, nullptr, false, aw - 8 * s);
     dl->AddText(nullptr, 0.0f, ImVec2(a0.x + 0.5f * (aw - ts.x), a0.y + 0.5f * (ah - ts.y)), label, spec.empty_note, nullptr,
                 aw - 8 * s);
@@ -244,7 +247,7 @@ void draw_plot(const lab::History& h, const PlotSpec& spec, UiState& ui, ImVec2 
   // Legend inside the plot area, top left.
   float lx = a0.x + 4 * s;
   const float ly = a0.y + 2 * s;
-  for (const auto& l : spec.lines) {
+  for (const auto& l : empty ? std::vector<PlotLine>{} : spec.lines) {
     const float tw = ImGui::CalcTextSize(l.label).x;
     if (lx + tw + 9 * s > a1.x) break;
     dl->AddRectFilled(ImVec2(lx - 2 * s, ly), ImVec2(lx + tw + 9 * s, ly + fs), IM_COL32(15, 16, 20, 190));
