@@ -387,11 +387,13 @@ TEST(LabHistory, TheOverConfidentPaperFilterShowsInTheNees) {
   Lab lab = lab_on("paper-overconfident");
   lab.run_until(60.0);
   // The paper's Q on a gyro with bias, walk and scale-factor errors: NEES in the hundreds
-  // and more; the innovations alone cannot tell (NIS about 3).
-  EXPECT_GT(lab.history().series(Series::kNeesMean).back(), 100.0f);
+  // and more. The innovations see only T + dT: their mean leaves its band too, but by far
+  // less.
+  const float nees = lab.history().series(Series::kNeesMean).back();
+  EXPECT_GT(nees, 100.0f);
   const float nis = lab.history().series(Series::kNisMean).back();
-  EXPECT_GT(nis, 2.0f);
-  EXPECT_LT(nis, 5.0f);
+  EXPECT_GT(nis, lab.history().series(Series::kNisMeanHi).back());
+  EXPECT_LT(nis, nees / 50.0f);
 }
 
 TEST(LabHistory, ARestartClearsTheRunningMeans) {

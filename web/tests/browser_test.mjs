@@ -101,14 +101,18 @@ async function cssRect(page, label) {
   const k = await page.evaluate(() => document.getElementById("canvas").width / document.getElementById("canvas").clientWidth);
   return { x0: r[0] / k, y0: r[1] / k, x1: r[2] / k, y1: r[3] / k, cx: (r[0] + r[2]) / 2 / k, cy: (r[1] + r[3]) / 2 / k };
 }
-// Scrolls the controls panel with the mouse wheel until the widget is fully on screen.
+// Scrolls the controls panel with the mouse wheel until the widget is fully inside its
+// scrolling region (the app reports it as "settings panel"; above it the run controls
+// would take the click).
 async function scrollTo(page, label) {
   const vh = page.viewportSize().height;
   for (let i = 0; i < 60; ++i) {
     const r = await cssRect(page, label);
-    if (r.y0 > 40 && r.y1 < vh - 30) return r;  // the status bar is the last 30 px
+    const s = (await state(page)).items["settings panel"] ? await cssRect(page, "settings panel") : null;
+    const lo = Math.max(40, s ? s.y0 - 1 : 0), hi = Math.min(vh - 30, s ? s.y1 + 1 : vh);  // status bar: last 30 px
+    if (r.y0 > lo && r.y1 < hi) return r;
     await page.mouse.move(120, vh / 2);
-    await page.mouse.wheel(0, r.y1 >= vh - 30 ? 120 : -120);
+    await page.mouse.wheel(0, r.y1 >= hi ? 120 : -120);
     await frames(page);
   }
   throw new Failure(`could not scroll "${label}" into view`);

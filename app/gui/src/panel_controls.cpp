@@ -307,11 +307,6 @@ void replay_section(lab::Lab& lab, UiState& ui) {
   if (ImGui::CollapsingHeader("Earth field at the recording site", ImGuiTreeNodeFlags_DefaultOpen))
     changed |= earth_section(ui, rs.earth_field, run.settings().earth_field);
   const GyroBiasReport& b = run.gyro_bias();
-  if (ImGui::CollapsingHeader("Filter##replay", ImGuiTreeNodeFlags_DefaultOpen)) {
-    ImGui::TextDisabled("starts from the defaults for %s recordings", rec.format.c_str());
-    const double rest_noise = rs.noise_from_rest && b.found ? run.settings().filter.gyro_model.noise_deg_s : 0.0;
-    changed |= filter_model_section(ui, rs.filter, false, rest_noise);
-  }
   ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
   if (b.found)
     ImGui::TextWrapped("gyro bias removed: (%.2f, %.2f, %.2f) deg/s from rest %.1f-%.1f s", deg(b.bias_rad_s.x()),
@@ -319,6 +314,12 @@ void replay_section(lab::Lab& lab, UiState& ui) {
   else
     ImGui::TextWrapped("gyro bias: %s", b.note.empty() ? "none removed" : b.note.c_str());
   ImGui::PopStyleColor();
+  if (ImGui::CollapsingHeader("Filter##replay", ImGuiTreeNodeFlags_DefaultOpen)) {
+    wrapped_coloured(ImGui::GetColorU32(ImGuiCol_TextDisabled),
+                     ("starts from the defaults for " + rec.format + " recordings").c_str());
+    const double rest_noise = rs.noise_from_rest && b.found ? run.settings().filter.gyro_model.noise_deg_s : 0.0;
+    changed |= filter_model_section(ui, rs.filter, false, rest_noise);
+  }
   if (changed) lab.reload_recording();
 }
 
@@ -386,6 +387,10 @@ void draw_controls(lab::Lab& lab, UiState& ui) {
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("hover a mark for what it means");
 
   ImGui::BeginChild("settings", ImVec2(0, 0), false);
+  if (ui.item_rects) {  // the scrolling region: a widget outside it is clipped (tests scroll into it)
+    const ImVec2 p = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
+    (*ui.item_rects)["settings panel"] = ItemRect{p.x, p.y, p.x + size.x, p.y + size.y};
+  }
   if (lab.replaying()) {
     replay_section(lab, ui);
     ImGui::EndChild();

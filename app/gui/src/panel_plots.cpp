@@ -92,6 +92,7 @@ PlotSpec nees_spec(const ConsistencyLabels& labels) {
   p.range_limit = 1e9f;
   p.log_floor = 1e-2f;
   p.empty_note = "needs the true state: simulation only";
+  p.readout_unit = "";
   p.help =
       "NEES = e' P^-1 e, e = estimate - truth of [T; dT]: near 6 when P is honest, far above when the filter is "
       "over-confident. Shaded: where 95 % of single samples fall; dashed: 6. The mean has no band: one run's "
@@ -111,14 +112,15 @@ PlotSpec nis_spec(const ConsistencyLabels& labels) {
   p.refs.push_back({3.0f, with_alpha(colour::kTruth, 200)});
   p.lines.push_back({Series::kNis, colour::kFilter, "NIS"});
   p.lines.push_back({Series::kNisMean, colour::kFused, labels.nis_mean.c_str()});
+  p.readout_unit = "";
   p.range_includes_bands = true;
   p.range_limit = 1e9f;
   p.log_floor = 1e-2f;
   p.help =
       "NIS = nu' S^-1 nu of each magnetometer update: near 3 when the innovations are as large as the filter "
       "predicts. A consistent filter's innovations are white, so the mean over N updates has the narrow light band "
-      "(chi-square(3N) / N, 95 %). NIS only checks what the reading sees, T + dT: a filter can be wrong about the "
-      "split (NEES far off) with a NIS that looks fine.";
+      "(chi-square(3N) / N, 95 %). NIS only checks what the reading sees, T + dT: when the filter is wrong about "
+      "the split it rises far less than the NEES.";
   return p;
 }
 

@@ -270,15 +270,16 @@ void draw_plot(const lab::History& h, const PlotSpec& spec, UiState& ui, ImVec2 
       ImGui::PushTextWrapPos(fs * 26.0f);
       if (spec.help) ImGui::TextDisabled("%s", spec.help);
       ImGui::Text("t = %.2f s", t[i]);
+      const char* unit = spec.readout_unit ? spec.readout_unit : spec.unit;
       for (const auto& l : spec.lines) {
         ImGui::PushStyleColor(ImGuiCol_Text, ImGui::ColorConvertU32ToFloat4(l.colour));
-        ImGui::Text("%s: %.4g %s", l.label, l.scale * h.series(l.series)[i], spec.unit);
+        ImGui::Text("%s: %.4g %s", l.label, l.scale * h.series(l.series)[i], unit);
         ImGui::PopStyleColor();
       }
       for (const auto& bd : spec.bands) {
         const char* what = bd.label && bd.label[0] ? bd.label : "band";
         if (bd.kind == PlotBand::Kind::kAround)
-          ImGui::TextDisabled("%s: +-%.4g %s", what, bd.scale * h.series(bd.half_width)[i], spec.unit);
+          ImGui::TextDisabled("%s: +-%.4g %s", what, bd.scale * h.series(bd.half_width)[i], unit);
         else if (bd.kind == PlotBand::Kind::kBetween)
           ImGui::TextDisabled("%s: %.4g to %.4g", what, h.series(bd.centre)[i], h.series(bd.half_width)[i]);
         else

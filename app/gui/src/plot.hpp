@@ -60,6 +60,7 @@ struct PlotSpec {
   std::vector<PlotRef> refs;
   const char* empty_note = nullptr;   // shown when no line has a finite value in the window
   const char* help = nullptr;         // first line of the hover read-out
+  const char* readout_unit = nullptr; // unit after read-out values (default: unit)
 };
 
 void draw_plot(const lab::History& h, const PlotSpec& spec, UiState& ui, ImVec2 size, float t_now_s);
