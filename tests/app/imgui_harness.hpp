@@ -102,14 +102,15 @@ class ImGuiApp {
   }
   // Mouse wheel over (x, y) until the labelled widget lies inside [y_lo, y_hi] (as a user
   // scrolls the controls column); fails the test when it does not get there.
-  // Inside the controls' scrolling region ("settings panel") when it is drawn: above it the
-  // run controls would take the click.
+  // Inside the controls' scrolling region ("settings panel") when (x, y) is in it: above it
+  // the run controls would take the click.
   gui::ItemRect scroll_to(const std::string& label, float x, float y, float y_lo = 40.0f, float y_hi = 680.0f) {
     ImGui::GetIO().MousePos = ImVec2(x, y);
     frame();
     for (int i = 0; i < 200; ++i) {
       const gui::ItemRect r = rect(label);
-      const auto panel = rects.find("settings panel");
+      auto panel = rects.find("settings panel");
+      if (panel != rects.end() && (x < panel->second.x0 || x > panel->second.x1)) panel = rects.end();  // another window
       const float lo = panel == rects.end() ? y_lo : std::max(y_lo, panel->second.y0);
       const float hi = panel == rects.end() ? y_hi : std::min(y_hi, panel->second.y1);
       if (r.y0 >= lo && r.y1 <= hi) return r;

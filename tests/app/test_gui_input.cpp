@@ -159,6 +159,27 @@ TEST(GuiMouse, GyroModelSliderAndTheBoundedPriorCheckbox) {
   EXPECT_NE(app.lab.message().find("next Reset"), std::string::npos) << app.lab.message();
 }
 
+TEST(GuiFrame, InsideTheFilterShowsTheDerivedQ) {
+  ImGuiApp app;
+  ASSERT_TRUE(app.lab.load_preset("gyro-errors"));
+  app.lab.run_until(5.0);
+  app.ui.right_tab = magcone::gui::RightTab::kInsideFilter;
+  app.ui.tab_request = true;
+  app.frames(2);
+  // The side panel ends at 56 % of the height (app_layout.cpp): scroll the header into it.
+  const auto tab = app.rect("tab Inside the filter");
+  const auto q = app.scroll_to("Q of T", tab.x0 + 20.0f, 200.0f, 40.0f, 0.56f * 720.0f - 10.0f);
+  EXPECT_FALSE(app.rects.count("Q table")) << "closed at first";
+  app.click(q.x0 + 20.0f, 0.5f * (q.y0 + q.y1));
+  app.frames(2);
+  EXPECT_TRUE(app.rects.count("Q table")) << "opened by the click at " << describe(q);
+  // The derived Q is a full 3x3, perpendicular to T: T is (nearly) in its null space.
+  const auto& mag = app.lab.estimator().mag();
+  const magcone::Vec3 T = mag.earth_field_body_uT();
+  EXPECT_LT((mag.Q_T() * T).norm(), 1e-2 * mag.Q_T().norm() * T.norm());
+  EXPECT_GT(ImGui::GetDrawData()->TotalVtxCount, 1000);
+}
+
 TEST(GuiFrame, ConsistencyPlotsInTheLastColumnOnLogAxes) {
   ImGuiApp app;
   std::map<std::string, magcone::gui::PlotRange> ranges;

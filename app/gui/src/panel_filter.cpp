@@ -64,6 +64,29 @@ void draw_inside_filter(lab::Lab& lab, UiState& ui) {
     static const char* m_names[3] = {"m_x", "m_y", "m_z"};
     matrix_table("k", f.K(), kStateNames, m_names, "%.4f");
   }
+  const bool q_open = ImGui::CollapsingHeader("Q of T (last gyro step)");
+  record_item(ui, "Q of T");
+  if (q_open) {
+    static const char* t_names[3] = {"T_x", "T_y", "T_z"};
+    const MagFilterSettings& fs = f.settings();
+    if (fs.process_model == ProcessModel::kConstant) {
+      ImGui::TextWrapped("The paper's Q = q E, q = %.3g uT^2, whatever the turn.", fs.q_uT2);
+    } else {
+      ImGui::TextWrapped(
+          "From the gyro error model: perpendicular to T, growing with |T| and the turn; correlated errors "
+          "spread over tau = %.2f s, the filter's memory for them.",
+          f.correlation_horizon_s());
+    }
+    matrix_table("q", f.Q_T(), t_names, t_names, "%.2e");
+    record_item(ui, "Q table");
+    if (fs.observable_update && f.projected_last_update())
+      ImGui::TextDisabled("The last update learnt nothing along %d unresolved T/dT split%s.", f.projected_directions(),
+                          f.projected_directions() == 1 ? "" : "s");
+    else if (fs.observable_update)
+      ImGui::TextDisabled("The last update was unconstrained (first reading, or every split resolved).");
+    else
+      ImGui::TextDisabled("Every update learns along every direction (observable update off).");
+  }
   if (ImGui::CollapsingHeader("P (covariance)", ImGuiTreeNodeFlags_DefaultOpen)) {
     ImGui::Checkbox("as correlation", &ui.p_as_correlation);
     ImGui::SameLine();
