@@ -79,13 +79,15 @@ void draw_inside_filter(lab::Lab& lab, UiState& ui) {
     }
     matrix_table("q", f.Q_T(), t_names, t_names, "%.2e");
     record_item(ui, "Q table");
+    char buf[128];
     if (fs.observable_update && f.projected_last_update())
-      ImGui::TextDisabled("The last update learnt nothing along %d unresolved T/dT split%s.", f.projected_directions(),
-                          f.projected_directions() == 1 ? "" : "s");
+      std::snprintf(buf, sizeof buf, "The last update learnt nothing along %d unresolved T/dT split%s.",
+                    f.projected_directions(), f.projected_directions() == 1 ? "" : "s");
     else if (fs.observable_update)
-      ImGui::TextDisabled("The last update was unconstrained (first reading, or every split resolved).");
+      std::snprintf(buf, sizeof buf, "The last update was unconstrained (first reading, or every split resolved).");
     else
-      ImGui::TextDisabled("Every update learns along every direction (observable update off).");
+      std::snprintf(buf, sizeof buf, "Every update learns along every direction (observable update off).");
+    wrapped_coloured(ImGui::GetColorU32(ImGuiCol_TextDisabled), buf);
   }
   if (ImGui::CollapsingHeader("P (covariance)", ImGuiTreeNodeFlags_DefaultOpen)) {
     ImGui::Checkbox("as correlation", &ui.p_as_correlation);
