@@ -103,7 +103,8 @@ async function cssRect(page, label) {
 }
 // Scrolls the controls panel with the mouse wheel until the widget is fully inside its
 // scrolling region (the app reports it as "settings panel"; above it the run controls
-// would take the click).
+// would take the click). Each turn of the wheel is as long as the way left (a wheel pixel
+// scrolls ImGui by a little under one), so a widget far down takes a few frames, not dozens.
 async function scrollTo(page, label) {
   const vh = page.viewportSize().height;
   for (let i = 0; i < 60; ++i) {
@@ -112,7 +113,8 @@ async function scrollTo(page, label) {
     const lo = Math.max(40, s ? s.y0 - 1 : 0), hi = Math.min(vh - 30, s ? s.y1 + 1 : vh);  // status bar: last 30 px
     if (r.y0 > lo && r.y1 < hi) return r;
     await page.mouse.move(120, vh / 2);
-    await page.mouse.wheel(0, r.y1 >= hi ? 120 : -120);
+    const way = r.y1 >= hi ? r.y1 - hi : lo - r.y0;
+    await page.mouse.wheel(0, (r.y1 >= hi ? 1 : -1) * Math.min(1200, Math.max(120, way)));
     await frames(page);
   }
   throw new Failure(`could not scroll "${label}" into view`);
@@ -318,6 +320,7 @@ const tests = {
     const { page, errors } = await open(browser, url);
     await firstFrame(page);
     await until(page, (x) => x.frames > 3, "frames");
+    await scrollTo(page, "Download JSON");  // the download's wait starts once the button is in view
     const [download] = await Promise.all([page.waitForEvent("download", { timeout: 10000 }), click(page, "Download JSON")]);
     const text = fs.readFileSync(await download.path(), "utf8");
     const saved = JSON.parse(text);
