@@ -101,14 +101,20 @@ async function cssRect(page, label) {
   const k = await page.evaluate(() => document.getElementById("canvas").width / document.getElementById("canvas").clientWidth);
   return { x0: r[0] / k, y0: r[1] / k, x1: r[2] / k, y1: r[3] / k, cx: (r[0] + r[2]) / 2 / k, cy: (r[1] + r[3]) / 2 / k };
 }
-// Scrolls the controls panel with the mouse wheel until the widget is fully on screen.
+// Scrolls the controls panel with the mouse wheel until the widget is fully inside its
+// scrolling region (the app reports it as "settings panel"; above it the run controls
+// would take the click). Each turn of the wheel is as long as the way left (a wheel pixel
+// scrolls ImGui by a little under one), so a widget far down takes a few frames, not dozens.
 async function scrollTo(page, label) {
   const vh = page.viewportSize().height;
   for (let i = 0; i < 60; ++i) {
     const r = await cssRect(page, label);
-    if (r.y0 > 40 && r.y1 < vh - 30) return r;  // the status bar is the last 30 px
+    const s = (await state(page)).items["settings panel"] ? await cssRect(page, "settings panel") : null;
+    const lo = Math.max(40, s ? s.y0 - 1 : 0), hi = Math.min(vh - 30, s ? s.y1 + 1 : vh);  // status bar: last 30 px
+    if (r.y0 > lo && r.y1 < hi) return r;
     await page.mouse.move(120, vh / 2);
-    await page.mouse.wheel(0, r.y1 >= vh - 30 ? 120 : -120);
+    const way = r.y1 >= hi ? r.y1 - hi : lo - r.y0;
+    await page.mouse.wheel(0, (r.y1 >= hi ? 1 : -1) * Math.min(1200, Math.max(120, way)));
     await frames(page);
   }
   throw new Failure(`could not scroll "${label}" into view`);
@@ -182,6 +188,10 @@ const tests = {
     check(s1.playing && s1.t_s > s0.t_s + 0.5, `the default preset is running: t ${s0.t_s} then ${s1.t_s}`);
     check(s1.preset === DEFAULT_PRESET, `the default preset ${DEFAULT_PRESET} is loaded (got "${s1.preset}")`);
     check(s1.history_size > 50, `the plots have history (${s1.history_size} points)`);
+    check(s1.nees > 0 && s1.nis > 0 && s1.history_last.nis_mean > 0,
+          `the consistency figures are reported (NEES ${s1.nees}, NIS ${s1.nis}, NIS mean ${s1.history_last.nis_mean})`);
+    check(s1.plots["NEES"] && s1.plots["NIS"] && s1.plots["NEES"][1] > s1.plots["NEES"][0],
+          `the NEES and NIS plots are drawn (ranges ${JSON.stringify([s1.plots["NEES"], s1.plots["NIS"]])})`);
     const loadingShown = await page.evaluate(() => getComputedStyle(document.getElementById("loading")).display !== "none");
     check(!loadingShown, "the loading indicator is hidden after the first frame");
     const shot = path.join(artifactDir, "magcone-web.png");
@@ -310,6 +320,7 @@ const tests = {
     const { page, errors } = await open(browser, url);
     await firstFrame(page);
     await until(page, (x) => x.frames > 3, "frames");
+    await scrollTo(page, "Download JSON");  // the download's wait starts once the button is in view
     const [download] = await Promise.all([page.waitForEvent("download", { timeout: 10000 }), click(page, "Download JSON")]);
     const text = fs.readFileSync(await download.path(), "utf8");
     const saved = JSON.parse(text);
@@ -347,6 +358,7 @@ const tests = {
     const later = await until(page, (x) => x.history_size > s.history_size + 50, "the plots to fill");
     check(later.items["Back to the simulation"], "the replay's controls are shown");
     check(!later.items["hard iron x"], "the scenario's settings are hidden while replaying");
+    check(later.nees === null && later.nis > 0 && later.plots["NIS"], `a replay has a NIS (${later.nis}) and no NEES (${later.nees})`);
     await page.screenshot({ path: path.join(artifactDir, "magcone-web-recording.png") });
     await page.setInputFiles("#recording-picker", { name: "notes.csv", mimeType: "text/csv", buffer: Buffer.from("hello,world\n1,2\n") });
     const bad = await until(page, (x) => x.message_is_error, "the bad file's message");
