@@ -63,6 +63,13 @@ gtest_discover_tests(magcone-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 add_subdirectory(wmm)
 
+# scripts/deb-src-entry (scripts/deps) on made-up apt configurations.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME scripts.deb_src_entry
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_deb_src_entry.py
+                 ${PROJECT_SOURCE_DIR}/scripts/deb-src-entry)
+set_tests_properties(scripts.deb_src_entry PROPERTIES LABELS scripts)
+
 # The method on the shared real recordings (skipped, with a message, when they are absent).
 add_executable(magcone-data-tests data/test_real_data.cpp)
 target_link_libraries(magcone-data-tests PRIVATE magcone_io GTest::gtest GTest::gtest_main)
