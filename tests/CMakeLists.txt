@@ -24,7 +24,8 @@ if(EMSCRIPTEN)
                        PROPERTIES LABELS wasm TIMEOUT 600)
 
   # Native against Wasm, with the native build of the same tree (scripts/test builds it
-  # first): the same numbers, and the CLI's run time ratio (a benchmark target).
+  # first): the same numbers, and the CLI's speed ratio (a speed target: label bench, run by
+  # scripts/bench; scripts/test runs only its smoke run, which asserts no time).
   set(MAGCONE_NATIVE_CLI "${PROJECT_SOURCE_DIR}/build/release/app/magcone-cli" CACHE FILEPATH
       "Native magcone-cli to compare the Wasm build with")
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
@@ -33,8 +34,13 @@ if(EMSCRIPTEN)
                    ${MAGCONE_NATIVE_CLI} $<TARGET_FILE:magcone-cli> ${MAGCONE_ASSETS_DIR}/scenarios 2e-4)
   set_tests_properties(wasm.native_agreement PROPERTIES LABELS wasm TIMEOUT 300)
   add_test(NAME bench.wasm_cli_ratio
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/web/cli_speed_ratio.sh ${MAGCONE_NATIVE_CLI} $<TARGET_FILE:magcone-cli> 2.0)
-  set_tests_properties(bench.wasm_cli_ratio PROPERTIES LABELS bench RUN_SERIAL TRUE TIMEOUT 300)
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/cli_speed_ratio.py
+                   ${MAGCONE_NATIVE_CLI} $<TARGET_FILE:magcone-cli> 2.0)
+  set_tests_properties(bench.wasm_cli_ratio PROPERTIES LABELS bench RUN_SERIAL TRUE TIMEOUT 600)
+  add_test(NAME smoke.wasm_cli_ratio
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/cli_speed_ratio.py
+                   ${MAGCONE_NATIVE_CLI} $<TARGET_FILE:magcone-cli> - 100 1)
+  set_tests_properties(smoke.wasm_cli_ratio PROPERTIES LABELS smoke TIMEOUT 120)
 
   # The page in headless chromium (web/tests/browser_test.mjs), screenshots in artifacts/.
   set(MAGCONE_NPM_DIR "${PROJECT_SOURCE_DIR}/build/_deps/npm/node_modules" CACHE PATH "npm packages (scripts/deps)")
@@ -92,15 +98,20 @@ if(MAGCONE_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_executable(magcone-bench bench/bench_main.cpp)
   target_link_libraries(magcone-bench PRIVATE magcone_core benchmark::benchmark)
-  # The speed target is checked here, in the benchmark target, not in timed unit tests.
-  # Only meaningful for optimised builds.
+  # The speed targets are checked here (label bench, run by scripts/bench), not in timed
+  # unit tests, and only for optimised builds. scripts/test excludes the label and runs the
+  # smoke test instead: every benchmark once, briefly, printing its numbers, asserting none.
   if(CMAKE_BUILD_TYPE STREQUAL "Release")
     add_test(NAME bench.pipeline_target
-             COMMAND magcone-bench --check --benchmark_filter=BM_Pipeline --benchmark_min_time=0.5)
+             COMMAND magcone-bench --check --benchmark_filter=BM_Pipeline --benchmark_min_time=0.2
+                     --benchmark_repetitions=5)
     add_test(NAME bench.replay_target
-             COMMAND magcone-bench --check --benchmark_filter=BM_Replay --benchmark_min_time=0.5)
+             COMMAND magcone-bench --check --benchmark_filter=BM_Replay --benchmark_min_time=0.2
+                     --benchmark_repetitions=5)
     set_tests_properties(bench.pipeline_target bench.replay_target PROPERTIES LABELS bench RUN_SERIAL TRUE)
   endif()
+  add_test(NAME smoke.bench COMMAND magcone-bench --benchmark_min_time=0.01)
+  set_tests_properties(smoke.bench PROPERTIES LABELS smoke)
 endif()
 
 # The app: the Lab state layer without pixels, and the real ImGui panels driven by synthetic
@@ -182,10 +193,18 @@ if(TARGET magcone)
   endif()
 
   # Frame-time target (issue 3): 60 s of 100 Hz history in every plot, 1280x720, mean CPU
-  # time of the app's thread per frame under 8 ms (Xvfb, llvmpipe). Release builds only.
+  # time of the app's thread per frame under 8 ms (Xvfb, llvmpipe), the fastest of three
+  # runs. Release builds only; label bench (scripts/bench). The smoke run asserts no time.
   if(CMAKE_BUILD_TYPE STREQUAL "Release")
     add_test(NAME bench.frame_time_target
-             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/frame_time_check.sh ${app} 8.0)
-    set_tests_properties(bench.frame_time_target PROPERTIES LABELS bench RUN_SERIAL TRUE TIMEOUT 120)
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/frame_time_check.sh ${app} 8.0 3)
+    set_tests_properties(bench.frame_time_target PROPERTIES LABELS bench RUN_SERIAL TRUE TIMEOUT 300
+                         RESOURCE_LOCK xvfb)
+  endif()
+  add_test(NAME smoke.frame_time COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/frame_time_check.sh ${app} - 1)
+  set_tests_properties(smoke.frame_time PROPERTIES LABELS smoke RESOURCE_LOCK xvfb TIMEOUT 120
+                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  if(NOT XVFB_RUN)
+    set_tests_properties(smoke.frame_time PROPERTIES DISABLED TRUE)
   endif()
 endif()

@@ -5,11 +5,17 @@
 //                        metrics (samples per second)
 //   BM_Replay            one replay event with every baseline and the scoring (ns per sample)
 // --check: after the run, fail (exit 1) unless each benchmark that ran meets its target.
+// The targets are checked on CPU time (the process's own, not the wall clock: other work
+// on the machine does not count) and on the fastest of the repetitions
+// (--benchmark_repetitions=N): interference only ever adds time, so the minimum is the
+// code's speed and the median shows the spread. Without --check nothing is asserted.
 // Inputs are pre-generated from a tumbling scenario so only the estimator is timed.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <memory>
 #include <unistd.h>
 #include <string>
@@ -124,21 +130,27 @@ void BM_Replay(benchmark::State& state) {
 }
 BENCHMARK(BM_Replay);
 
-// Collects per-item times so --check can compare them with the targets.
+// Collects the CPU time per item of every repetition so --check can compare the fastest
+// with the targets; aggregates (mean, median, ...) are Google Benchmark's own rows.
 class CheckingReporter : public benchmark::ConsoleReporter {
  public:
   CheckingReporter() : ConsoleReporter(isatty(fileno(stdout)) ? OO_ColorTabular : OO_Tabular) {}
-  double pipeline_ns = -1.0, replay_ns = -1.0;
+  std::map<std::string, std::vector<double>> cpu_ns;
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& r : runs) {
-      if (r.iterations == 0) continue;
-      const double ns = r.GetAdjustedRealTime() * 1e9 / benchmark::GetTimeUnitMultiplier(r.time_unit);
-      if (r.benchmark_name() == "BM_Pipeline") pipeline_ns = ns;
-      if (r.benchmark_name() == "BM_Replay") replay_ns = ns;
+      if (r.iterations == 0 || r.run_type != Run::RT_Iteration) continue;
+      cpu_ns[r.run_name.function_name].push_back(r.GetAdjustedCPUTime() * 1e9 /
+                                                 benchmark::GetTimeUnitMultiplier(r.time_unit));
     }
     ConsoleReporter::ReportRuns(runs);
   }
 };
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
 
 }  // namespace
 
@@ -160,15 +172,18 @@ int main(int argc, char** argv) {
   if (check) {
     // Each target is checked when its benchmark ran (--benchmark_filter may pick one).
     bool ok = true, any = false;
-    auto verdict = [&](const char* what, double ns, double target_ns) {
-      if (ns < 0.0) return;
+    auto verdict = [&](const char* what, const char* name, double target_ns) {
+      const auto it = reporter.cpu_ns.find(name);
+      if (it == reporter.cpu_ns.end() || it->second.empty()) return;
       any = true;
-      const bool pass = ns < target_ns;
+      const double best = *std::min_element(it->second.begin(), it->second.end());
+      const bool pass = best < target_ns;
       ok = ok && pass;
-      std::printf("check: %s %.1f ns/sample (target < %.0f ns): %s\n", what, ns, target_ns, pass ? "ok" : "FAILED");
+      std::printf("check: %s: CPU time min %.1f ns/sample, median %.1f ns over %zu repetitions (target < %.0f ns): %s\n",
+                  what, best, median(it->second), it->second.size(), target_ns, pass ? "ok" : "FAILED");
     };
-    verdict("full pipeline", reporter.pipeline_ns, kPipelineTargetNs);
-    verdict("replay with baselines", reporter.replay_ns, kReplayTargetNs);
+    verdict("full pipeline", "BM_Pipeline", kPipelineTargetNs);
+    verdict("replay with baselines", "BM_Replay", kReplayTargetNs);
     if (!any) {
       std::fprintf(stderr, "magcone-bench --check: neither BM_Pipeline nor BM_Replay ran\n");
       return 1;
