@@ -1,6 +1,7 @@
 // Motion profiles: closed-form attitude and body rate for every segment type (motion.hpp).
 #include "magcone/motion.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace magcone {
@@ -56,9 +57,15 @@ MotionProfile::MotionProfile(const MotionSettings& settings) : segments_(setting
 }
 
 int MotionProfile::segment_index(double t_s) const {
-  int k = 0;
-  while (k + 1 < segment_count() && t_s >= starts_s_[k + 1]) ++k;
-  return k;
+  // Time mostly moves forward: the segment found last time, or the next, is checked first
+  // (constant time per step however many segments); anything else is a binary search.
+  const int n = segment_count();
+  const int h = hint_;
+  auto holds = [&](int k) { return (k == 0 || t_s >= starts_s_[k]) && (k + 1 == n || t_s < starts_s_[k + 1]); };
+  if (holds(h)) return h;
+  if (h + 1 < n && holds(h + 1)) return hint_ = h + 1;
+  const auto it = std::upper_bound(starts_s_.begin() + 1, starts_s_.end(), t_s);
+  return hint_ = static_cast<int>(it - starts_s_.begin()) - 1;
 }
 
 MotionState MotionProfile::at(double t_s) const {

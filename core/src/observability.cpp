@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <limits>
+#include <cstdio>
+#include <stdexcept>
 
 namespace magcone {
 
@@ -40,7 +42,15 @@ ObservabilityMonitor::ObservabilityMonitor(const ObservabilitySettings& settings
                                            double mag_rate_hz, double mag_noise_uT, double gyro_noise_rad_s,
                                            double aid_weight)
     : settings_(settings), gyro_dt_s_(gyro_dt_s) {
-  capacity_ = std::max(2, static_cast<int>(std::lround(settings.window_s * mag_rate_hz)));
+  // The ring holds one 3x3 matrix per instant: its size comes from the input, so bound it.
+  const double instants = settings.window_s * mag_rate_hz;
+  if (!(instants <= kMaxObservabilityWindowInstants)) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "observability.window_s: %.4g s of measurements at %.4g Hz is more than the %d instants "
+                  "the window holds", settings.window_s, mag_rate_hz, kMaxObservabilityWindowInstants);
+    throw std::invalid_argument(buf);
+  }
+  capacity_ = std::max(2, static_cast<int>(std::lround(instants)));
   set_noise(mag_noise_uT, gyro_noise_rad_s, aid_weight);
   ring_.resize(capacity_);
   reset();

@@ -196,6 +196,16 @@ Replay::Prepared Replay::prepare(const Recording& rec, const ReplaySettings& in)
   for (const auto& r : rec.mag) tm.push_back(r.t_s);
   p.gyro_dt_s = median_dt(ti);
   p.mag_rate_hz = 1.0 / median_dt(tm);
+  // No sensor samples faster than 100 kHz: such time stamps are in another unit or broken,
+  // and the window's buffers would be sized from them.
+  for (const auto& [what, dt] : {std::pair<const char*, double>{"gyro", p.gyro_dt_s}, {"magnetometer", 1.0 / p.mag_rate_hz}}) {
+    if (!(dt >= 1e-5)) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf, ": %s samples are %.3g s apart (median): faster than 100 kHz, not a sensor's rate "
+                    "(time stamps must be in seconds)", what, dt);
+      throw std::invalid_argument(rec.source + buf);
+    }
+  }
   if (!in.noise_from_rest) p.gyro_noise_rad_s = 0.0;
   return p;
 }

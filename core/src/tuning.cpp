@@ -30,6 +30,33 @@ RTuneResult tune_r_three_sigma(const std::vector<Vec3>& m) {
   return r;
 }
 
+void RTuneAccumulator::add(const Vec3& m) {
+  if (!m.allFinite()) throw std::invalid_argument("tune-r: sample " + std::to_string(n_) + " is not finite");
+  if (n_ == 0) {
+    min_ = max_ = m;
+  } else {
+    min_ = min_.cwiseMin(m);
+    max_ = max_.cwiseMax(m);
+  }
+  ++n_;
+  sum_ += m;
+  const Vec3 d = m - welford_mean_;
+  welford_mean_ += d / static_cast<double>(n_);
+  welford_m2_ += d.cwiseProduct(m - welford_mean_);
+}
+
+RTuneResult RTuneAccumulator::result() const {
+  if (n_ < 2) throw std::invalid_argument("tune-r: need at least 2 magnetometer samples, got " + std::to_string(n_));
+  RTuneResult r;
+  r.samples = n_;
+  r.mean_uT = sum_ / static_cast<double>(n_);
+  r.max_deviation_uT = (max_ - r.mean_uT).cwiseMax(r.mean_uT - min_);
+  r.sample_std_uT = (welford_m2_ / static_cast<double>(n_ - 1)).cwiseSqrt();
+  r.sigma_three_sigma_uT = r.max_deviation_uT / 3.0;
+  r.r_uT = r.sigma_three_sigma_uT.maxCoeff();
+  return r;
+}
+
 QTuneResult tune_q_monte_carlo(const QTuningSettings& s, const GyroSettings& gyro,
                                const EarthFieldSettings& field, Propagation propagation) {
   const double dt = 1.0 / gyro.rate_hz;

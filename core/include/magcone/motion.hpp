@@ -32,7 +32,8 @@ class MotionProfile {
 
   MotionState at(double t_s) const;
 
-  // Index of the segment active at t_s (the last one runs on forever).
+  // Index of the segment active at t_s (the last one runs on forever), in constant time when
+  // t_s is in the segment of the previous call or the next one, else in log(segments).
   int segment_index(double t_s) const;
   double segment_start_s(int index) const { return starts_s_[index]; }
   int segment_count() const { return static_cast<int>(segments_.size()); }
@@ -45,6 +46,7 @@ class MotionProfile {
   std::vector<double> starts_s_;
   std::vector<Mat3> start_C_;
   std::vector<EulerZYX> start_euler_;
+  mutable int hint_ = 0;  // the segment of the last lookup: a cache, not state
 };
 
 }  // namespace magcone

@@ -55,9 +55,13 @@ struct ObservabilityResult {
   std::vector<StateVec> unobservable_directions_aided;
 };
 
+// The most instants a window holds (72 MB of rotations); more is refused.
+constexpr int kMaxObservabilityWindowInstants = 1000000;
+
 class ObservabilityMonitor {
  public:
-  // gyro_dt_s: gyro step; mag_rate_hz: measurement rate (sets N = window_s * mag_rate_hz);
+  // gyro_dt_s: gyro step; mag_rate_hz: measurement rate (sets N = window_s * mag_rate_hz;
+  // std::invalid_argument when N exceeds kMaxObservabilityWindowInstants);
   // mag_noise_uT: sigma_M; gyro_noise_rad_s: per-sample gyro noise (for the spread floor);
   // aid_weight = sigma_M / sigma_B (0 without an aid).
   ObservabilityMonitor(const ObservabilitySettings& settings, double gyro_dt_s, double mag_rate_hz,

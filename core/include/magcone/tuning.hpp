@@ -30,6 +30,23 @@ struct RTuneResult {
 // Throws std::invalid_argument with fewer than 2 samples or non-finite values.
 RTuneResult tune_r_three_sigma(const std::vector<Vec3>& static_mag_uT);
 
+// The same rule on a stream, in constant memory: max |m_k - mean| per axis is
+// max(max_k m - mean, mean - min_k m), so running sums, minima and maxima suffice (the
+// sample standard deviation by Welford's update). For records too long to keep.
+class RTuneAccumulator {
+ public:
+  // Throws std::invalid_argument for a non-finite sample (naming its index).
+  void add(const Vec3& mag_uT);
+  std::size_t samples() const { return n_; }
+  // Throws std::invalid_argument with fewer than 2 samples.
+  RTuneResult result() const;
+
+ private:
+  std::size_t n_ = 0;
+  Vec3 sum_ = Vec3::Zero(), min_ = Vec3::Zero(), max_ = Vec3::Zero();
+  Vec3 welford_mean_ = Vec3::Zero(), welford_m2_ = Vec3::Zero();
+};
+
 struct QTuneResult {
   double q_uT2 = 0.0;          // mean over trajectories of D
   double spread_uT2 = 0.0;     // standard deviation of D over trajectories

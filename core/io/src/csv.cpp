@@ -1,6 +1,8 @@
 // Strict numeric CSV (csv.hpp).
 #include "magcone/io/csv.hpp"
 
+#include "magcone/io/text.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -58,13 +60,8 @@ bool parse_number(std::string_view cell, double& v) {
   }
   return ec == std::errc() && end == cell.data() + cell.size();
 #else
-  char buf[64];
-  if (cell.size() >= sizeof buf) return false;
-  cell.copy(buf, cell.size());
-  buf[cell.size()] = '\0';
-  char* end = nullptr;
-  v = std::strtod(buf, &end);
-  return end != buf && *end == '\0';
+  // strtod would also take hex, inf and nan: the decimal form only, as from_chars reads.
+  return parse_decimal(cell, v);
 #endif
 }
 
@@ -77,7 +74,9 @@ CsvTable parse_csv(const std::string& text, const std::string& source, bool allo
   CsvTable t;
   std::vector<bool> wanted;
   t.source = source;
-  const std::string_view all(text);
+  std::string_view all(text);
+  // A UTF-8 byte order mark (spreadsheets write one) is not part of the first column's name.
+  if (all.substr(0, 3) == "\xEF\xBB\xBF") all.remove_prefix(3);
   t.rows.reserve(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')));
   t.line_of_row.reserve(t.rows.capacity());
   std::size_t pos = 0, line_no = 0;
@@ -96,7 +95,7 @@ CsvTable parse_csv(const std::string& text, const std::string& source, bool allo
       wanted.assign(t.header.size(), columns.empty());
       for (const auto& name : columns) {
         const int c = t.column(name);
-        if (c < 0) throw CsvError(source + ": missing column '" + name + "'");
+        if (c < 0) throw CsvError(source + ": missing column '" + excerpt(name) + "'");
         wanted[static_cast<std::size_t>(c)] = true;
       }
       continue;
@@ -105,15 +104,15 @@ CsvTable parse_csv(const std::string& text, const std::string& source, bool allo
     const std::size_t cells = for_each_cell(line, [&](std::size_t c, std::string_view cell) {
       if (c >= row.size() || !wanted[c]) return;
       auto where = [&] {
-        return source + ":" + std::to_string(line_no) + ": column " + std::to_string(c + 1) + " (" + t.header[c] + ")";
+        return source + ":" + std::to_string(line_no) + ": column " + std::to_string(c + 1) + " (" + excerpt(t.header[c]) + ")";
       };
       if (cell.empty() || cell == "nan" || cell == "NaN" || cell == "NAN") {
         if (!allow_nan) throw CsvError(where() + ": " + (cell.empty() ? "empty value" : "NaN value"));
         return;
       }
       double v = 0.0;
-      if (!parse_number(cell, v)) throw CsvError(where() + ": cannot parse '" + std::string(cell) + "' as a number");
-      if (!std::isfinite(v)) throw CsvError(where() + ": value '" + std::string(cell) + "' is not finite");
+      if (!parse_number(cell, v)) throw CsvError(where() + ": cannot parse '" + excerpt(cell) + "' as a number");
+      if (!std::isfinite(v)) throw CsvError(where() + ": value '" + excerpt(cell) + "' is not finite");
       row[c] = v;
     });
     if (cells != t.header.size())
@@ -128,14 +127,9 @@ CsvTable parse_csv(const std::string& text, const std::string& source, bool allo
 }
 
 CsvTable read_csv(const std::string& path, bool allow_nan, const std::vector<std::string>& columns) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw CsvError(path + ": cannot open file (no such file)");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw CsvError(path + ": cannot open file");
-  // One read into a buffer of the file's size: a stringstream would copy it several times.
-  std::string text(static_cast<std::size_t>(std::filesystem::file_size(path, ec)), '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  if (in.gcount() != static_cast<std::streamsize>(text.size())) throw CsvError(path + ": read error");
+  std::string text;
+  const std::string problem = read_file(path, kMaxCsvFileBytes, text);
+  if (!problem.empty()) throw CsvError(path + ": cannot open file (" + problem + ")");
   return parse_csv(text, path, allow_nan, columns);
 }
 

@@ -1,10 +1,12 @@
 // Recording formats -> the core's convention (recording_io.hpp).
 #include "magcone/io/recording_io.hpp"
 
+#include <cstdio>
 #include <filesystem>
 
 #include "magcone/io/csv.hpp"
 #include "magcone/io/json_settings.hpp"  // format_number
+#include "magcone/io/text.hpp"
 
 namespace magcone::io {
 
@@ -45,17 +47,44 @@ const Mat3& R_ned_enu() {
 
 std::string where(const CsvTable& t, std::size_t row, int col) {
   return t.source + ":" + std::to_string(t.line_of_row[row]) + ": column " + std::to_string(col + 1) + " (" +
-         t.header[static_cast<std::size_t>(col)] + ")";
+         excerpt(t.header[static_cast<std::size_t>(col)]) + ")";
+}
+
+// Physical ranges of the streams, in core units: the largest ranges the sensor settings
+// allow (gyro.range_deg_s, accelerometer.range_m_s2, magnetometer.range_uT) and the replay
+// window's time range. A finite value beyond them is a broken file, not a reading.
+struct Limit {
+  double max_abs;     // core units
+  const char* what;   // for the message
+};
+constexpr Limit kTimeLimit{1e9, "the time stamps' range of +-1e9 s (subtract the start time)"};
+constexpr Limit kGyroLimit{1e5 * kRadPerDeg, "a gyro's range of +-100000 deg/s"};
+constexpr Limit kAccelLimit{2000.0, "an accelerometer's range of +-2000 m/s^2"};
+constexpr Limit kMagLimit{1e5, "a magnetometer's range of +-100000 uT"};
+
+// value is in the file's unit; scale takes it to core units.
+void check_limit(const CsvTable& t, std::size_t row, int col, double value, double scale, const Limit& l) {
+  if (std::isfinite(value) && !(std::abs(value * scale) <= l.max_abs)) {
+    char bound[32];
+    std::snprintf(bound, sizeof bound, "%.6g", l.max_abs / scale);
+    throw RecordingError(where(t, row, col) + ": " + format_number(value) + " is outside " + l.what + " (+-" + bound +
+                         " in this column's unit)");
+  }
+}
+
+void check_limits(const CsvTable& t, std::size_t row, const int cols[3], double scale, const Limit& l) {
+  for (int k = 0; k < 3; ++k) check_limit(t, row, cols[k], t.rows[row][cols[k]], scale, l);
 }
 
 int require_column(const CsvTable& t, const std::string& name) {
   const int c = t.column(name);
-  if (c < 0) throw RecordingError(t.source + ": missing column '" + name + "'");
+  if (c < 0) throw RecordingError(t.source + ": missing column '" + excerpt(name) + "'");
   return c;
 }
 
-// Time stamps must strictly increase.
+// Time stamps must strictly increase, within kTimeLimit.
 void check_time(const CsvTable& t, int col) {
+  for (std::size_t r = 0; r < t.rows.size(); ++r) check_limit(t, r, col, t.rows[r][col], 1.0, kTimeLimit);
   for (std::size_t r = 1; r < t.rows.size(); ++r) {
     const double now = t.rows[r][col], before = t.rows[r - 1][col];
     if (now == before) throw RecordingError(where(t, r, col) + ": duplicate time stamp " + format_number(now));
@@ -114,6 +143,9 @@ Recording load_broad(const std::string& path) {
     check_finite(t, r, c + 1);
     check_finite(t, r, c + 4);
     check_finite(t, r, c + 7);
+    check_limits(t, r, c + 1, 1.0, kGyroLimit);
+    check_limits(t, r, c + 4, 1.0, kAccelLimit);
+    check_limits(t, r, c + 7, 1.0, kMagLimit);
     const double ts = t.rows[r][c[0]];
     rec.imu.push_back({ts, frd_from_z_up(vec(t, r, c + 1, 1.0)), frd_from_z_up(vec(t, r, c + 4, 1.0))});
     rec.mag.push_back({ts, frd_from_z_up(vec(t, r, c + 7, 1.0))});
@@ -133,7 +165,8 @@ Recording load_broad(const std::string& path) {
 }
 
 Recording load_sunsided(const std::string& path) {
-  const fs::path dir = fs::is_directory(path) ? fs::path(path) : fs::path(path).parent_path();
+  std::error_code ec;
+  const fs::path dir = fs::is_directory(path, ec) ? fs::path(path) : fs::path(path).parent_path();
   const std::string imu_path = (dir / "imu_raw.csv").string();
   const std::string mag_path = (dir / "mag_raw.csv").string();
   const CsvTable imu = read(imu_path, false, {"t_s", "acc_x_g", "acc_y_g", "acc_z_g", "gyr_x_deg_s", "gyr_y_deg_s", "gyr_z_deg_s"});
@@ -148,13 +181,17 @@ Recording load_sunsided(const std::string& path) {
   rec.source = dir.string();
   rec.format = "sunsided";
   for (std::size_t r = 0; r < imu.rows.size(); ++r) {
+    check_limits(imu, r, gyr, kRadPerDeg, kGyroLimit);
+    check_limits(imu, r, acc, kStandardGravity_m_s2, kAccelLimit);
     const Vec3 g = vec(imu, r, gyr, kRadPerDeg);
     const Vec3 rate_flu(-g.x(), -g.y(), g.z());
     const Vec3 f_flu = -vec(imu, r, acc, kStandardGravity_m_s2);
     rec.imu.push_back({imu.rows[r][ti], frd_from_z_up(rate_flu), frd_from_z_up(f_flu)});
   }
-  for (std::size_t r = 0; r < mag.rows.size(); ++r)
+  for (std::size_t r = 0; r < mag.rows.size(); ++r) {
+    check_limits(mag, r, mg, 100.0, kMagLimit);
     rec.mag.push_back({mag.rows[r][tm], frd_from_z_up(vec(mag, r, mg, 100.0))});  // 1 gauss = 100 uT
+  }
   return rec;
 }
 
@@ -171,6 +208,9 @@ Recording load_xio(const std::string& path) {
   rec.format = "xio";
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     const double ts = t.rows[r][c[0]];
+    check_limits(t, r, c + 1, kRadPerDeg, kGyroLimit);
+    check_limits(t, r, c + 4, kStandardGravity_m_s2, kAccelLimit);
+    check_limits(t, r, c + 7, 1.0, kMagLimit);
     rec.imu.push_back({ts, frd_from_z_up(vec(t, r, c + 1, kRadPerDeg)), frd_from_z_up(vec(t, r, c + 4, kStandardGravity_m_s2))});
     rec.mag.push_back({ts, frd_from_z_up(vec(t, r, c + 7, 1.0))});
   }
@@ -240,8 +280,15 @@ Recording load_generic(const std::string& path) {
     if (g != a)
       throw RecordingError(where(t, r, g ? acc.cols[0] : gyr.cols[0]) +
                            ": gyro and accelerometer must be given together in a row");
-    if (g) rec.imu.push_back({ts, vec(t, r, gyr.cols, gyr.scale), vec(t, r, acc.cols, acc.scale)});
-    if (group_in_row(t, r, mag)) rec.mag.push_back({ts, vec(t, r, mag.cols, mag.scale)});
+    if (g) {
+      check_limits(t, r, gyr.cols, gyr.scale, kGyroLimit);
+      check_limits(t, r, acc.cols, acc.scale, kAccelLimit);
+      rec.imu.push_back({ts, vec(t, r, gyr.cols, gyr.scale), vec(t, r, acc.cols, acc.scale)});
+    }
+    if (group_in_row(t, r, mag)) {
+      check_limits(t, r, mag.cols, mag.scale, kMagLimit);
+      rec.mag.push_back({ts, vec(t, r, mag.cols, mag.scale)});
+    }
     if (has_q && g) {
       TruthRecord truth;
       truth.t_s = ts;
@@ -263,8 +310,9 @@ Recording load_generic(const std::string& path) {
 }  // namespace
 
 Recording load_recording(const std::string& path, RecordingFormat format, const RecordingLoadOptions& options) {
-  if (!fs::exists(path)) throw RecordingError(path + ": no such file or folder");
-  if (format != RecordingFormat::kSunsided && fs::is_directory(path))
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw RecordingError(path + ": no such file or folder");
+  if (format != RecordingFormat::kSunsided && fs::is_directory(path, ec))
     throw RecordingError(path + ": is a folder; the " + std::string(recording_format_name(format)) + " format is one CSV file");
   Recording rec;
   bool drop_default = false;

@@ -8,22 +8,18 @@
 #include <sstream>
 
 #include "magcone/io/scenario_io.hpp"
+#include "magcone/io/text.hpp"
 #include "report_util.hpp"
 
 namespace magcone::io {
 
 ReplaySettings load_replay_settings(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw SettingsError(path + ": cannot open settings file (no such file)");
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
+  std::string text;
+  const std::string problem = read_file(path, kMaxSettingsFileBytes, text);
+  if (!problem.empty()) throw SettingsError(path + ": cannot open settings file (" + problem + ")");
+  const Json j = parse_json_text(text, path);
   try {
-    return from_json<ReplaySettings>(Json::parse(ss.str()));
-  } catch (const Json::parse_error& e) {
-    throw SettingsError(path + ": malformed JSON (byte " + std::to_string(e.byte) + "): " + e.what());
-  } catch (const Json::out_of_range& e) {
-    throw SettingsError(path + ": a number is out of range (" + std::string(e.what()) + ")");
+    return from_json<ReplaySettings>(j);
   } catch (const SettingsError& e) {
     throw SettingsError(path + ": " + e.what());
   }
@@ -34,7 +30,7 @@ ReplaySettings apply_override(const ReplaySettings& s, const std::string& assign
   try {
     return from_json<ReplaySettings>(root);
   } catch (const SettingsError& e) {
-    throw SettingsError("--set " + assignment + ": " + e.what());
+    throw SettingsError("--set " + excerpt(assignment, 160) + ": " + e.what());
   }
 }
 
@@ -78,7 +74,7 @@ Json replay_summary_to_json(const ReplaySummary& s) {
     bias["rest_gyro_std_deg_s"] = detail::vec_json(g.rest_gyro_std_rad_s * kDegPerRad);
     bias["rest_mag_r_uT"] = g.rest_r_uT;
   }
-  return Json{{"source", s.source},
+  return Json{{"source", utf8_escaped(s.source)},
               {"format", s.format},
               {"t_from_s", s.t_from_s},
               {"t_to_s", s.t_to_s},

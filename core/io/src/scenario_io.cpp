@@ -1,6 +1,7 @@
 // Scenario files, overrides, summary JSON and CSV (scenario_io.hpp).
 #include "magcone/io/scenario_io.hpp"
 
+#include "magcone/io/text.hpp"
 #include "report_util.hpp"
 
 #include <cstdio>
@@ -9,6 +10,7 @@
 #include <functional>
 #include <iterator>
 #include <ostream>
+#include <set>
 #include <sstream>
 
 namespace magcone::io {
@@ -16,14 +18,29 @@ namespace magcone::io {
 namespace {
 
 // Tracks the key path while nlohmann parses, so that a number the parser itself rejects
-// (1e999 overflows to infinity: out_of_range 406) can be reported with its key path.
+// (1e999 overflows to infinity: out_of_range 406) can be reported with its key path, and
+// rejects what nlohmann would accept silently: a key given twice in one object (the last
+// would win) and nesting deeper than any settings tree (its recursive copies would run out
+// of stack long before memory).
 class KeyPathTracker {
  public:
-  bool operator()(int, Json::parse_event_t event, Json& parsed) {
+  explicit KeyPathTracker(std::string source) : source_(std::move(source)) {}
+
+  bool operator()(int depth, Json::parse_event_t event, Json& parsed) {
     switch (event) {
-      case Json::parse_event_t::object_start: stack_.push_back({false, "", 0}); break;
-      case Json::parse_event_t::array_start: stack_.push_back({true, "", 0}); break;
-      case Json::parse_event_t::key: if (!stack_.empty()) stack_.back().key = parsed.get<std::string>(); break;
+      case Json::parse_event_t::object_start:
+      case Json::parse_event_t::array_start:
+        if (depth >= kMaxJsonDepth)
+          throw SettingsError(source_ + ": " + path() + ": nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+        stack_.push_back({event == Json::parse_event_t::array_start, "", 0, {}});
+        break;
+      case Json::parse_event_t::key:
+        if (!stack_.empty()) {
+          Level& l = stack_.back();
+          l.key = parsed.get<std::string>();
+          if (!l.keys.insert(l.key).second) throw SettingsError(source_ + ": " + path() + ": duplicate key (given twice)");
+        }
+        break;
       case Json::parse_event_t::value: element_done(); break;
       case Json::parse_event_t::object_end:
       case Json::parse_event_t::array_end:
@@ -35,7 +52,7 @@ class KeyPathTracker {
   }
   std::string path() const {
     std::string p;
-    for (const Level& l : stack_) p += l.array ? "[" + std::to_string(l.done) + "]" : (p.empty() ? "" : ".") + l.key;
+    for (const Level& l : stack_) p += l.array ? "[" + std::to_string(l.done) + "]" : (p.empty() ? "" : ".") + excerpt(l.key);
     return p.empty() ? "(top level)" : p;
   }
 
@@ -44,25 +61,34 @@ class KeyPathTracker {
     bool array;
     std::string key;
     std::size_t done;  // array elements completed so far = index of the one being parsed
+    std::set<std::string> keys;
   };
   void element_done() {
     if (!stack_.empty() && stack_.back().array) ++stack_.back().done;
   }
+  std::string source_;
   std::vector<Level> stack_;
 };
 
 }  // namespace
 
-Scenario parse_scenario(const std::string& text, const std::string& source) {
-  Json j;
-  KeyPathTracker tracker;
+Json parse_json_text(const std::string& text, const std::string& source) {
+  // nlohmann ends the document at a NUL byte: whatever follows would pass unread.
+  const std::size_t nul = text.find('\0');
+  if (nul != std::string::npos)
+    throw SettingsError(source + ": byte " + std::to_string(nul + 1) + " is a NUL character (JSON text holds none)");
+  KeyPathTracker tracker(source);
   try {
-    j = Json::parse(text, std::ref(tracker));
+    return Json::parse(text, std::ref(tracker));
   } catch (const Json::parse_error& e) {
-    throw SettingsError(source + ": malformed JSON (byte " + std::to_string(e.byte) + "): " + e.what());
+    throw MalformedJsonError(source + ": malformed JSON (byte " + std::to_string(e.byte) + "): " + e.what());
   } catch (const Json::out_of_range& e) {  // 1e999 and the like
-    throw SettingsError(source + ": " + tracker.path() + ": must be finite (" + e.what() + ")");
+    throw NonFiniteJsonError(source + ": " + tracker.path() + ": must be finite (" + e.what() + ")");
   }
+}
+
+Scenario parse_scenario(const std::string& text, const std::string& source) {
+  const Json j = parse_json_text(text, source);
   Scenario s;
   try {
     s = from_json<Scenario>(j);
@@ -79,14 +105,10 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
 }
 
 Scenario load_scenario(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw SettingsError(path + ": cannot open scenario file (no such file)");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SettingsError(path + ": cannot open scenario file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw SettingsError(path + ": read error");
-  return parse_scenario(ss.str(), path);
+  std::string text;
+  const std::string problem = read_file(path, kMaxSettingsFileBytes, text);
+  if (!problem.empty()) throw SettingsError(path + ": cannot open scenario file (" + problem + ")");
+  return parse_scenario(text, path);
 }
 
 std::string scenario_to_string(const Scenario& s) { return to_json(s).dump(2) + "\n"; }
@@ -119,7 +141,8 @@ std::vector<PathToken> split_path(const std::string& path) {
       if (close == std::string::npos) throw SettingsError("--set " + path + ": missing ']'");
       const std::string digits = path.substr(i + 1, close - i - 1);
       if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos)
-        throw SettingsError("--set " + path + ": bad index [" + digits + "]");
+        throw SettingsError("--set " + excerpt(path, 160) + ": bad index [" + excerpt(digits) + "]");
+      if (digits.size() > 9) throw SettingsError("--set " + excerpt(path, 160) + ": index [" + excerpt(digits) + "] is too large");
       out.push_back({"", std::stol(digits)});
       i = close + 1;
       continue;
@@ -135,37 +158,38 @@ std::vector<PathToken> split_path(const std::string& path) {
 
 Json apply_override_json(Json root, const std::string& assignment) {
   const std::size_t eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0) throw SettingsError("--set " + assignment + ": expected key.path=value");
+  if (eq == std::string::npos || eq == 0) throw SettingsError("--set " + excerpt(assignment, 160) + ": expected key.path=value");
   const std::string path = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
+  if (!valid_utf8(assignment)) throw SettingsError("--set " + excerpt(assignment, 160) + ": not valid UTF-8 text");
   Json value;
+  const std::string source = "--set " + excerpt(assignment, 160);
   try {
-    value = Json::parse(text);
-  } catch (const Json::parse_error&) {
+    value = parse_json_text(text, source);
+  } catch (const MalformedJsonError&) {
     value = text;  // a bare word such as first_order
-  } catch (const Json::out_of_range& e) {  // 1e999 and the like
-    throw SettingsError("--set " + assignment + ": " + path + ": must be finite (" + e.what() + ")");
+  } catch (const NonFiniteJsonError&) {
+    throw SettingsError(source + ": " + excerpt(path) + ": must be finite");
   }
   Json* node = &root;
   std::string walked;
   const auto tokens = split_path(path);
-  if (tokens.empty()) throw SettingsError("--set " + assignment + ": empty key");
+  if (tokens.empty()) throw SettingsError("--set " + excerpt(assignment, 160) + ": empty key");
   Json* parent = nullptr;
   for (std::size_t t = 0; t < tokens.size(); ++t) {
     const PathToken& tok = tokens[t];
     parent = node;
-    const bool last = t + 1 == tokens.size();
     if (tok.index >= 0) {
       walked += "[" + std::to_string(tok.index) + "]";
-      if (!node->is_array()) throw SettingsError("--set " + path + ": " + walked + " is not an array");
+      if (!node->is_array()) throw SettingsError("--set " + excerpt(path, 160) + ": " + excerpt(walked) + " is not an array");
       if (tok.index >= static_cast<long>(node->size()))
-        throw SettingsError("--set " + path + ": index " + walked + " out of range (size " + std::to_string(node->size()) + ")");
+        throw SettingsError("--set " + excerpt(path, 160) + ": index " + excerpt(walked) + " out of range (size " +
+                            std::to_string(node->size()) + ")");
       node = &(*node)[static_cast<std::size_t>(tok.index)];
     } else {
       walked += (walked.empty() ? "" : ".") + tok.key;
-      if (!node->is_object()) throw SettingsError("--set " + path + ": " + walked + " is not an object");
-      if (!last && !node->contains(tok.key)) throw SettingsError("--set " + path + ": unknown key " + walked);
-      if (last && !node->contains(tok.key)) throw SettingsError("--set " + path + ": unknown key " + walked);
+      if (!node->is_object()) throw SettingsError("--set " + excerpt(path, 160) + ": " + excerpt(walked) + " is not an object");
+      if (!node->contains(tok.key)) throw SettingsError("--set " + excerpt(path, 160) + ": unknown key " + excerpt(walked));
       node = &(*node)[tok.key];
     }
   }
@@ -192,7 +216,7 @@ Scenario apply_override(const Scenario& s, const std::string& assignment) {
     if (!problems.empty()) throw SettingsError(problems.front());
     return out;
   } catch (const SettingsError& e) {
-    throw SettingsError("--set " + assignment + ": " + e.what());
+    throw SettingsError("--set " + excerpt(assignment, 160) + ": " + e.what());
   }
 }
 

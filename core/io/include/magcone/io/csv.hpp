@@ -1,6 +1,8 @@
 // Small strict CSV reader for numeric tables with a header row: every problem (missing
 // file, empty file, ragged row, unparseable or non-finite number) is a CsvError naming the
-// file, the line and the column.
+// file, the line and the column, quoting at most the start of a long cell. Numbers are
+// decimal (text.hpp); a UTF-8 byte order mark before the header is skipped. read_csv reads
+// a file or a pipe (/dev/stdin) of at most kMaxCsvFileBytes.
 #pragma once
 
 #include <stdexcept>
@@ -8,6 +10,9 @@
 #include <vector>
 
 namespace magcone::io {
+
+// The largest recording read (the BROAD trials are 8 MB; the rows take up to 4 times the text).
+constexpr std::size_t kMaxCsvFileBytes = std::size_t{256} << 20;
 
 class CsvError : public std::runtime_error {
  public:

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "magcone/io/text.hpp"
 #include "magcone/settings.hpp"
 
 namespace magcone::io {
@@ -83,9 +84,11 @@ class JsonReader {
   void field(const char* name, int& v, const Meta& m) {
     if (const Json* x = take(name)) {
       if (!x->is_number_integer()) fail(name, "must be an integer");
-      const auto i = x->get<long long>();
-      check_range(static_cast<double>(i), name, m);
-      v = static_cast<int>(i);
+      // An unsigned value above INT64_MAX must not be read as a signed one (2^64 - 1 is not -1).
+      const double d = x->is_number_unsigned() ? static_cast<double>(x->get<std::uint64_t>())
+                                               : static_cast<double>(x->get<std::int64_t>());
+      check_range(d, name, m);
+      v = static_cast<int>(d);
     }
   }
   void field(const char* name, std::uint64_t& v, const Meta& m) {
@@ -107,6 +110,7 @@ class JsonReader {
     if (const Json* x = take(name)) {
       if (!x->is_string()) fail(name, "must be a string");
       v = x->get<std::string>();
+      if (!valid_utf8(v)) fail(name, "is not valid UTF-8 text");
     }
   }
   void field(const char* name, Vec3& v, const Meta& m) {

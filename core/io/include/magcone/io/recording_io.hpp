@@ -17,8 +17,10 @@
 //             asynchronous streams.
 // Held magnetometer values (a reading identical to the previous one) are not new samples;
 // they are dropped for xio and broad (their magnetometers are slower than the rows) and
-// kept for sunsided and generic unless asked. Every problem is a RecordingError naming the
-// file, the line and the column.
+// kept for sunsided and generic unless asked. Every value must lie in its physical range
+// (time stamps within +-1e9 s, gyro 100000 deg/s, accelerometer 2000 m/s^2, magnetometer
+// 100000 uT: the largest ranges the sensor settings allow). Every problem is a
+// RecordingError naming the file, the line and the column. A CSV may be a pipe (/dev/stdin).
 #pragma once
 
 #include <optional>
