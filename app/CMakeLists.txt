@@ -1,6 +1,9 @@
 if(MAGCONE_BUILD_CLI)
+  if(NOT EMSCRIPTEN)
+    find_package(CLI11 2.1 CONFIG REQUIRED)  # libcli11-dev (the Wasm build: web/cmake/wasm_deps.cmake)
+  endif()
   add_executable(magcone-cli cli/main.cpp)
-  target_link_libraries(magcone-cli PRIVATE magcone_io)
+  target_link_libraries(magcone-cli PRIVATE magcone_io CLI11::CLI11)
   target_compile_definitions(magcone-cli PRIVATE
     MAGCONE_ASSETS_DIR="${MAGCONE_ASSETS_DIR}" MAGCONE_VERSION="${PROJECT_VERSION}")
   if(EMSCRIPTEN)

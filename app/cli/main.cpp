@@ -1,6 +1,9 @@
 // magcone-cli: the headless front end over the core's stepping API (run, tune-q, tune-r,
-// settings, presets). Exit codes: 0 success, 1 bad input (scenario, CSV, values), 2 bad
-// command line, 3 output file could not be written.
+// replay, wmm, settings, presets). The command line is parsed by CLI11 (Debian's
+// libcli11-dev): every option taking a value takes it as "--option VALUE" or
+// "--option=VALUE". Values are read as text and checked here (decimal numbers only, the
+// settings' ranges), so that every message names the flag. Exit codes: 0 success, 1 bad
+// input (scenario, CSV, values), 2 bad command line, 3 output file could not be written.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -8,19 +11,24 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
-#include <map>
 #include <optional>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "magcone/io/csv.hpp"
 #include "magcone/io/recording_io.hpp"
 #include "magcone/io/replay_io.hpp"
 #include "magcone/io/scenario_io.hpp"
-#include "magcone/settings_table.hpp"
+#include "magcone/io/text.hpp"
+#include "magcone/io/wmm_query.hpp"
 #include "magcone/replay.hpp"
+#include "magcone/settings_table.hpp"
 #include "magcone/simulation.hpp"
 #include "magcone/tuning.hpp"
 #include "magcone/wmm.hpp"
@@ -35,58 +43,50 @@ constexpr int kExitInput = 1;
 constexpr int kExitUsage = 2;
 constexpr int kExitOutput = 3;
 
+// The most filter steps one command runs (about 100 s at a million steps per second): a
+// scenario or tuning asking for more is refused up front instead of running for hours.
+constexpr double kMaxSteps = 1e8;
+// Runs of at least this many steps report their progress on stderr (unless --quiet).
+constexpr double kProgressMinSteps = 1e6;
+// The physical range of a magnetometer reading (the settings' largest magnetometer.range_uT).
+constexpr double kMaxMag_uT = 1e5;
+
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 struct OutputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
-const char* kHelp = R"(magcone-cli: headless runs of the magcone estimator (hard-iron Kalman filter)
-
-usage:
+const char* kSynopsis = R"(usage:
   magcone-cli run (SCENARIO.json | --preset NAME) [--set KEY=VALUE ...]
                   [--csv OUT.csv] [--csv-every N] [--summary OUT.json] [--quiet]
-      Runs the scenario to its end. Prints a short report; --summary writes the summary
-      JSON ("-" for stdout), --csv the time series (every N-th sample, default 1).
   magcone-cli tune-q [SCENARIO.json | --preset NAME] [--set KEY=VALUE ...]
-      Q by the paper's Fig. 3 Monte Carlo, with the scenario's gyro, field, propagation
-      and "tuning" settings (tuning.trajectories, tuning.duration_s, tuning.seed, ...).
-      Prints JSON: q_uT2 (D_pred), its spread over trajectories, min, max.
   magcone-cli tune-r --csv STATIC.csv [--columns X,Y,Z] [--scale S]
-  magcone-cli tune-r (SCENARIO.json | --preset NAME) [--set KEY=VALUE ...] [--duration S]
-      R by the three-sigma rule from a static magnetometer record: a CSV with a header
-      (columns mag_x_uT, mag_y_uT, mag_z_uT by default; --columns picks others, --scale
-      multiplies them into uT, e.g. 100 for gauss), or a static record simulated from the
-      scenario's magnetometer (its motion is replaced by rest). Prints JSON.
+  magcone-cli tune-r (SCENARIO.json | --preset NAME) [--set KEY=VALUE ...] [--duration S] [--quiet]
   magcone-cli replay PATH --format broad|sunsided|xio|generic [--t-from S] [--t-to S]
                   [--settle S] [--gyro-bias none|detect|FROM:TO|X,Y,Z] [--field-aid]
                   [--settings REPLAY.json] [--set KEY=VALUE ...] [--keep-held-mag|--drop-held-mag]
                   [--summary OUT.json] [--csv OUT.csv] [--csv-every N] [--quiet]
-      Replays a recording through the same filter (propagate on every gyro sample,
-      update on every new magnetometer sample), beside the baselines (uncompensated,
-      sphere fit, ellipsoid fit, complementary filter). With ground truth (broad, generic
-      with q_*) it scores heading and inclination errors over [t-from + settle, t-to].
-      --gyro-bias: removal from a detected rest period (default), a given period FROM:TO
-      (s), a value X,Y,Z (deg/s, core body axes) or none. --set keys are those of
-      `magcone-cli replay-settings` (e.g. earth_field.magnitude_uT=44, filter.field_aid.enabled=true).
-      Formats: see README ("Recordings").
   magcone-cli replay-settings [--markdown]
-      The default replay settings as JSON (a template for --settings), or with --markdown
-      every key with unit, default, range and meaning.
   magcone-cli wmm --lat DEG --lon DEG [--alt-m M] [--year Y | --date YYYY-MM-DD]
-      The WMM2025 field at a place and date (default date 2026-07-01, altitude 0):
-      magnitude, inclination, declination and the NED vector, as JSON. A scenario uses it
-      with earth_field.source=wmm and earth_field.latitude_deg etc.
   magcone-cli settings [--markdown]
-      Every scenario key with unit, default, range and meaning.
   magcone-cli presets
-      The preset scenarios with their descriptions.
-  magcone-cli --help | help      This text.   magcone-cli --version
+  magcone-cli --help | help | COMMAND --help        magcone-cli --version
+)";
 
-  --set KEY=VALUE   override one scenario key, e.g. --set filter.field_aid.enabled=true,
-                    --set magnetometer.hard_iron_uT=[0,0,30], --set motion.segments[0].rate_deg_s=45
+const char* kFooter = R"(
+Every option taking a value also takes the form --option=VALUE (e.g. --gyro-bias=-4.5,0.05,-1.1).
+Numbers are decimal (1, -2.5, 3e-4; no hex, inf or nan).
+  --set KEY=VALUE   override one setting (repeatable, applied in order), e.g.
+                    --set filter.field_aid.enabled=true, --set magnetometer.hard_iron_uT=[0,0,30],
+                    --set motion.segments[0].rate_deg_s=45 (keys: magcone-cli settings / replay-settings)
   --preset NAME     a scenario from the presets folder (MAGCONE_ASSETS or the built-in path)
+A run, tune-q or tune-r does at most 1e8 filter steps; runs of 1e6 steps or more show
+their progress on stderr unless --quiet.
 
 exit codes: 0 ok, 1 bad input (scenario, CSV, values), 2 bad command line, 3 cannot write output
 )";
@@ -98,76 +98,65 @@ fs::path assets_dir() {
 
 fs::path preset_path(const std::string& name) {
   const fs::path p = assets_dir() / "scenarios" / (name + ".json");
-  if (!fs::exists(p)) {
-    std::string names;
-    std::error_code ec;
+  std::error_code ec;
+  if (name.empty() || name.find('/') != std::string::npos || !fs::is_regular_file(p, ec)) {
+    std::vector<std::string> names;
     for (const auto& e : fs::directory_iterator(assets_dir() / "scenarios", ec))
-      if (e.path().extension() == ".json") names += " " + e.path().stem().string();
-    throw UsageError("unknown preset '" + name + "' (presets:" + names + ")");
+      if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
+    std::sort(names.begin(), names.end());
+    std::string list;
+    for (const auto& n : names) list += " " + n;
+    throw UsageError("unknown preset '" + io::excerpt(name) + "' (presets:" + list + ")");
   }
   return p;
 }
 
-// Parsed command line: positional arguments and options (repeatable --set).
-struct Args {
-  std::vector<std::string> positional;
-  std::map<std::string, std::string> options;
-  std::vector<std::string> sets;
-  bool has(const std::string& k) const { return options.count(k) != 0; }
-  std::string get(const std::string& k) const { return options.at(k); }
-};
-
-Args parse_args(int argc, char** argv, int first, const std::vector<std::string>& valued,
-                const std::vector<std::string>& flags) {
-  Args a;
-  for (int i = first; i < argc; ++i) {
-    const std::string s = argv[i];
-    if (s == "--set") {
-      if (i + 1 >= argc) throw UsageError("--set needs KEY=VALUE");
-      a.sets.push_back(argv[++i]);
-    } else if (std::find(valued.begin(), valued.end(), s) != valued.end()) {
-      if (i + 1 >= argc) throw UsageError(s + " needs a value");
-      a.options[s] = argv[++i];
-    } else if (std::find(flags.begin(), flags.end(), s) != flags.end()) {
-      a.options[s] = "1";
-    } else if (s.size() > 1 && s[0] == '-') {
-      throw UsageError("unknown option " + s);
-    } else {
-      a.positional.push_back(s);
-    }
-  }
-  return a;
-}
+// ---------------------------------------------------------------------------------------
+// Values of options, read as text and checked here.
 
 double parse_double(const std::string& flag, const std::string& text) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (end == text.c_str() || *end != '\0' || !std::isfinite(v)) throw UsageError(flag + ": '" + text + "' is not a finite number");
+  double v = 0.0;
+  if (!io::parse_decimal(text, v) || !std::isfinite(v))
+    throw UsageError(flag + ": '" + io::excerpt(text) + "' is not a finite decimal number");
   return v;
 }
 
 long parse_long(const std::string& flag, const std::string& text, long min) {
-  char* end = nullptr;
-  const long v = std::strtol(text.c_str(), &end, 10);
-  if (end == text.c_str() || *end != '\0' || v < min)
-    throw UsageError(flag + ": '" + text + "' must be an integer >= " + std::to_string(min));
-  return v;
+  double v = 0.0;
+  const bool integer = !text.empty() && text.find_first_not_of("+0123456789") == std::string::npos &&
+                       text.find('+', 1) == std::string::npos && io::parse_decimal(text, v);
+  if (!integer || v < min || v > 1e15)
+    throw UsageError(flag + ": '" + io::excerpt(text) + "' must be an integer >= " + std::to_string(min));
+  return static_cast<long>(v);
 }
 
-// Scenario from a positional file or --preset, with --set overrides applied in order.
-std::optional<Scenario> scenario_from(const Args& a, bool required) {
-  if (a.positional.size() > 1) throw UsageError("expected one scenario file, got " + std::to_string(a.positional.size()));
-  if (!a.positional.empty() && a.has("--preset")) throw UsageError("give a scenario file or --preset, not both");
-  std::optional<Scenario> s;
-  if (!a.positional.empty()) s = io::load_scenario(a.positional[0]);
-  if (a.has("--preset")) s = io::load_scenario(preset_path(a.get("--preset")).string());
-  if (!s) {
-    if (required) throw UsageError("no scenario: give SCENARIO.json or --preset NAME");
-    if (!a.sets.empty()) s = Scenario{};
+std::vector<double> parse_list(const std::string& flag, const std::string& text, char sep) {
+  std::vector<double> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t end = text.find(sep, start);
+    out.push_back(parse_double(flag, text.substr(start, end == std::string::npos ? std::string::npos : end - start)));
+    if (end == std::string::npos) return out;
+    start = end + 1;
   }
-  for (const auto& set : a.sets) s = io::apply_override(*s, set);
-  return s;
 }
+
+// One key of a settings struct set from a flag's value, through the same JSON reader that
+// checks --set and settings files (type and range), the message naming the flag.
+template <class S>
+S set_from_flag(const S& settings, const std::string& flag, const std::string& key, const Json& value) {
+  try {
+    return io::from_json<S>(io::apply_override_json(io::to_json(settings), key + "=" + value.dump()));
+  } catch (const io::SettingsError& e) {
+    throw UsageError(flag + ": " + e.what());
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// Output.
+
+// Never throws on bad UTF-8 (every string is checked or escaped before it gets here).
+std::string dump(const Json& j) { return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n"; }
 
 void write_text(const std::string& path, const std::string& text) {
   if (path == "-") {
@@ -180,75 +169,186 @@ void write_text(const std::string& path, const std::string& text) {
   if (!out) throw OutputError(path + ": write error");
 }
 
-int cmd_run(int argc, char** argv) {
-  const Args a = parse_args(argc, argv, 2, {"--preset", "--csv", "--csv-every", "--summary"}, {"--quiet"});
-  Scenario scenario = *scenario_from(a, true);
-  const long every = a.has("--csv-every") ? parse_long("--csv-every", a.get("--csv-every"), 1) : 1;
+// Progress of a long run on stderr, every 10 %.
+class Progress {
+ public:
+  Progress(std::string what, double total, bool enabled)
+      : what_(std::move(what)), total_(total), enabled_(enabled && total >= kProgressMinSteps),
+        t0_(std::chrono::steady_clock::now()) {}
+  void update(double done) {
+    if (!enabled_) return;
+    const int tenth = static_cast<int>(10.0 * done / total_);
+    if (tenth <= last_ || tenth >= 10) return;
+    last_ = tenth;
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    std::fprintf(stderr, "magcone-cli: %s: %d %% (%.0f of %.0f steps, %.1f s)\n", what_.c_str(), 10 * tenth, done, total_, s);
+  }
 
-  std::ofstream csv;
-  if (a.has("--csv")) {
-    csv.open(a.get("--csv"), std::ios::binary);
-    if (!csv) throw OutputError(a.get("--csv") + ": cannot open for writing");
-    io::write_csv_header(csv);
+ private:
+  std::string what_;
+  double total_;
+  bool enabled_;
+  std::chrono::steady_clock::time_point t0_;
+  int last_ = 0;
+};
+
+// Refuses a command whose work (filter steps) exceeds kMaxSteps, saying which settings set it.
+void check_work(double steps, const std::string& source, const std::string& how) {
+  if (!(steps <= kMaxSteps)) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.3g steps", steps);
+    throw InputError(source + ": " + how + " = " + buf + ", more than the 1e8 a command runs (about 100 s of CPU time)");
   }
-  Simulation sim(scenario);
-  const auto t0 = std::chrono::steady_clock::now();
-  while (sim.step()) {
-    if (csv.is_open() && (sim.snapshot().index % static_cast<std::size_t>(every) == 0 || sim.done()))
-      io::write_csv_row(csv, sim.snapshot(), sim.observability());
-  }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (csv.is_open()) {
-    csv.flush();
-    if (!csv) throw OutputError(a.get("--csv") + ": write error");
-  }
-  const Summary sum = sim.summary();
-  Json j = io::summary_to_json(sum);
-  j["scenario"] = scenario.name;
-  j["wall_time_s"] = wall;
-  if (a.has("--summary")) write_text(a.get("--summary"), j.dump(2) + "\n");
-  if (!a.has("--quiet") && !(a.has("--summary") && a.get("--summary") == "-")) {
-    const auto& o = sum.observability;
-    std::printf("scenario %s: %zu samples in %.3f s (%.0f samples/s)\n", scenario.name.c_str(), sum.samples, wall,
-                sum.samples / std::max(wall, 1e-9));
-    std::printf("heading error, last %.1f s RMS: filter %.3f deg, uncompensated %.3f deg\n", sum.final_window_s,
-                sum.heading_err_final_rms_deg, sum.heading_err_raw_final_rms_deg);
-    std::printf("pitch %.3f deg, roll %.3f deg RMS\n", sum.pitch_err_final_rms_deg, sum.roll_err_final_rms_deg);
-    std::printf("hard iron: true [%.2f %.2f %.2f] uT, estimated [%.2f %.2f %.2f] uT, error %.3f uT\n",
-                sum.hard_iron_true_uT.x(), sum.hard_iron_true_uT.y(), sum.hard_iron_true_uT.z(), sum.hard_iron_est_uT.x(),
-                sum.hard_iron_est_uT.y(), sum.hard_iron_est_uT.z(), sum.hard_iron_err_uT);
-    if (sum.converged)
-      std::printf("converged (heading error < %.2f deg from then on) at %.2f s\n", sum.convergence_threshold_deg,
-                  sum.convergence_time_s);
-    else
-      std::printf("not converged (heading error ends above %.2f deg)\n", sum.convergence_threshold_deg);
-    std::printf("observability (last %d samples): rank %d (%s), with |T|=B aid rank %d\n", o.window_samples, o.rank,
-                case_name(o.observability_case), o.rank_aided);
-  }
-  return 0;
 }
 
-int cmd_tune_q(int argc, char** argv) {
-  const Args a = parse_args(argc, argv, 2, {"--preset"}, {});
-  const Scenario s = scenario_from(a, false).value_or(Scenario{});
-  const QTuneResult q = tune_q_monte_carlo(s.tuning, s.gyro, s.earth_field, s.filter.propagation);
-  Json j{{"q_uT2", q.q_uT2},
-         {"spread_uT2", q.spread_uT2},
-         {"min_uT2", q.min_uT2},
-         {"max_uT2", q.max_uT2},
-         {"mean_error_uT", Json::array({q.mean_error_uT.x(), q.mean_error_uT.y(), q.mean_error_uT.z()})},
-         {"trajectories", s.tuning.trajectories},
-         {"steps", q.steps},
-         {"dt_s", 1.0 / s.gyro.rate_hz},
-         {"propagation", propagation_choices().name_of(s.filter.propagation)},
-         {"current_q_uT2", s.filter.q_uT2}};
-  std::cout << j.dump(2) << "\n";
-  return 0;
+// ---------------------------------------------------------------------------------------
+// The commands. Each adds its options to its CLI11 subcommand and returns what runs it.
+
+struct ScenarioArgs {
+  std::vector<std::string> positional;
+  std::vector<std::string> sets;
+  std::string preset;
+  CLI::Option* preset_opt = nullptr;
+
+  void add(CLI::App* c) {
+    // Up to two are taken so that a second one gets a clear message (not a CLI11 one).
+    c->add_option("SCENARIO.json", positional, "scenario file (or --preset)")->type_name("")->expected(0, 2);
+    preset_opt = c->add_option("--preset", preset, "a preset scenario (magcone-cli presets)")->type_name("NAME");
+    c->add_option("--set", sets, "override one setting: KEY=VALUE (repeatable)")
+        ->type_name("KEY=VALUE")
+        ->type_size(1)
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+        ->allow_extra_args(false);
+  }
+
+  // Where the scenario came from, for messages.
+  std::string source() const {
+    if (!positional.empty()) return positional[0];
+    if (*preset_opt) return "preset " + preset;
+    return "the default scenario";
+  }
+
+  // Scenario from a positional file or --preset, with --set overrides applied in order.
+  std::optional<Scenario> load(bool required) const {
+    if (positional.size() > 1) throw UsageError("expected one scenario file, got " + std::to_string(positional.size()));
+    if (!positional.empty() && *preset_opt) throw UsageError("give a scenario file or --preset, not both");
+    std::optional<Scenario> s;
+    if (!positional.empty()) s = io::load_scenario(positional[0]);
+    if (*preset_opt) s = io::load_scenario(preset_path(preset).string());
+    if (!s) {
+      if (required) throw UsageError("no scenario: give SCENARIO.json or --preset NAME");
+      if (!sets.empty()) s = Scenario{};
+    }
+    for (const auto& set : sets) s = io::apply_override(*s, set);
+    return s;
+  }
+};
+
+double steps_of(const Scenario& s) { return std::floor(s.duration_s * s.gyro.rate_hz + 1e-9) + 1.0; }
+
+std::function<int()> add_run(CLI::App& app) {
+  auto* c = app.add_subcommand("run", "Runs a scenario to its end; prints a short report");
+  struct A {
+    ScenarioArgs scenario;
+    std::string csv, csv_every, summary;
+    bool quiet = false;
+    CLI::Option *csv_opt, *every_opt, *summary_opt;
+  };
+  auto a = std::make_shared<A>();
+  a->scenario.add(c);
+  a->csv_opt = c->add_option("--csv", a->csv, "write the time series")->type_name("OUT.csv");
+  a->every_opt = c->add_option("--csv-every", a->csv_every, "every N-th sample in the CSV (default 1)")->type_name("N");
+  a->summary_opt = c->add_option("--summary", a->summary, "write the summary JSON (- for stdout)")->type_name("OUT.json");
+  c->add_flag("--quiet", a->quiet, "no report, no progress");
+  c->footer("The summary holds heading_err_final_rms_deg, hard_iron_est_uT, observability, convergence_time_s, ...\n"
+            "(README \"CLI\").\n\nexit codes: 0 ok, 1 bad input, 2 bad command line, 3 cannot write output");
+  return [a] {
+    Scenario scenario = *a->scenario.load(true);
+    const long every = *a->every_opt ? parse_long("--csv-every", a->csv_every, 1) : 1;
+    const double total = steps_of(scenario);
+    check_work(total, a->scenario.source(), "duration_s * gyro.rate_hz");
+    const bool summary_to_stdout = *a->summary_opt && a->summary == "-";
+
+    std::ofstream csv;
+    if (*a->csv_opt) {
+      csv.open(a->csv, std::ios::binary);
+      if (!csv) throw OutputError(a->csv + ": cannot open for writing");
+      io::write_csv_header(csv);
+    }
+    Simulation sim(scenario);
+    Progress progress("run", total, !a->quiet);
+    const auto t0 = std::chrono::steady_clock::now();
+    while (sim.step()) {
+      if (csv.is_open() && (sim.snapshot().index % static_cast<std::size_t>(every) == 0 || sim.done()))
+        io::write_csv_row(csv, sim.snapshot(), sim.observability());
+      progress.update(static_cast<double>(sim.samples()));
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (csv.is_open()) {
+      csv.flush();
+      if (!csv) throw OutputError(a->csv + ": write error");
+    }
+    const Summary sum = sim.summary();
+    Json j = io::summary_to_json(sum);
+    j["scenario"] = scenario.name;
+    j["wall_time_s"] = wall;
+    if (*a->summary_opt) write_text(a->summary, dump(j));
+    if (!a->quiet && !summary_to_stdout) {
+      const auto& o = sum.observability;
+      std::printf("scenario %s: %zu samples in %.3f s (%.0f samples/s)\n", scenario.name.c_str(), sum.samples, wall,
+                  sum.samples / std::max(wall, 1e-9));
+      std::printf("heading error, last %.1f s RMS: filter %.3f deg, uncompensated %.3f deg\n", sum.final_window_s,
+                  sum.heading_err_final_rms_deg, sum.heading_err_raw_final_rms_deg);
+      std::printf("pitch %.3f deg, roll %.3f deg RMS\n", sum.pitch_err_final_rms_deg, sum.roll_err_final_rms_deg);
+      std::printf("hard iron: true [%.2f %.2f %.2f] uT, estimated [%.2f %.2f %.2f] uT, error %.3f uT\n",
+                  sum.hard_iron_true_uT.x(), sum.hard_iron_true_uT.y(), sum.hard_iron_true_uT.z(), sum.hard_iron_est_uT.x(),
+                  sum.hard_iron_est_uT.y(), sum.hard_iron_est_uT.z(), sum.hard_iron_err_uT);
+      if (sum.converged)
+        std::printf("converged (heading error < %.2f deg from then on) at %.2f s\n", sum.convergence_threshold_deg,
+                    sum.convergence_time_s);
+      else
+        std::printf("not converged (heading error ends above %.2f deg)\n", sum.convergence_threshold_deg);
+      std::printf("observability (last %d samples): rank %d (%s), with |T|=B aid rank %d\n", o.window_samples, o.rank,
+                  case_name(o.observability_case), o.rank_aided);
+    }
+    return 0;
+  };
+}
+
+std::function<int()> add_tune_q(CLI::App& app) {
+  auto* c = app.add_subcommand("tune-q", "Q by the paper's Fig. 3 Monte Carlo; prints JSON");
+  auto a = std::make_shared<ScenarioArgs>();
+  a->add(c);
+  c->footer("With the scenario's gyro, Earth field (manual or WMM2025), propagation and \"tuning\" settings\n"
+            "(tuning.trajectories, tuning.duration_s, tuning.seed, ...). Prints q_uT2 (D_pred), its spread over\n"
+            "trajectories, min and max.\n\nexit codes: 0 ok, 1 bad input, 2 bad command line");
+  return [a] {
+    const Scenario s = a->load(false).value_or(Scenario{});
+    const double steps_each = std::floor(s.tuning.duration_s * s.gyro.rate_hz);
+    check_work(steps_each * s.tuning.trajectories, a->source(), "tuning.trajectories * tuning.duration_s * gyro.rate_hz");
+    // The field the run would use: WMM2025's at the place and date when earth_field.source is wmm.
+    const EarthFieldSettings field = resolve_earth_field(s.earth_field);
+    const QTuneResult q = tune_q_monte_carlo(s.tuning, s.gyro, field, s.filter.propagation);
+    Json j{{"q_uT2", q.q_uT2},
+           {"spread_uT2", q.spread_uT2},
+           {"min_uT2", q.min_uT2},
+           {"max_uT2", q.max_uT2},
+           {"mean_error_uT", Json::array({q.mean_error_uT.x(), q.mean_error_uT.y(), q.mean_error_uT.z()})},
+           {"trajectories", s.tuning.trajectories},
+           {"steps", q.steps},
+           {"dt_s", 1.0 / s.gyro.rate_hz},
+           {"propagation", propagation_choices().name_of(s.filter.propagation)},
+           {"earth_field_magnitude_uT", field.magnitude_uT},
+           {"current_q_uT2", s.filter.q_uT2}};
+    std::cout << dump(j);
+    return 0;
+  };
 }
 
 Json r_json(const RTuneResult& r, const std::string& source) {
   auto v = [](const Vec3& x) { return Json::array({x.x(), x.y(), x.z()}); };
-  return Json{{"source", source},
+  return Json{{"source", io::utf8_escaped(source)},
               {"samples", r.samples},
               {"r_uT", r.r_uT},
               {"sigma_three_sigma_uT", v(r.sigma_three_sigma_uT)},
@@ -257,264 +357,409 @@ Json r_json(const RTuneResult& r, const std::string& source) {
               {"mean_uT", v(r.mean_uT)}};
 }
 
-int cmd_tune_r(int argc, char** argv) {
-  const Args a = parse_args(argc, argv, 2, {"--preset", "--csv", "--columns", "--scale", "--duration"}, {});
-  std::vector<Vec3> m;
-  std::string source;
-  if (a.has("--csv")) {
-    if (!a.positional.empty() || a.has("--preset") || !a.sets.empty() || a.has("--duration"))
-      throw UsageError("tune-r: --csv takes no scenario, --set or --duration");
-    std::vector<std::string> cols{"mag_x_uT", "mag_y_uT", "mag_z_uT"};
-    if (a.has("--columns")) {
-      cols.clear();
-      std::string list = a.get("--columns"), item;
-      std::stringstream ss(list);
-      while (std::getline(ss, item, ',')) cols.push_back(item);
-      if (cols.size() != 3) throw UsageError("--columns: expected three names X,Y,Z, got '" + list + "'");
-    }
-    const double scale = a.has("--scale") ? parse_double("--scale", a.get("--scale")) : 1.0;
-    const io::CsvTable t = io::read_csv(a.get("--csv"), false, cols);
-    const int idx[3] = {t.column(cols[0]), t.column(cols[1]), t.column(cols[2])};
-    for (const auto& row : t.rows) m.emplace_back(row[idx[0]] * scale, row[idx[1]] * scale, row[idx[2]] * scale);
-    source = a.get("--csv");
-  } else {
-    if (a.has("--columns") || a.has("--scale")) throw UsageError("tune-r: --columns and --scale go with --csv");
-    Scenario s = *scenario_from(a, true);
-    if (a.has("--duration")) {
-      s.duration_s = parse_double("--duration", a.get("--duration"));
-      if (s.duration_s <= 0.0) throw UsageError("--duration must be positive");
-    }
-    MotionSegment rest;
-    rest.type = SegmentType::kStatic;
-    s.motion.segments = {rest};
-    Simulation sim(s);
-    while (sim.step())
-      if (sim.snapshot().sensors.has_mag) m.push_back(sim.snapshot().sensors.mag_body_uT);
-    source = "simulated static record of scenario " + s.name;
-  }
-  Json j = r_json(tune_r_three_sigma(m), source);
-  std::cout << j.dump(2) << "\n";
-  return 0;
-}
-
-std::vector<double> parse_list(const std::string& flag, const std::string& text, char sep) {
-  std::vector<double> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, sep)) out.push_back(parse_double(flag, item));
-  return out;
-}
-
-int cmd_replay(int argc, char** argv) {
-  const Args a = parse_args(argc, argv, 2,
-                            {"--format", "--t-from", "--t-to", "--settle", "--gyro-bias", "--settings", "--summary", "--csv",
-                             "--csv-every"},
-                            {"--field-aid", "--keep-held-mag", "--drop-held-mag", "--quiet"});
-  if (a.positional.size() != 1) throw UsageError("replay needs one recording PATH");
-  if (!a.has("--format")) throw UsageError("replay needs --format broad|sunsided|xio|generic");
-  io::RecordingFormat format;
-  try {
-    format = io::parse_recording_format(a.get("--format"));
-  } catch (const io::RecordingError& e) {
-    throw UsageError(std::string("--format: ") + e.what());
-  }
-  if (a.has("--keep-held-mag") && a.has("--drop-held-mag")) throw UsageError("--keep-held-mag and --drop-held-mag exclude each other");
-  ReplaySettings settings = a.has("--settings") ? io::load_replay_settings(a.get("--settings")) : ReplaySettings{};
-  for (const auto& set : a.sets) settings = io::apply_override(settings, set);
-  if (a.has("--t-from")) settings.t_from_s = parse_double("--t-from", a.get("--t-from"));
-  if (a.has("--t-to")) settings.t_to_s = parse_double("--t-to", a.get("--t-to"));
-  if (a.has("--settle")) {
-    settings.settle_s = parse_double("--settle", a.get("--settle"));
-    if (settings.settle_s < 0.0) throw UsageError("--settle must not be negative");
-  }
-  if (settings.t_to_s <= settings.t_from_s) throw UsageError("--t-to must be after --t-from");
-  if (a.has("--field-aid")) settings.filter.field_aid.enabled = true;
-  if (a.has("--gyro-bias")) {
-    const std::string g = a.get("--gyro-bias");
-    GyroBiasSettings& b = settings.gyro_bias;
-    if (g == "none") {
-      b.mode = GyroBiasMode::kNone;
-    } else if (g == "detect") {
-      b.mode = GyroBiasMode::kDetect;
-    } else if (g.find(':') != std::string::npos) {
-      const auto w = parse_list("--gyro-bias", g, ':');
-      if (w.size() != 2 || w[1] <= w[0]) throw UsageError("--gyro-bias FROM:TO needs FROM < TO, got '" + g + "'");
-      b.mode = GyroBiasMode::kWindow;
-      b.window_from_s = w[0];
-      b.window_to_s = w[1];
+std::function<int()> add_tune_r(CLI::App& app) {
+  auto* c = app.add_subcommand("tune-r", "R by the three-sigma rule from a static magnetometer record; prints JSON");
+  struct A {
+    ScenarioArgs scenario;
+    std::string csv, columns, scale, duration;
+    bool quiet = false;
+    CLI::Option *csv_opt, *columns_opt, *scale_opt, *duration_opt;
+  };
+  auto a = std::make_shared<A>();
+  a->scenario.add(c);
+  a->csv_opt = c->add_option("--csv", a->csv, "a static record: CSV with a header")->type_name("STATIC.csv");
+  a->columns_opt = c->add_option("--columns", a->columns, "its three columns (default mag_x_uT,mag_y_uT,mag_z_uT)")
+                       ->type_name("X,Y,Z");
+  a->scale_opt = c->add_option("--scale", a->scale, "multiplies them into uT, e.g. 100 for gauss")->type_name("S");
+  a->duration_opt = c->add_option("--duration", a->duration, "length of the simulated record (s)")->type_name("S");
+  c->add_flag("--quiet", a->quiet, "no progress on stderr");
+  c->footer("From a CSV (--csv) or a static record simulated from the scenario's magnetometer (its motion replaced by rest).\n"
+            "\nexit codes: 0 ok, 1 bad input, 2 bad command line");
+  return [a] {
+    RTuneAccumulator acc;
+    std::string source;
+    if (*a->csv_opt) {
+      if (!a->scenario.positional.empty() || *a->scenario.preset_opt || !a->scenario.sets.empty() || *a->duration_opt)
+        throw UsageError("tune-r: --csv takes no scenario, --set or --duration");
+      std::vector<std::string> cols{"mag_x_uT", "mag_y_uT", "mag_z_uT"};
+      if (*a->columns_opt) {
+        cols.clear();
+        std::stringstream ss(a->columns);
+        std::string item;
+        while (std::getline(ss, item, ',')) cols.push_back(item);
+        if (cols.size() != 3 || a->columns.back() == ',')
+          throw UsageError("--columns: expected three names X,Y,Z, got '" + io::excerpt(a->columns) + "'");
+      }
+      double scale = 1.0;
+      if (*a->scale_opt) {
+        scale = parse_double("--scale", a->scale);
+        if (!(std::abs(scale) >= 1e-9 && std::abs(scale) <= 1e9))
+          throw UsageError("--scale: " + io::excerpt(a->scale) + " must be in [1e-9, 1e9] in magnitude");
+      }
+      const io::CsvTable t = io::read_csv(a->csv, false, cols);
+      const int idx[3] = {t.column(cols[0]), t.column(cols[1]), t.column(cols[2])};
+      for (std::size_t r = 0; r < t.rows.size(); ++r) {
+        Vec3 m;
+        for (int k = 0; k < 3; ++k) {
+          m[k] = t.rows[r][idx[k]] * scale;
+          if (!(std::abs(m[k]) <= kMaxMag_uT))
+            throw InputError(t.source + ":" + std::to_string(t.line_of_row[r]) + ": column " + std::to_string(idx[k] + 1) +
+                             " (" + io::excerpt(cols[k]) + "): " + io::format_number(t.rows[r][idx[k]]) + " times --scale " +
+                             io::format_number(scale) + " is " + io::format_number(m[k]) +
+                             " uT, outside a magnetometer's range (+-100000 uT)");
+        }
+        acc.add(m);
+      }
+      source = a->csv;
     } else {
-      const auto v = parse_list("--gyro-bias", g, ',');
-      if (v.size() != 3) throw UsageError("--gyro-bias: expected none, detect, FROM:TO or X,Y,Z, got '" + g + "'");
-      b.mode = GyroBiasMode::kValue;
-      b.value_deg_s = Vec3(v[0], v[1], v[2]);
+      if (*a->columns_opt || *a->scale_opt) throw UsageError("tune-r: --columns and --scale go with --csv");
+      Scenario s = *a->scenario.load(true);
+      if (*a->duration_opt) {
+        s = set_from_flag(s, "--duration", "duration_s", parse_double("--duration", a->duration));
+        if (s.duration_s <= 0.0) throw UsageError("--duration must be positive");
+      }
+      MotionSegment rest;
+      rest.type = SegmentType::kStatic;
+      s.motion.segments = {rest};
+      const double total = steps_of(s);
+      check_work(total, a->scenario.source(), "duration_s * gyro.rate_hz");
+      Simulation sim(s);
+      Progress progress("tune-r", total, !a->quiet);
+      while (sim.step()) {
+        if (sim.snapshot().sensors.has_mag) acc.add(sim.snapshot().sensors.mag_body_uT);
+        progress.update(static_cast<double>(sim.samples()));
+      }
+      source = "simulated static record of scenario " + s.name;
     }
-  }
-  const long every = a.has("--csv-every") ? parse_long("--csv-every", a.get("--csv-every"), 1) : 1;
-  io::RecordingLoadOptions load;
-  if (a.has("--keep-held-mag")) load.drop_held_mag = false;
-  if (a.has("--drop-held-mag")) load.drop_held_mag = true;
+    std::cout << dump(r_json(acc.result(), source));
+    return 0;
+  };
+}
 
-  const auto t0 = std::chrono::steady_clock::now();
-  const Recording rec = io::load_recording(a.positional[0], format, load);
-  const auto t1 = std::chrono::steady_clock::now();
-  std::ofstream csv;
-  if (a.has("--csv")) {
-    csv.open(a.get("--csv"), std::ios::binary);
-    if (!csv) throw OutputError(a.get("--csv") + ": cannot open for writing");
-    io::write_replay_csv_header(csv);
-  }
-  Replay replay(rec, settings);
-  std::size_t n = 0;
-  const auto t2 = std::chrono::steady_clock::now();
-  while (replay.step()) {
-    if (csv.is_open() && (n++ % static_cast<std::size_t>(every) == 0 || replay.done()))
-      io::write_replay_csv_row(csv, replay.snapshot(), replay.observability());
-  }
-  const auto t3 = std::chrono::steady_clock::now();
-  if (csv.is_open()) {
-    csv.flush();
-    if (!csv) throw OutputError(a.get("--csv") + ": write error");
-  }
-  const ReplaySummary sum = replay.summary();
-  const double parse_s = std::chrono::duration<double>(t1 - t0).count();
-  const double run_s = std::chrono::duration<double>(t3 - t2).count();
-  Json j = io::replay_summary_to_json(sum);
-  j["parse_time_s"] = parse_s;
-  j["wall_time_s"] = run_s;
-  j["samples_per_s"] = sum.samples / std::max(run_s, 1e-9);
-  if (a.has("--summary")) write_text(a.get("--summary"), j.dump(2) + "\n");
-  if (!a.has("--quiet") && !(a.has("--summary") && a.get("--summary") == "-")) {
-    std::printf("recording %s (%s): %zu gyro + %zu magnetometer samples in [%.2f, %.2f] s\n", sum.source.c_str(),
-                sum.format.c_str(), sum.imu_samples, sum.mag_samples, sum.t_from_s, sum.t_to_s);
-    std::printf("parsed in %.3f s; replayed %zu samples in %.3f s (%.2f million samples/s)\n", parse_s, sum.samples, run_s,
-                sum.samples / std::max(run_s, 1e-9) / 1e6);
-    std::printf("gyro bias: %s [%.3f %.3f %.3f] deg/s (%s)\n", gyro_bias_mode_choices().name_of(sum.gyro_bias.mode),
-                deg(sum.gyro_bias.bias_rad_s.x()), deg(sum.gyro_bias.bias_rad_s.y()), deg(sum.gyro_bias.bias_rad_s.z()),
-                sum.gyro_bias.note.c_str());
-    if (sum.has_truth) {
-      std::printf("heading RMSE after %.1f s: %.2f deg (filter alone %.2f deg, trusted %.0f %% of the time), inclination %.2f deg (%zu reference samples)\n",
-                  sum.settle_s, sum.heading_rmse_deg, sum.heading_rmse_filter_deg, 100.0 * sum.filter_heading_share,
-                  sum.inclination_rmse_deg, sum.truth_samples_scored);
+std::function<int()> add_replay(CLI::App& app) {
+  auto* c = app.add_subcommand("replay", "Replays a recording through the same filter, beside the baselines");
+  struct A {
+    std::vector<std::string> positional, sets;
+    std::string format, t_from, t_to, settle, gyro_bias, settings, summary, csv, csv_every;
+    bool field_aid = false, keep_held = false, drop_held = false, quiet = false;
+    CLI::Option *format_opt, *t_from_opt, *t_to_opt, *settle_opt, *bias_opt, *settings_opt, *summary_opt, *csv_opt,
+        *every_opt;
+  };
+  auto a = std::make_shared<A>();
+  c->add_option("PATH", a->positional, "the recording: a CSV file, or a sunsided folder")->type_name("")->expected(0, 2);
+  a->format_opt = c->add_option("--format", a->format, "broad, sunsided, xio or generic (README \"Recordings\")")
+                      ->type_name("FORMAT");
+  a->t_from_opt = c->add_option("--t-from", a->t_from, "start of the replay window (s)")->type_name("S");
+  a->t_to_opt = c->add_option("--t-to", a->t_to, "end of the replay window (s)")->type_name("S");
+  a->settle_opt = c->add_option("--settle", a->settle, "errors count from t-from + settle (s)")->type_name("S");
+  a->bias_opt = c->add_option("--gyro-bias", a->gyro_bias,
+                              "detect (a rest period, default), FROM:TO (s), X,Y,Z (deg/s, body axes) or none")
+                    ->type_name("MODE");
+  c->add_flag("--field-aid", a->field_aid, "use the |T| = B aid");
+  a->settings_opt = c->add_option("--settings", a->settings, "replay settings as JSON (magcone-cli replay-settings)")
+                        ->type_name("REPLAY.json");
+  c->add_option("--set", a->sets, "override one replay setting: KEY=VALUE (repeatable)")
+      ->type_name("KEY=VALUE")
+      ->type_size(1)
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->allow_extra_args(false);
+  c->add_flag("--keep-held-mag", a->keep_held, "keep repeated magnetometer values as samples");
+  c->add_flag("--drop-held-mag", a->drop_held, "drop them (the default for broad and xio)");
+  a->summary_opt = c->add_option("--summary", a->summary, "write the summary JSON (- for stdout)")->type_name("OUT.json");
+  a->csv_opt = c->add_option("--csv", a->csv, "write the time series")->type_name("OUT.csv");
+  a->every_opt = c->add_option("--csv-every", a->csv_every, "every N-th event in the CSV (default 1)")->type_name("N");
+  c->add_flag("--quiet", a->quiet, "no report, no progress");
+  c->footer("Propagates on every gyro sample and updates on every new magnetometer sample. With ground truth (broad,\n"
+            "generic with q_*) it scores heading and inclination errors over [t-from + settle, t-to].\n"
+            "A PATH of /dev/stdin reads a CSV from a pipe.\n"
+            "\nexit codes: 0 ok, 1 bad input, 2 bad command line, 3 cannot write output");
+  return [a] {
+    if (a->positional.size() != 1) throw UsageError("replay needs one recording PATH");
+    if (!*a->format_opt) throw UsageError("replay needs --format broad|sunsided|xio|generic");
+    io::RecordingFormat format;
+    try {
+      format = io::parse_recording_format(a->format);
+    } catch (const io::RecordingError& e) {
+      throw UsageError(std::string("--format: ") + e.what());
+    }
+    if (a->keep_held && a->drop_held) throw UsageError("--keep-held-mag and --drop-held-mag exclude each other");
+    ReplaySettings settings = *a->settings_opt ? io::load_replay_settings(a->settings) : ReplaySettings{};
+    for (const auto& set : a->sets) settings = io::apply_override(settings, set);
+    if (*a->t_from_opt) settings = set_from_flag(settings, "--t-from", "t_from_s", parse_double("--t-from", a->t_from));
+    if (*a->t_to_opt) settings = set_from_flag(settings, "--t-to", "t_to_s", parse_double("--t-to", a->t_to));
+    if (*a->settle_opt) {
+      const double settle = parse_double("--settle", a->settle);
+      if (settle < 0.0) throw UsageError("--settle must not be negative");
+      settings = set_from_flag(settings, "--settle", "settle_s", settle);
+    }
+    if (!(settings.t_to_s > settings.t_from_s)) {
+      // Blame what set the two ends: flags are a bad command line, a settings file or --set bad input.
+      if (*a->t_from_opt || *a->t_to_opt) throw UsageError("--t-to must be after --t-from");
+      const std::string where = *a->settings_opt ? a->settings + (a->sets.empty() ? "" : " and --set") : "--set";
+      throw InputError(where + ": t_to_s (" + io::format_number(settings.t_to_s) + ") must be after t_from_s (" +
+                       io::format_number(settings.t_from_s) + ")");
+    }
+    if (a->field_aid) settings.filter.field_aid.enabled = true;
+    if (*a->bias_opt) {
+      const std::string& g = a->gyro_bias;
+      if (g == "none") {
+        settings.gyro_bias.mode = GyroBiasMode::kNone;
+      } else if (g == "detect") {
+        settings.gyro_bias.mode = GyroBiasMode::kDetect;
+      } else if (g.find(':') != std::string::npos) {
+        const auto w = parse_list("--gyro-bias", g, ':');
+        if (w.size() != 2 || w[1] <= w[0])
+          throw UsageError("--gyro-bias FROM:TO needs FROM < TO, got '" + io::excerpt(g) + "'");
+        settings = set_from_flag(settings, "--gyro-bias", "gyro_bias.mode", "window");
+        settings = set_from_flag(settings, "--gyro-bias", "gyro_bias.window_from_s", w[0]);
+        settings = set_from_flag(settings, "--gyro-bias", "gyro_bias.window_to_s", w[1]);
+      } else {
+        if (std::count(g.begin(), g.end(), ',') != 2)
+          throw UsageError("--gyro-bias: expected none, detect, FROM:TO or X,Y,Z, got '" + io::excerpt(g) + "'");
+        const auto v = parse_list("--gyro-bias", g, ',');
+        settings = set_from_flag(settings, "--gyro-bias", "gyro_bias.mode", "value");
+        settings = set_from_flag(settings, "--gyro-bias", "gyro_bias.value_deg_s", Json::array({v[0], v[1], v[2]}));
+      }
+    }
+    const long every = *a->every_opt ? parse_long("--csv-every", a->csv_every, 1) : 1;
+    io::RecordingLoadOptions load;
+    if (a->keep_held) load.drop_held_mag = false;
+    if (a->drop_held) load.drop_held_mag = true;
+
+    const auto t0 = std::chrono::steady_clock::now();
+    const Recording rec = io::load_recording(a->positional[0], format, load);
+    const auto t1 = std::chrono::steady_clock::now();
+    std::ofstream csv;
+    if (*a->csv_opt) {
+      csv.open(a->csv, std::ios::binary);
+      if (!csv) throw OutputError(a->csv + ": cannot open for writing");
+      io::write_replay_csv_header(csv);
+    }
+    Replay replay(rec, settings);
+    const double total = static_cast<double>(rec.imu.size() + rec.mag.size());
+    Progress progress("replay", total, !a->quiet);
+    std::size_t n = 0;
+    const auto t2 = std::chrono::steady_clock::now();
+    while (replay.step()) {
+      if (csv.is_open() && (n % static_cast<std::size_t>(every) == 0 || replay.done()))
+        io::write_replay_csv_row(csv, replay.snapshot(), replay.observability());
+      progress.update(static_cast<double>(++n));
+    }
+    const auto t3 = std::chrono::steady_clock::now();
+    if (csv.is_open()) {
+      csv.flush();
+      if (!csv) throw OutputError(a->csv + ": write error");
+    }
+    const ReplaySummary sum = replay.summary();
+    const double parse_s = std::chrono::duration<double>(t1 - t0).count();
+    const double run_s = std::chrono::duration<double>(t3 - t2).count();
+    Json j = io::replay_summary_to_json(sum);
+    j["parse_time_s"] = parse_s;
+    j["wall_time_s"] = run_s;
+    j["samples_per_s"] = sum.samples / std::max(run_s, 1e-9);
+    if (*a->summary_opt) write_text(a->summary, dump(j));
+    if (!a->quiet && !(*a->summary_opt && a->summary == "-")) {
+      std::printf("recording %s (%s): %zu gyro + %zu magnetometer samples in [%.2f, %.2f] s\n",
+                  io::utf8_escaped(sum.source).c_str(), sum.format.c_str(), sum.imu_samples, sum.mag_samples, sum.t_from_s,
+                  sum.t_to_s);
+      std::printf("parsed in %.3f s; replayed %zu samples in %.3f s (%.2f million samples/s)\n", parse_s, sum.samples, run_s,
+                  sum.samples / std::max(run_s, 1e-9) / 1e6);
+      std::printf("gyro bias: %s [%.3f %.3f %.3f] deg/s (%s)\n", gyro_bias_mode_choices().name_of(sum.gyro_bias.mode),
+                  deg(sum.gyro_bias.bias_rad_s.x()), deg(sum.gyro_bias.bias_rad_s.y()), deg(sum.gyro_bias.bias_rad_s.z()),
+                  sum.gyro_bias.note.c_str());
+      if (sum.has_truth) {
+        std::printf("heading RMSE after %.1f s: %.2f deg (filter alone %.2f deg, trusted %.0f %% of the time), inclination %.2f deg (%zu reference samples)\n",
+                    sum.settle_s, sum.heading_rmse_deg, sum.heading_rmse_filter_deg, 100.0 * sum.filter_heading_share,
+                    sum.inclination_rmse_deg, sum.truth_samples_scored);
+        for (const auto& b : sum.baselines)
+          if (b.available) std::printf("  baseline %-14s heading RMSE %.2f deg\n", b.name.c_str(), b.heading_rmse_deg);
+      } else {
+        std::printf("no ground truth: no heading errors\n");
+      }
+      std::printf("hard iron estimate [%.2f %.2f %.2f] uT (3-sigma [%.2f %.2f %.2f])\n", sum.hard_iron_est_uT.x(),
+                  sum.hard_iron_est_uT.y(), sum.hard_iron_est_uT.z(), sum.hard_iron_3sigma_uT.x(), sum.hard_iron_3sigma_uT.y(),
+                  sum.hard_iron_3sigma_uT.z());
       for (const auto& b : sum.baselines)
-        if (b.available) std::printf("  baseline %-14s heading RMSE %.2f deg\n", b.name.c_str(), b.heading_rmse_deg);
-    } else {
-      std::printf("no ground truth: no heading errors\n");
+        if (b.available && (b.name == "sphere_fit" || b.name == "ellipsoid_fit"))
+          std::printf("  %-14s offset [%.2f %.2f %.2f] uT, radius %.2f uT\n", b.name.c_str(), b.offset_uT.x(), b.offset_uT.y(),
+                      b.offset_uT.z(), b.radius_uT);
+      std::printf("observability (last window): rank %d (%s), with |T|=B aid rank %d; over the run %d..%d\n",
+                  sum.observability.rank, case_name(sum.observability.observability_case), sum.observability.rank_aided,
+                  sum.observability_rank_min, sum.observability_rank_max);
+      std::printf("share of the run: no rotation %.0f %%, single axis %.0f %%, changing axis %.0f %% (mostly %s)\n",
+                  100 * sum.case_share[0], 100 * sum.case_share[1], 100 * sum.case_share[2], case_name(sum.dominant_case));
     }
-    std::printf("hard iron estimate [%.2f %.2f %.2f] uT (3-sigma [%.2f %.2f %.2f])\n", sum.hard_iron_est_uT.x(),
-                sum.hard_iron_est_uT.y(), sum.hard_iron_est_uT.z(), sum.hard_iron_3sigma_uT.x(), sum.hard_iron_3sigma_uT.y(),
-                sum.hard_iron_3sigma_uT.z());
-    for (const auto& b : sum.baselines)
-      if (b.available && (b.name == "sphere_fit" || b.name == "ellipsoid_fit"))
-        std::printf("  %-14s offset [%.2f %.2f %.2f] uT, radius %.2f uT\n", b.name.c_str(), b.offset_uT.x(), b.offset_uT.y(),
-                    b.offset_uT.z(), b.radius_uT);
-    std::printf("observability (last window): rank %d (%s), with |T|=B aid rank %d; over the run %d..%d\n",
-                sum.observability.rank, case_name(sum.observability.observability_case), sum.observability.rank_aided,
-                sum.observability_rank_min, sum.observability_rank_max);
-    std::printf("share of the run: no rotation %.0f %%, single axis %.0f %%, changing axis %.0f %% (mostly %s)\n",
-                100 * sum.case_share[0], 100 * sum.case_share[1], 100 * sum.case_share[2], case_name(sum.dominant_case));
-  }
-  return 0;
+    return 0;
+  };
 }
 
-int cmd_replay_settings(int argc, char** argv) {
-  const Args a = parse_args(argc, argv, 2, {}, {"--markdown"});
-  if (!a.positional.empty()) throw UsageError("replay-settings takes no arguments");
-  if (a.has("--markdown"))
-    std::cout << replay_settings_markdown();
-  else
-    std::cout << io::to_json(ReplaySettings{}).dump(2) << "\n";
-  return 0;
+std::function<int()> add_replay_settings(CLI::App& app) {
+  auto* c = app.add_subcommand("replay-settings",
+                               "The default replay settings as JSON (a template for --settings), or every key as a table");
+  auto markdown = std::make_shared<bool>(false);
+  c->add_flag("--markdown", *markdown, "every key with unit, default, range and meaning");
+  return [markdown] {
+    if (*markdown)
+      std::cout << replay_settings_markdown();
+    else
+      std::cout << dump(io::to_json(ReplaySettings{}));
+    return 0;
+  };
 }
 
-int cmd_wmm(int argc, char** argv) {
-  const Args a = parse_args(argc, argv, 2, {"--lat", "--lon", "--alt-m", "--year", "--date"}, {});
-  if (!a.positional.empty()) throw UsageError("wmm takes options only");
-  if (!a.has("--lat") || !a.has("--lon")) throw UsageError("wmm needs --lat and --lon");
-  if (a.has("--year") && a.has("--date")) throw UsageError("give --year or --date, not both");
-  double year = 2026.5;
-  if (a.has("--year")) year = parse_double("--year", a.get("--year"));
-  if (a.has("--date")) {
-    int y = 0, m = 0, d = 0;
-    char tail = 0;
-    if (std::sscanf(a.get("--date").c_str(), "%d-%d-%d%c", &y, &m, &d, &tail) != 3 || m < 1 || m > 12 || d < 1 || d > 31)
-      throw UsageError("--date: expected YYYY-MM-DD, got '" + a.get("--date") + "'");
-    year = decimal_year(y, m, d);
-  }
-  const double lat = parse_double("--lat", a.get("--lat")), lon = parse_double("--lon", a.get("--lon"));
-  const double alt = a.has("--alt-m") ? parse_double("--alt-m", a.get("--alt-m")) : 0.0;
-  const GeomagneticField g = wmm2025(lat, lon, alt, year);  // range errors: std::invalid_argument, exit 1
-  Json j{{"model", "WMM2025"},
-         {"latitude_deg", lat},
-         {"longitude_deg", lon},
-         {"altitude_m", alt},
-         {"decimal_year", year},
-         {"magnitude_uT", g.magnitude_uT},
-         {"horizontal_uT", g.horizontal_uT},
-         {"inclination_deg", g.inclination_deg},
-         {"declination_deg", g.declination_deg},
-         {"field_ned_uT", Json::array({g.field_ned_uT.x(), g.field_ned_uT.y(), g.field_ned_uT.z()})}};
-  std::cout << j.dump(2) << "\n";
-  return 0;
+std::function<int()> add_wmm(CLI::App& app) {
+  auto* c = app.add_subcommand("wmm", "The WMM2025 field at a place and date, as JSON");
+  struct A {
+    std::string lat, lon, alt, year, date;
+    CLI::Option *lat_opt, *lon_opt, *alt_opt, *year_opt, *date_opt;
+  };
+  auto a = std::make_shared<A>();
+  a->lat_opt = c->add_option("--lat", a->lat, "geodetic latitude (deg, -90 to 90)")->type_name("DEG");
+  a->lon_opt = c->add_option("--lon", a->lon, "longitude (deg east, -180 to 360)")->type_name("DEG");
+  a->alt_opt = c->add_option("--alt-m", a->alt, "altitude above the WGS-84 ellipsoid (m, default 0)")->type_name("M");
+  a->year_opt = c->add_option("--year", a->year, "decimal year (2025.0 to 2030.0)")->type_name("Y");
+  a->date_opt = c->add_option("--date", a->date, "or a date (default 2026-07-01)")->type_name("YYYY-MM-DD");
+  c->footer("Magnitude, inclination, declination and the NED vector. A scenario uses it with\n"
+            "earth_field.source=wmm and earth_field.latitude_deg etc.\n\nexit codes: 0 ok, 1 outside the model's range, 2 bad command line");
+  return [a] {
+    io::WmmQueryText t;
+    auto take = [](CLI::Option* o, const std::string& v) { return *o ? std::optional<std::string>(v) : std::nullopt; };
+    t.latitude_deg = take(a->lat_opt, a->lat);
+    t.longitude_deg = take(a->lon_opt, a->lon);
+    t.altitude_m = take(a->alt_opt, a->alt);
+    t.year = take(a->year_opt, a->year);
+    t.date = take(a->date_opt, a->date);
+    io::WmmQuery q;
+    try {
+      q = io::evaluate_wmm_query(t);
+    } catch (const io::FlagError& e) {
+      throw UsageError(e.what());
+    }
+    const GeomagneticField& g = q.field;
+    Json j{{"model", "WMM2025"},
+           {"latitude_deg", q.latitude_deg},
+           {"longitude_deg", q.longitude_deg},
+           {"altitude_m", q.altitude_m},
+           {"decimal_year", q.decimal_year},
+           {"magnitude_uT", g.magnitude_uT},
+           {"horizontal_uT", g.horizontal_uT},
+           {"inclination_deg", g.inclination_deg},
+           {"declination_deg", g.declination_deg},
+           {"field_ned_uT", Json::array({g.field_ned_uT.x(), g.field_ned_uT.y(), g.field_ned_uT.z()})}};
+    std::cout << dump(j);
+    return 0;
+  };
 }
 
-int cmd_settings(int argc, char** argv) {
-  const Args a = parse_args(argc, argv, 2, {}, {"--markdown"});
-  if (!a.positional.empty()) throw UsageError("settings takes no arguments");
-  if (a.has("--markdown")) {
-    std::cout << settings_markdown();
-  } else {
-    for (const auto& r : settings_rows())
-      std::printf("%-46s %-14s %-22s %s\n", r.path.c_str(), r.unit.c_str(), r.default_value.c_str(), r.doc.c_str());
-  }
-  return 0;
+std::function<int()> add_settings(CLI::App& app) {
+  auto* c = app.add_subcommand("settings", "Every scenario key with unit, default, range and meaning");
+  auto markdown = std::make_shared<bool>(false);
+  c->add_flag("--markdown", *markdown, "as a Markdown table (the README's)");
+  return [markdown] {
+    if (*markdown) {
+      std::cout << settings_markdown();
+    } else {
+      for (const auto& r : settings_rows())
+        std::printf("%-46s %-14s %-22s %s\n", r.path.c_str(), r.unit.c_str(), r.default_value.c_str(), r.doc.c_str());
+    }
+    return 0;
+  };
 }
 
-int cmd_presets() {
-  std::vector<fs::path> files;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(assets_dir() / "scenarios", ec))
-    if (e.path().extension() == ".json") files.push_back(e.path());
-  if (ec) throw io::SettingsError((assets_dir() / "scenarios").string() + ": cannot list presets: " + ec.message());
-  std::sort(files.begin(), files.end(), [](const fs::path& a, const fs::path& b) { return a.stem() < b.stem(); });
-  for (const auto& f : files) {
-    const Scenario s = io::load_scenario(f.string());
-    std::printf("%-18s %s\n", f.stem().string().c_str(), s.description.c_str());
+std::function<int()> add_presets(CLI::App& app) {
+  app.add_subcommand("presets", "The preset scenarios with their descriptions");
+  return [] {
+    std::vector<fs::path> files;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(assets_dir() / "scenarios", ec))
+      if (e.path().extension() == ".json") files.push_back(e.path());
+    if (ec) throw io::SettingsError((assets_dir() / "scenarios").string() + ": cannot list presets: " + ec.message());
+    std::sort(files.begin(), files.end(), [](const fs::path& a, const fs::path& b) { return a.stem() < b.stem(); });
+    for (const auto& f : files) {
+      const Scenario s = io::load_scenario(f.string());
+      std::printf("%-18s %s\n", f.stem().string().c_str(), s.description.c_str());
+    }
+    return 0;
+  };
+}
+
+// CLI11's help, with a positional shown as [NAME]: each command takes at most one (a
+// second is collected only to be refused with a clear message).
+class Formatter : public CLI::Formatter {
+ public:
+  std::string make_option_usage(const CLI::Option* opt) const override { return "[" + opt->get_name(true, false) + "]"; }
+};
+
+// CLI11's messages for a missing or repeated value, in this program's words.
+std::string usage_message(const CLI::ParseError& e) {
+  const std::string what = e.what();
+  std::smatch m;
+  if (std::regex_search(what, m, std::regex("^(-[^:]+): 1 required .* missing")))
+    return m.str(1) + " needs a value";
+  if (std::regex_search(what, m, std::regex("^(-[^:]+): At Most 1 required but received")))
+    return m.str(1) + " is given more than once";
+  if (std::regex_search(what, m, std::regex("^([^-:][^:]*): At Most [0-9]+ required but received")))
+    return "too many arguments: expected one " + m.str(1);
+  if (std::regex_search(what, m, std::regex("^The following arguments? (was|were) not expected: (.*)$"))) {
+    const std::string first = m.str(2).substr(0, m.str(2).find(' '));
+    return first.size() > 1 && first[0] == '-' ? "unknown option " + io::excerpt(first)
+                                               : "unexpected argument '" + io::excerpt(first) + "'";
   }
-  return 0;
+  return what;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  CLI::App app{"magcone-cli: headless runs of the magcone estimator (hard-iron Kalman filter)", "magcone-cli"};
+  app.set_version_flag("--version", std::string("magcone-cli ") + MAGCONE_VERSION);
+  app.require_subcommand(0, 1);
+  app.footer(std::string("\n") + kSynopsis + kFooter);
+  auto formatter = std::make_shared<Formatter>();
+  formatter->column_width(30);
+  formatter->label("SUBCOMMAND", "COMMAND");
+  app.formatter(formatter);
+  std::vector<std::pair<std::string, std::function<int()>>> commands;
+  for (auto add : {add_run, add_tune_q, add_tune_r, add_replay, add_replay_settings, add_wmm, add_settings, add_presets}) {
+    std::function<int()> f = add(app);
+    CLI::App* sub = app.get_subcommands({}).back();
+    sub->group("Commands");
+    commands.emplace_back(sub->get_name(), std::move(f));
+  }
+
   if (argc < 2) {
-    std::fputs(kHelp, stderr);
+    std::fputs(kSynopsis, stderr);
+    std::fputs(kFooter, stderr);
     return kExitUsage;
   }
   const std::string cmd = argv[1];
   try {
-    if (cmd == "--help" || cmd == "-h" || cmd == "help") {
-      std::fputs(kHelp, stdout);
+    if (cmd == "help") {
+      std::cout << app.help();
       return 0;
     }
-    if (cmd == "--version") {
-      std::printf("magcone-cli %s\n", MAGCONE_VERSION);
+    if (cmd.empty() || cmd[0] != '-') {
+      bool known = false;
+      for (const auto& c : commands) known = known || c.first == cmd;
+      if (!known)
+        throw UsageError("unknown command '" + io::excerpt(cmd) +
+                         "' (run, replay, tune-q, tune-r, wmm, settings, replay-settings, presets, --help)");
+    }
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::CallForHelp&) {
+      std::cout << app.help();  // that of the command asked about (CLI11 hands it on)
       return 0;
+    } catch (const CLI::CallForVersion& e) {
+      std::cout << e.what() << "\n";
+      return 0;
+    } catch (const CLI::ParseError& e) {
+      throw UsageError(usage_message(e));
     }
-    for (int i = 2; i < argc; ++i) {
-      if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
-        std::fputs(kHelp, stdout);
-        return 0;
-      }
-    }
-    if (cmd == "run") return cmd_run(argc, argv);
-    if (cmd == "tune-q") return cmd_tune_q(argc, argv);
-    if (cmd == "tune-r") return cmd_tune_r(argc, argv);
-    if (cmd == "settings") return cmd_settings(argc, argv);
-    if (cmd == "replay") return cmd_replay(argc, argv);
-    if (cmd == "replay-settings") return cmd_replay_settings(argc, argv);
-    if (cmd == "wmm") return cmd_wmm(argc, argv);
-    if (cmd == "presets") return cmd_presets();
-    throw UsageError("unknown command '" + cmd + "' (run, replay, tune-q, tune-r, wmm, settings, replay-settings, presets, --help)");
+    for (const auto& [name, run] : commands)
+      if (app.got_subcommand(name)) return run();
+    throw UsageError("no command given (run, replay, tune-q, tune-r, wmm, settings, replay-settings, presets, --help)");
   } catch (const UsageError& e) {
     std::fprintf(stderr, "magcone-cli: %s\n(see magcone-cli --help)\n", e.what());
     return kExitUsage;

@@ -67,13 +67,16 @@ class CliTest : public ::testing::Test {
     fs::remove_all(dir_, ec);
   }
 
-  // Runs magcone-cli with args (and an optional environment prefix such as "VAR=x").
-  Result cli(const std::vector<std::string>& args, const std::string& env = "") const {
+  // Runs magcone-cli with args (and an optional environment prefix such as "VAR=x"); its
+  // standard input is stdin_pipe_from's content through a pipe when given, else empty.
+  Result cli(const std::vector<std::string>& args, const std::string& env = "",
+             const std::string& stdin_pipe_from = "") const {
     const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    std::string cmd = env.empty() ? "" : env + " ";
+    std::string cmd = stdin_pipe_from.empty() ? "" : "cat " + quote(stdin_pipe_from) + " | ";
+    cmd += env.empty() ? "" : env + " ";
     cmd += quote(MAGCONE_CLI_PATH);
     for (const auto& a : args) cmd += " " + quote(a);
-    cmd += " </dev/null >" + quote(out.string()) + " 2>" + quote(err.string());
+    cmd += std::string(stdin_pipe_from.empty() ? " </dev/null" : "") + " >" + quote(out.string()) + " 2>" + quote(err.string());
     const int rc = std::system(cmd.c_str());
     Result r;
     r.status = (rc != -1 && WIFEXITED(rc)) ? WEXITSTATUS(rc) : -1;

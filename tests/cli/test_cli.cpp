@@ -49,14 +49,38 @@ class Cli : public magcone::test::CliTest {
 // Command line.
 
 TEST_F(Cli, HelpDocumentsEveryCommandAndOption) {
-  for (const std::vector<std::string>& args : {std::vector<std::string>{"--help"}, {"help"}, {"-h"}, {"run", "--help"}}) {
+  for (const std::vector<std::string>& args : {std::vector<std::string>{"--help"}, {"help"}, {"-h"}}) {
     const Result r = cli(args);
     ASSERT_EQ(r.status, 0) << describe(r);
     EXPECT_TRUE(r.err.empty()) << r.err;
-    for (const char* word : {"run", "tune-q", "tune-r", "settings", "presets", "--csv", "--summary", "--set", "--preset",
-                             "--csv-every", "--quiet", "--markdown", "--columns", "--scale", "--duration", "exit codes"})
+    for (const char* word : {"run", "tune-q", "tune-r", "settings", "presets", "replay", "wmm", "--csv", "--summary", "--set",
+                             "--preset", "--csv-every", "--quiet", "--markdown", "--columns", "--scale", "--duration",
+                             "--option=VALUE", "exit codes"})
       EXPECT_TRUE(contains(r.out, word)) << "help does not mention " << word;
   }
+  // Each command's help (CLI11's, generated from its options) lists that command's options.
+  struct Case {
+    std::string command;
+    std::vector<std::string> words;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"run", {"--preset", "--set", "--csv", "--csv-every", "--summary", "--quiet", "SCENARIO.json", "exit codes"}},
+           {"tune-q", {"--preset", "--set", "tuning.trajectories"}},
+           {"tune-r", {"--csv", "--columns", "--scale", "--duration", "--quiet"}},
+           {"wmm", {"--lat", "--lon", "--alt-m", "--year", "--date"}},
+           {"settings", {"--markdown"}},
+           {"replay-settings", {"--markdown"}}}) {
+    for (const char* help : {"--help", "-h"}) {
+      const Result r = cli({c.command, help});
+      ASSERT_EQ(r.status, 0) << c.command << " " << help << "\n" << describe(r);
+      EXPECT_TRUE(contains(r.out, "magcone-cli " + c.command)) << r.out;
+      for (const auto& w : c.words) EXPECT_TRUE(contains(r.out, w)) << c.command << " help does not mention " << w << "\n" << r.out;
+    }
+  }
+  // --help anywhere in a command line shows that command's help, whatever else is there.
+  const Result r = cli({"run", "--preset", "nope", "--help"});
+  EXPECT_EQ(r.status, 0) << describe(r);
+  EXPECT_TRUE(contains(r.out, "--csv-every")) << r.out;
 }
 
 TEST_F(Cli, VersionPrintsTheVersion) {

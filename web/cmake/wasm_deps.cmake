@@ -1,17 +1,17 @@
 # The Wasm build's dependencies, from the same Debian packages as the native build.
 # find_package does not see host packages under Emscripten, and pointing it at /usr/include
 # injects -isystem /usr/include (host libc headers) and breaks the build, so header-only
-# Eigen and nlohmann_json come through a private include directory of links, GoogleTest
+# Eigen, nlohmann_json and CLI11 come through a private include directory of links, GoogleTest
 # from its packaged sources, and Dear ImGui 1.86 from the sources scripts/deps unpacks.
 set(MAGCONE_WASM_INCLUDE ${CMAKE_BINARY_DIR}/wasm_include)
 file(MAKE_DIRECTORY ${MAGCONE_WASM_INCLUDE})
 foreach(pair "Eigen=/usr/include/eigen3/Eigen" "unsupported=/usr/include/eigen3/unsupported"
-             "nlohmann=/usr/include/nlohmann" "stb=/usr/include/stb")
+             "nlohmann=/usr/include/nlohmann" "stb=/usr/include/stb" "CLI=/usr/include/CLI")
   string(REPLACE "=" ";" pair "${pair}")
   list(GET pair 0 name)
   list(GET pair 1 target)
   if(NOT EXISTS ${target})
-    message(FATAL_ERROR "${target} is missing: run scripts/deps (libeigen3-dev, nlohmann-json3-dev, libstb-dev)")
+    message(FATAL_ERROR "${target} is missing: run scripts/deps (libeigen3-dev, nlohmann-json3-dev, libstb-dev, libcli11-dev)")
   endif()
   if(NOT EXISTS ${MAGCONE_WASM_INCLUDE}/${name})
     file(CREATE_LINK ${target} ${MAGCONE_WASM_INCLUDE}/${name} SYMBOLIC)
@@ -22,6 +22,8 @@ add_library(Eigen3::Eigen INTERFACE IMPORTED GLOBAL)
 set_target_properties(Eigen3::Eigen PROPERTIES INTERFACE_INCLUDE_DIRECTORIES ${MAGCONE_WASM_INCLUDE})
 add_library(nlohmann_json::nlohmann_json INTERFACE IMPORTED GLOBAL)
 set_target_properties(nlohmann_json::nlohmann_json PROPERTIES INTERFACE_INCLUDE_DIRECTORIES ${MAGCONE_WASM_INCLUDE})
+add_library(CLI11::CLI11 INTERFACE IMPORTED GLOBAL)
+set_target_properties(CLI11::CLI11 PROPERTIES INTERFACE_INCLUDE_DIRECTORIES ${MAGCONE_WASM_INCLUDE})
 
 # The core throws on bad input (caught by the CLI and the Lab): exceptions on everywhere.
 add_compile_options(-fexceptions)
