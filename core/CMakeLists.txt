@@ -20,6 +20,6 @@ target_sources(magcone_core PRIVATE ${MAGCONE_WMM_TABLE})
 
 # JSON scenario I/O and CSV: its own small target (nlohmann_json).
 add_library(magcone_io io/src/scenario_io.cpp io/src/csv.cpp io/src/recording_io.cpp io/src/replay_io.cpp
-            io/src/text.cpp io/src/wmm_query.cpp)
+            io/src/text.cpp io/src/wmm_query.cpp io/src/link.cpp)
 target_include_directories(magcone_io PUBLIC io/include)
 target_link_libraries(magcone_io PUBLIC magcone_core nlohmann_json::nlohmann_json)

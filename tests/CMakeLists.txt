@@ -69,6 +69,15 @@ gtest_discover_tests(magcone-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 add_subdirectory(wmm)
 
+# The page's link decoder (core/io link.cpp) against zlib as the encoder.
+add_executable(magcone-link-decode web/link_decode.cpp)
+target_link_libraries(magcone-link-decode PRIVATE magcone_io)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME web.link_oracle
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/link_oracle.py $<TARGET_FILE:magcone-link-decode>
+                 ${MAGCONE_ASSETS_DIR}/scenarios)
+set_tests_properties(web.link_oracle PROPERTIES LABELS unit)
+
 # scripts/deb-src-entry (scripts/deps) on made-up apt configurations.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME scripts.deb_src_entry

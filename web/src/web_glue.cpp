@@ -1,5 +1,6 @@
-// Browser glue (web_glue.hpp). The page script (web/shell.html) owns the DOM: it decodes the
-// URL hash into Module.magconeLink = {json, error}, and provides magconeSetHash(json),
+// Browser glue (web_glue.hpp). The page script (web/shell.html) owns the DOM and encodes the
+// scenario into the URL hash; the hash is decoded here (io::decode_link, link.hpp, the same
+// code the native tests and fuzzing run). The page provides magconeSetHash(json),
 // magconeDownload(name, json), magconeOpenPicker(), magconeCopyLink(json),
 // magconeOpenRecordingPicker(), magconeShowMessage(text) and magconeFirstFrame(). This file calls those and exports the
 // C functions the page calls back.
@@ -16,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "magcone/conventions.hpp"
+#include "magcone/io/link.hpp"
 
 namespace magcone::web {
 
@@ -61,6 +63,17 @@ bool load_from_page(const std::string& json, const std::string& source) {
   return false;
 }
 
+// Opens the scenario a link carries (the URL hash), or shows why it cannot; true when one
+// was loaded. A hash with no link in it does nothing.
+bool open_link(const std::string& hash) {
+  const io::LinkContent link = io::decode_link(hash);
+  if (!link.error.empty()) {
+    show_error(link.error);
+    return false;
+  }
+  return !link.json.empty() && load_from_page(link.json, "link");
+}
+
 nlohmann::json vec(const Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
 
 }  // namespace
@@ -72,16 +85,7 @@ void attach(lab::Lab& lab, gui::UiState& ui, platform::Platform& plat) {
   ui.browser_files = true;
   ui.item_rects = &g.rects;
   ui.plot_ranges = &g.plot_ranges;
-  const std::string link_error = take_js_string(EM_ASM_INT({
-    const e = Module.magconeLink && Module.magconeLink.error;
-    return e ? Module.magconeNewString(e) : 0;
-  }));
-  const std::string link_json = take_js_string(EM_ASM_INT({
-    const j = Module.magconeLink && Module.magconeLink.json;
-    return j ? Module.magconeNewString(j) : 0;
-  }));
-  if (!link_error.empty()) show_error(link_error);
-  else if (!link_json.empty()) load_from_page(link_json, "link");
+  open_link(take_js_string(EM_ASM_INT({ return Module.magconeNewString(location.hash); })));
   // A link that did not load stays in the address bar until the scenario changes.
   g.hash_json = lab.scenario_json();
 }
@@ -132,6 +136,13 @@ extern "C" {
 EMSCRIPTEN_KEEPALIVE int magcone_load_scenario(const char* json, const char* source) {
   if (!g.lab) return 0;
   return magcone::web::load_from_page(json ? json : "", source ? source : "page") ? 1 : 0;
+}
+
+// Opens the scenario of a link pasted into the address bar of the open page (hashchange).
+// Returns 1 when it loaded; 0 leaves the running scenario untouched and shows why.
+EMSCRIPTEN_KEEPALIVE int magcone_open_link(const char* hash) {
+  if (!g.lab) return 0;
+  return magcone::web::open_link(hash ? hash : "") ? 1 : 0;
 }
 
 // Replays a recording the page wrote into the file system (a CSV, or a folder holding a

@@ -4,6 +4,7 @@
 #include "magcone/io/text.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -60,8 +61,17 @@ bool parse_number(std::string_view cell, double& v) {
   }
   return ec == std::errc() && end == cell.data() + cell.size();
 #else
-  // strtod would also take hex, inf and nan: the decimal form only, as from_chars reads.
-  return parse_decimal(cell, v);
+  // strtod would also take hex: the decimal form, and the spellings of infinity that
+  // from_chars reads (then reported as not finite), as on the path above.
+  if (parse_decimal(cell, v)) return true;
+  std::string_view w = cell;
+  const bool negative = !w.empty() && w.front() == '-';
+  if (!w.empty() && (w.front() == '-' || w.front() == '+')) w.remove_prefix(1);
+  std::string lower(w);
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (lower != "inf" && lower != "infinity") return false;
+  v = negative ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
+  return true;
 #endif
 }
 
