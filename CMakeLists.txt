@@ -12,6 +12,9 @@ endif()
 option(MAGCONE_BUILD_CLI "Build magcone-cli" ON)
 option(MAGCONE_BUILD_TESTS "Build the tests" ON)
 option(MAGCONE_BUILD_BENCH "Build magcone-bench (Google Benchmark)" ON)
+# The libFuzzer targets (tests/fuzz, CMake preset "fuzz", scripts/fuzz): the core and its I/O
+# built with clang 14 and the sanitizers, nothing else.
+option(MAGCONE_BUILD_FUZZ "Build only the fuzz targets (clang, -fsanitize=fuzzer-no-link,address,undefined)" OFF)
 
 if(EMSCRIPTEN)
   # The web build (CMake preset "wasm"): the page and the core's tests, no benchmark.
@@ -33,6 +36,13 @@ set(MAGCONE_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
 set(MAGCONE_PRESET_ORDER static spin-z-level spin-x spin-x-field-aid tumble rest-spin-tumble)
 
 add_subdirectory(core)
+if(MAGCONE_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "the fuzz targets need clang (libFuzzer): cmake --preset fuzz")
+  endif()
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(app)
 if(EMSCRIPTEN)
   add_subdirectory(web)
