@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <sstream>
 #include <string>
@@ -21,6 +22,7 @@
 
 #include "magcone/gui/panels.hpp"
 #include "magcone/io/scenario_io.hpp"
+#include "magcone/io/text.hpp"
 #include "magcone/lab/lab.hpp"
 #include "magcone/lab/presets.hpp"
 #include "platform/platform.hpp"
@@ -81,13 +83,12 @@ options:
   --stats             headless: print "frame time: mean X ms, max Y ms" (CPU time)
   --list-presets      print the built-in presets
   --help, --version
+Every option taking a value also takes the form --option=VALUE; numbers are decimal.
 )";
 
 double number(const std::string& opt, const std::string& v, double lo, double hi) {
-  char* end = nullptr;
-  const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !(x >= lo && x <= hi))
-  {
+  double x = 0.0;
+  if (!magcone::io::parse_decimal(v, x) || !(x >= lo && x <= hi)) {
     std::ostringstream os;
     os << opt << ": expected a number in [" << lo << ", " << hi << "], got '" << v << "'";
     throw UsageError(os.str());
@@ -98,8 +99,17 @@ double number(const std::string& opt, const std::string& v, double lo, double hi
 Options parse(int argc, char** argv) {
   Options o;
   for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
+    // "--option=value" is "--option value" (GNU style), for every option taking a value.
+    std::string a = argv[i];
+    std::optional<std::string> inline_value;
+    if (const std::size_t eq = a.find('='); a.rfind("--", 0) == 0 && eq != std::string::npos) {
+      inline_value = a.substr(eq + 1);
+      a.erase(eq);
+    }
+    bool used = false;
     auto value = [&]() -> std::string {
+      used = true;
+      if (inline_value) return *inline_value;
       if (i + 1 >= argc) throw UsageError(a + ": missing value");
       return argv[++i];
     };
@@ -136,6 +146,7 @@ Options parse(int argc, char** argv) {
     } else {
       throw UsageError("unknown option '" + a + "' (see --help)");
     }
+    if (inline_value && !used) throw UsageError(a + " takes no value, got '" + *inline_value + "'");
   }
   if (!o.preset.empty() && !o.scenario_file.empty()) throw UsageError("--preset and --scenario exclude each other");
   if (!o.headless && (!o.screenshot.empty() || o.stats)) throw UsageError("--screenshot and --stats need --headless");

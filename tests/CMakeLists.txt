@@ -191,6 +191,10 @@ if(TARGET magcone)
   gui_expect(bad_recording_format 1 "unknown recording format" --headless --frames 1
              --recording ${CMAKE_CURRENT_BINARY_DIR}/malformed.json --format tarot --screenshot ${shot})
   gui_expect(format_without_recording 2 "--format needs --recording" --headless --frames 1 --format broad --screenshot ${shot})
+  # --option=VALUE like --option VALUE; decimal numbers only; a flag takes no value.
+  gui_expect(equals_form 1 "unknown preset 'nope'" --headless --frames=1 --preset=nope --screenshot=${shot})
+  gui_expect(equals_form_range 2 "--speed: expected a number in" --headless --frames 1 --speed=0x10 --screenshot ${shot})
+  gui_expect(flag_with_value 2 "--headless takes no value" --headless=yes --frames 1 --screenshot ${shot})
   # Xvfb servers are cheap but share the display numbers xvfb-run probes: one at a time.
   # Under the sanitizers (debug preset), Mesa's driver leaks a few bytes at exit from code
   # it dlcloses (unsymbolisable, not ours): leak checks stay on for the Lab and panel tests
