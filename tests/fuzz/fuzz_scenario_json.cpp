@@ -1,8 +1,9 @@
 // Fuzz target: scenario JSON. Parse (io::parse_scenario); a scenario that parses must write
 // (io::scenario_to_string), read back to the same scenario, construct a Simulation (it
-// validated, so it must) and run a few hundred steps with finite estimates, and its summary
-// must write as JSON.
+// validated, so it must) and run a few hundred steps with finite estimates, written as CSV
+// rows, and its summary must write as JSON.
 #include <cmath>
+#include <sstream>
 
 #include "fuzz_support.hpp"
 #include "magcone/io/scenario_io.hpp"
@@ -27,8 +28,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fuzz::require(io::scenario_to_string(back) == written, "a scenario does not read back equal");
   try {
     Simulation sim(s);
+    std::ostringstream csv;
+    io::write_csv_header(csv);
     for (int i = 0; i < 300 && sim.step(); ++i) {
       const Snapshot& snap = sim.snapshot();
+      io::write_csv_row(csv, snap, sim.observability());
       fuzz::require(snap.hard_iron_body_est_uT.allFinite() && snap.field_body_est_uT.allFinite(),
                     "a non-finite estimate at step", std::to_string(i));
     }
