@@ -28,6 +28,7 @@
 #include "magcone/io/scenario_io.hpp"
 #include "magcone/io/text.hpp"
 #include "magcone/io/wmm_query.hpp"
+#include "magcone/monte_carlo.hpp"
 #include "magcone/replay.hpp"
 #include "magcone/settings_table.hpp"
 #include "magcone/simulation.hpp"
@@ -65,6 +66,8 @@ struct InputError : std::runtime_error {
 const char* kSynopsis = R"(usage:
   magcone-cli run (SCENARIO.json | --preset NAME) [--set KEY=VALUE ...]
                   [--csv OUT.csv] [--csv-every N] [--summary OUT.json] [--quiet]
+  magcone-cli consistency (SCENARIO.json | --preset NAME) [--set KEY=VALUE ...] [--runs N]
+                  [--first-seed S] [--summary OUT.json] [--quiet]
   magcone-cli tune-q [SCENARIO.json | --preset NAME] [--set KEY=VALUE ...]
   magcone-cli tune-r --csv STATIC.csv [--columns X,Y,Z] [--scale S]
   magcone-cli tune-r (SCENARIO.json | --preset NAME) [--set KEY=VALUE ...] [--duration S] [--quiet]
@@ -72,7 +75,7 @@ const char* kSynopsis = R"(usage:
                   [--settle S] [--gyro-bias none|detect|FROM:TO|X,Y,Z] [--field-aid]
                   [--settings REPLAY.json] [--set KEY=VALUE ...] [--keep-held-mag|--drop-held-mag]
                   [--summary OUT.json] [--csv OUT.csv] [--csv-every N] [--quiet]
-  magcone-cli replay-settings [--markdown]
+  magcone-cli replay-settings [--format F] [--markdown]
   magcone-cli wmm --lat DEG --lon DEG [--alt-m M] [--year Y | --date YYYY-MM-DD]
   magcone-cli settings [--markdown]
   magcone-cli presets
@@ -86,7 +89,7 @@ Numbers are decimal (1, -2.5, 3e-4; no hex, inf or nan).
                     --set filter.field_aid.enabled=true, --set magnetometer.hard_iron_uT=[0,0,30],
                     --set motion.segments[0].rate_deg_s=45 (keys: magcone-cli settings / replay-settings)
   --preset NAME     a scenario from the presets folder (MAGCONE_ASSETS or the built-in path)
-A run, tune-q or tune-r does at most 1e8 filter steps; runs of 1e6 steps or more show
+A run, consistency, tune-q or tune-r does at most 1e8 filter steps; runs of 1e6 steps or more show
 their progress on stderr unless --quiet.
 
 exit codes: 0 ok, 1 bad input (scenario, CSV, values), 2 bad command line, 3 cannot write output
@@ -312,6 +315,69 @@ std::function<int()> add_run(CLI::App& app) {
         std::printf("not converged (heading error ends above %.2f deg)\n", sum.convergence_threshold_deg);
       std::printf("observability (last %d samples): rank %d (%s), with |T|=B aid rank %d\n", o.window_samples, o.rank,
                   case_name(o.observability_case), o.rank_aided);
+      std::printf("consistency from %.1f s: NEES %.2f (6 states), NIS %.2f (3 axes), heading outside 3 sigma %.1f %% of the time\n",
+                  sum.consistency_from_s, sum.nees_mean, sum.nis_mean, 100.0 * sum.heading_outside_3sigma_share);
+    }
+    return 0;
+  };
+}
+
+std::function<int()> add_consistency(CLI::App& app) {
+  auto* c = app.add_subcommand("consistency", "Runs a scenario with several seeds and reports NEES, NIS and the heading's 3-sigma");
+  struct A {
+    ScenarioArgs scenario;
+    std::string runs, first_seed, summary;
+    bool quiet = false;
+    CLI::Option *runs_opt, *seed_opt, *summary_opt;
+  };
+  auto a = std::make_shared<A>();
+  a->scenario.add(c);
+  a->runs_opt = c->add_option("--runs", a->runs, "how many seeds (default 10)")->type_name("N");
+  a->seed_opt = c->add_option("--first-seed", a->first_seed, "seeds first-seed .. first-seed + N - 1 (default: the scenario's seed)")
+                    ->type_name("S");
+  a->summary_opt = c->add_option("--summary", a->summary, "write the pooled figures as JSON (- for stdout)")->type_name("OUT.json");
+  c->add_flag("--quiet", a->quiet, "no report, no progress");
+  c->footer("Over metrics.consistency_from_s to the end of each run: the NEES of [T; dT] (6 states: an honest filter's\n"
+            "mean is 6), the NIS of the magnetometer updates (3), the share of samples whose heading error is\n"
+            "outside three times the filter's own heading sigma, and the RMS errors (README \"What the filter knows\").\n"
+            "\nexit codes: 0 ok, 1 bad input, 2 bad command line, 3 cannot write output");
+  return [a] {
+    const Scenario scenario = *a->scenario.load(true);
+    const long runs = *a->runs_opt ? parse_long("--runs", a->runs, 1) : 10;
+    const long first = *a->seed_opt ? parse_long("--first-seed", a->first_seed, 0) : static_cast<long>(scenario.seed);
+    check_work(steps_of(scenario) * static_cast<double>(runs), a->scenario.source(), "--runs * duration_s * gyro.rate_hz");
+    const MonteCarloSummary m = run_seeds(scenario, static_cast<int>(runs), static_cast<std::uint64_t>(first));
+    const double half = runs > 1 ? 1.96 / std::sqrt(static_cast<double>(runs)) : 0.0;
+    Json j{{"scenario", io::utf8_escaped(scenario.name)},
+           {"runs", m.runs},
+           {"first_seed", m.first_seed},
+           {"consistency_from_s", m.consistency_from_s},
+           {"nees_mean", m.nees_mean},
+           {"nees_mean_95_interval", Json::array({m.nees_mean - half * m.nees_run_std, m.nees_mean + half * m.nees_run_std})},
+           {"nees_run_min", m.nees_run_min},
+           {"nees_run_max", m.nees_run_max},
+           {"nees_dof", 6},
+           {"nis_mean", m.nis_mean},
+           {"nis_mean_95_interval", Json::array({m.nis_mean - half * m.nis_run_std, m.nis_mean + half * m.nis_run_std})},
+           {"nis_dof", 3},
+           {"heading_outside_3sigma_share", m.heading_outside_3sigma_share},
+           {"heading_nees_mean", m.heading_nees_mean},
+           {"heading_err_final_rms_deg", m.heading_rms_deg},
+           {"heading_err_fused_final_rms_deg", m.heading_fused_rms_deg},
+           {"heading_err_raw_final_rms_deg", m.heading_raw_rms_deg},
+           {"hard_iron_err_rms_uT", m.hard_iron_err_rms_uT}};
+    if (*a->summary_opt) write_text(a->summary, dump(j));
+    if (!a->quiet && !(*a->summary_opt && a->summary == "-")) {
+      std::printf("scenario %s, %ld seeds from %ld, from %.1f s on:\n", scenario.name.c_str(), runs, first,
+                  m.consistency_from_s);
+      std::printf("NEES %.2f (95 %% interval of the mean %.2f to %.2f; runs %.2f to %.2f); honest: 6\n", m.nees_mean,
+                  m.nees_mean - half * m.nees_run_std, m.nees_mean + half * m.nees_run_std, m.nees_run_min, m.nees_run_max);
+      std::printf("NIS %.2f (95 %% interval of the mean %.2f to %.2f); honest: 3\n", m.nis_mean,
+                  m.nis_mean - half * m.nis_run_std, m.nis_mean + half * m.nis_run_std);
+      std::printf("heading error outside 3 sigma %.2f %% of the time; heading RMS (last %.1f s) filter %.3f deg, fused %.3f "
+                  "deg, uncompensated %.3f deg; hard-iron error RMS %.4f uT\n",
+                  100.0 * m.heading_outside_3sigma_share, scenario.metrics.final_window_s, m.heading_rms_deg,
+                  m.heading_fused_rms_deg, m.heading_raw_rms_deg, m.hard_iron_err_rms_uT);
     }
     return 0;
   };
@@ -485,7 +551,9 @@ std::function<int()> add_replay(CLI::App& app) {
       throw UsageError(std::string("--format: ") + e.what());
     }
     if (a->keep_held && a->drop_held) throw UsageError("--keep-held-mag and --drop-held-mag exclude each other");
-    ReplaySettings settings = *a->settings_opt ? io::load_replay_settings(a->settings) : ReplaySettings{};
+    // The device's defaults (replay_defaults), then a settings file over them, then --set.
+    const ReplaySettings base = replay_defaults(io::recording_format_name(format));
+    ReplaySettings settings = *a->settings_opt ? io::load_replay_settings(a->settings, base) : base;
     for (const auto& set : a->sets) settings = io::apply_override(settings, set);
     if (*a->t_from_opt) settings = set_from_flag(settings, "--t-from", "t_from_s", parse_double("--t-from", a->t_from));
     if (*a->t_to_opt) settings = set_from_flag(settings, "--t-to", "t_to_s", parse_double("--t-to", a->t_to));
@@ -598,13 +666,28 @@ std::function<int()> add_replay(CLI::App& app) {
 std::function<int()> add_replay_settings(CLI::App& app) {
   auto* c = app.add_subcommand("replay-settings",
                                "The default replay settings as JSON (a template for --settings), or every key as a table");
-  auto markdown = std::make_shared<bool>(false);
-  c->add_flag("--markdown", *markdown, "every key with unit, default, range and meaning");
-  return [markdown] {
-    if (*markdown)
-      std::cout << replay_settings_markdown();
+  struct A {
+    bool markdown = false;
+    std::string format;
+    CLI::Option* format_opt = nullptr;
+  };
+  auto a = std::make_shared<A>();
+  c->add_flag("--markdown", a->markdown, "every key with unit, default, range and meaning");
+  a->format_opt = c->add_option("--format", a->format, "the defaults replay uses for this format's device (default: generic)")
+                      ->type_name("FORMAT");
+  return [a] {
+    std::string format = "generic";
+    if (*a->format_opt) {
+      try {
+        format = io::recording_format_name(io::parse_recording_format(a->format));
+      } catch (const io::RecordingError& e) {
+        throw UsageError(std::string("--format: ") + e.what());
+      }
+    }
+    if (a->markdown)
+      std::cout << replay_settings_markdown(replay_defaults(format));
     else
-      std::cout << dump(io::to_json(ReplaySettings{}));
+      std::cout << dump(io::to_json(replay_defaults(format)));
     return 0;
   };
 }
@@ -722,7 +805,8 @@ int main(int argc, char** argv) {
   formatter->label("SUBCOMMAND", "COMMAND");
   app.formatter(formatter);
   std::vector<std::pair<std::string, std::function<int()>>> commands;
-  for (auto add : {add_run, add_tune_q, add_tune_r, add_replay, add_replay_settings, add_wmm, add_settings, add_presets}) {
+  for (auto add : {add_run, add_consistency, add_tune_q, add_tune_r, add_replay, add_replay_settings, add_wmm, add_settings,
+                   add_presets}) {
     std::function<int()> f = add(app);
     CLI::App* sub = app.get_subcommands({}).back();
     sub->group("Commands");
@@ -745,7 +829,7 @@ int main(int argc, char** argv) {
       for (const auto& c : commands) known = known || c.first == cmd;
       if (!known)
         throw UsageError("unknown command '" + io::excerpt(cmd) +
-                         "' (run, replay, tune-q, tune-r, wmm, settings, replay-settings, presets, --help)");
+                         "' (run, consistency, replay, tune-q, tune-r, wmm, settings, replay-settings, presets, --help)");
     }
     try {
       app.parse(argc, argv);
@@ -760,7 +844,7 @@ int main(int argc, char** argv) {
     }
     for (const auto& [name, run] : commands)
       if (app.got_subcommand(name)) return run();
-    throw UsageError("no command given (run, replay, tune-q, tune-r, wmm, settings, replay-settings, presets, --help)");
+    throw UsageError("no command given (run, consistency, replay, tune-q, tune-r, wmm, settings, replay-settings, presets, --help)");
   } catch (const UsageError& e) {
     std::fprintf(stderr, "magcone-cli: %s\n(see magcone-cli --help)\n", e.what());
     return kExitUsage;

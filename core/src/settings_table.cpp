@@ -93,8 +93,8 @@ std::vector<SettingRow> settings_rows() {
   return v.rows;
 }
 
-std::vector<SettingRow> replay_settings_rows() {
-  ReplaySettings s;
+std::vector<SettingRow> replay_settings_rows(const ReplaySettings& defaults) {
+  ReplaySettings s = defaults;
   TableVisitor v;
   describe(v, s);
   return v.rows;
@@ -124,6 +124,6 @@ std::string markdown(const std::vector<SettingRow>& rows) {
 }  // namespace
 
 std::string settings_markdown() { return markdown(settings_rows()); }
-std::string replay_settings_markdown() { return markdown(replay_settings_rows()); }
+std::string replay_settings_markdown(const ReplaySettings& defaults) { return markdown(replay_settings_rows(defaults)); }
 
 }  // namespace magcone

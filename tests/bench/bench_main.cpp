@@ -29,7 +29,12 @@ namespace {
 
 using namespace magcone;
 
-constexpr double kPipelineTargetNs = 250.0;
+// The pipeline holds the observability window (the observable-only update needs it), the
+// gyro-error Q of both channels and the gravity channel's full covariance: about 340 ns on
+// the build machine (it was 185 ns without them, and the window cost the replay and the
+// simulation another 50-100 ns outside this benchmark). The target keeps the 1.25x margin
+// of the machine's slower mode.
+constexpr double kPipelineTargetNs = 450.0;
 constexpr double kReplayTargetNs = 1000.0;  // 1 million samples per second, baselines included
 
 Scenario tumble_scenario(double duration_s) {

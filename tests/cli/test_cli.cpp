@@ -54,7 +54,7 @@ TEST_F(Cli, HelpDocumentsEveryCommandAndOption) {
     const Result r = cli(args);
     ASSERT_EQ(r.status, 0) << describe(r);
     EXPECT_TRUE(r.err.empty()) << r.err;
-    for (const char* word : {"run", "tune-q", "tune-r", "settings", "presets", "replay", "wmm", "--csv", "--summary", "--set",
+    for (const char* word : {"run", "consistency", "tune-q", "tune-r", "settings", "presets", "replay", "wmm", "--csv", "--summary", "--set",
                              "--preset", "--csv-every", "--quiet", "--markdown", "--columns", "--scale", "--duration",
                              "--option=VALUE", "exit codes"})
       EXPECT_TRUE(contains(r.out, word)) << "help does not mention " << word;
@@ -70,7 +70,8 @@ TEST_F(Cli, HelpDocumentsEveryCommandAndOption) {
            {"tune-r", {"--csv", "--columns", "--scale", "--duration", "--quiet"}},
            {"wmm", {"--lat", "--lon", "--alt-m", "--year", "--date"}},
            {"settings", {"--markdown"}},
-           {"replay-settings", {"--markdown"}}}) {
+           {"consistency", {"--preset", "--set", "--runs", "--first-seed", "--summary", "NEES"}},
+           {"replay-settings", {"--markdown", "--format"}}}) {
     for (const char* help : {"--help", "-h"}) {
       const Result r = cli({c.command, help});
       ASSERT_EQ(r.status, 0) << c.command << " " << help << "\n" << describe(r);
@@ -475,6 +476,35 @@ TEST_F(Cli, SettingsMarkdownPrintsTheTable) {
   const auto lines = split(plain.out, '\n');
   EXPECT_EQ(lines.size(), magcone::settings_rows().size());
   EXPECT_TRUE(contains(plain.out, "gyro.rate_hz")) << plain.out;
+}
+
+TEST_F(Cli, ConsistencyPoolsSeedsIntoNeesNisAndTheHeadingShare) {
+  const Result r = cli({"consistency", "--preset", "tumble", "--runs", "3", "--summary", "-"});
+  ASSERT_EQ(r.status, 0) << describe(r);
+  const Json j = Json::parse(r.out);
+  EXPECT_EQ(j["runs"], 3);
+  EXPECT_EQ(j["nees_dof"], 6);
+  EXPECT_EQ(j["nis_dof"], 3);
+  // Three 50 s tumbles of an honest filter: near the degrees of freedom.
+  EXPECT_GT(j["nees_mean"].get<double>(), 2.0);
+  EXPECT_LT(j["nees_mean"].get<double>(), 12.0);
+  EXPECT_NEAR(j["nis_mean"].get<double>(), 3.0, 0.3);
+  EXPECT_LE(j["nees_mean_95_interval"][0].get<double>(), j["nees_mean"].get<double>());
+  EXPECT_GE(j["nees_mean_95_interval"][1].get<double>(), j["nees_mean"].get<double>());
+  EXPECT_LE(j["heading_outside_3sigma_share"].get<double>(), 0.02);
+  // The paper's filter on an imperfect gyro is not.
+  const Result paper = cli({"consistency", "--preset", "paper-overconfident", "--runs", "2", "--set", "duration_s=60",
+                            "--set", "motion.segments[0].duration_s=60", "--summary", "-"});
+  ASSERT_EQ(paper.status, 0) << describe(paper);
+  EXPECT_GT(Json::parse(paper.out)["nees_mean"].get<double>(), 50.0);
+  // The report names the figures; bad counts are command-line errors.
+  const Result report = cli({"consistency", "--preset", "tumble", "--runs=2", "--first-seed", "5"});
+  ASSERT_EQ(report.status, 0) << describe(report);
+  EXPECT_TRUE(contains(report.out, "NEES")) << report.out;
+  EXPECT_TRUE(contains(report.out, "2 seeds from 5")) << report.out;
+  EXPECT_EQ(cli({"consistency", "--preset", "tumble", "--runs", "0"}).status, 2);
+  EXPECT_EQ(cli({"consistency", "--preset", "tumble", "--runs", "x"}).status, 2);
+  EXPECT_EQ(cli({"consistency"}).status, 2);
 }
 
 TEST_F(Cli, PresetsListsEveryPresetWithItsDescription) {

@@ -410,6 +410,29 @@ TEST_F(CliReplay, SetAndSettingsFileReachTheReplay) {
   EXPECT_EQ(k["gyro_bias"]["mode"], "none");
 }
 
+TEST_F(CliReplay, EachFormatStartsFromItsDevicesDefaults) {
+  // sunsided is a raw consumer MEMS board: its gyro and soft iron are stated worse than a
+  // calibrated IMU's, so the same data leave the filter less sure. A settings file is read
+  // over those defaults: one that sets only the settle time keeps them.
+  const std::string folder = sunsided();
+  const Json own = summary_of({folder, "--format", "sunsided", "--gyro-bias", "none"});
+  const Result generic = cli({"replay-settings", "--format", "generic"});
+  ASSERT_EQ(generic.status, 0) << describe(generic);
+  const Result sun = cli({"replay-settings", "--format=sunsided"});
+  ASSERT_EQ(sun.status, 0) << describe(sun);
+  EXPECT_NE(Json::parse(generic.out)["filter"]["gyro_model"], Json::parse(sun.out)["filter"]["gyro_model"]);
+  EXPECT_EQ(Json::parse(sun.out)["filter"]["gyro_model"]["scale_factor"], 0.01);
+  const std::string calibrated = write("calibrated.json", generic.out);
+  const Json as_calibrated = summary_of({folder, "--format", "sunsided", "--gyro-bias", "none", "--settings", calibrated});
+  EXPECT_GT(vec3(own["hard_iron_3sigma_uT"]).norm(), vec3(as_calibrated["hard_iron_3sigma_uT"]).norm());
+  const std::string settle_only = write("settle.json", R"({"settle_s": 0})");
+  const Json over = summary_of({folder, "--format", "sunsided", "--gyro-bias", "none", "--settings", settle_only});
+  EXPECT_EQ(over["hard_iron_3sigma_uT"], own["hard_iron_3sigma_uT"]);
+  EXPECT_NE(over["hard_iron_3sigma_uT"], as_calibrated["hard_iron_3sigma_uT"]);
+  const Result bad = cli({"replay-settings", "--format", "nmea"});
+  EXPECT_EQ(bad.status, 2) << describe(bad);
+}
+
 // ---------------------------------------------------------------------------------------
 // Exit codes.
 

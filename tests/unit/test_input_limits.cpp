@@ -271,10 +271,10 @@ TEST(MotionLookup, MatchesALinearScanForwardsAndAtRandom) {
 TEST(InputBounds, TheObservabilityWindowIsBounded) {
   ObservabilitySettings s;
   s.window_s = 2.0;
-  const std::string e = error_of([&] { ObservabilityMonitor m(s, 1e-9, 1e9, 0.3, 0.0, 0.0); });
+  const std::string e = error_of([&] { ObservabilityMonitor m(s, 1e-9, 1e9, 0.3, GyroErrorModel{}, 0.0); });
   EXPECT_TRUE(has(e, "observability.window_s: 2 s of measurements at 1e+09 Hz is more than the 1000000 instants")) << e;
-  EXPECT_TRUE(has(error_of([&] { ObservabilityMonitor m(s, 0.01, std::nan(""), 0.3, 0.0, 0.0); }), "observability.window_s"));
-  EXPECT_EQ(error_of([&] { ObservabilityMonitor m(s, 0.01, 100.0, 0.3, 0.0, 0.0); }), "");
+  EXPECT_TRUE(has(error_of([&] { ObservabilityMonitor m(s, 0.01, std::nan(""), 0.3, GyroErrorModel{}, 0.0); }), "observability.window_s"));
+  EXPECT_EQ(error_of([&] { ObservabilityMonitor m(s, 0.01, 100.0, 0.3, GyroErrorModel{}, 0.0); }), "");
   Scenario sc;
   sc.gyro.rate_hz = sc.magnetometer.rate_hz = 10000.0;
   sc.observability.window_s = 101.0;

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "magcone/replay.hpp"
+
 namespace magcone {
 
 struct SettingRow {
@@ -18,7 +20,9 @@ struct SettingRow {
 
 std::vector<SettingRow> settings_rows();         // scenario keys
 std::string settings_markdown();
-std::vector<SettingRow> replay_settings_rows();  // replay settings keys (magcone-cli replay --settings)
-std::string replay_settings_markdown();
+// Replay settings keys (magcone-cli replay --settings), with the defaults of `defaults`:
+// by default those a generic recording (a calibrated IMU) is replayed with.
+std::vector<SettingRow> replay_settings_rows(const ReplaySettings& defaults = replay_defaults("generic"));
+std::string replay_settings_markdown(const ReplaySettings& defaults = replay_defaults("generic"));
 
 }  // namespace magcone

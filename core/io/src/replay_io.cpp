@@ -13,13 +13,13 @@
 
 namespace magcone::io {
 
-ReplaySettings load_replay_settings(const std::string& path) {
+ReplaySettings load_replay_settings(const std::string& path, const ReplaySettings& base) {
   std::string text;
   const std::string problem = read_file(path, kMaxSettingsFileBytes, text);
   if (!problem.empty()) throw SettingsError(path + ": cannot open settings file (" + problem + ")");
   const Json j = parse_json_text(text, path);
   try {
-    return from_json<ReplaySettings>(j);
+    return from_json_over<ReplaySettings>(j, base);
   } catch (const SettingsError& e) {
     throw SettingsError(path + ": " + e.what());
   }

@@ -216,14 +216,19 @@ Json to_json(const S& settings) {
   return w.json;
 }
 
+// Reads S from JSON over base: a missing key keeps base's value; throws SettingsError.
+template <class S>
+S from_json_over(const Json& json, S base, const std::string& path = "") {
+  JsonReader r(json, path);
+  describe(r, base);
+  r.finish();
+  return base;
+}
+
 // Reads S from JSON, defaults for missing keys; throws SettingsError.
 template <class S>
 S from_json(const Json& json, const std::string& path = "") {
-  S s{};
-  JsonReader r(json, path);
-  describe(r, s);
-  r.finish();
-  return s;
+  return from_json_over(json, S{}, path);
 }
 
 }  // namespace magcone::io

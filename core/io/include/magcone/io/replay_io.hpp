@@ -10,7 +10,9 @@
 
 namespace magcone::io {
 
-ReplaySettings load_replay_settings(const std::string& path);
+// A settings file read over base (a missing key keeps base's value: replay_defaults(format)
+// for the command line).
+ReplaySettings load_replay_settings(const std::string& path, const ReplaySettings& base = ReplaySettings{});
 ReplaySettings apply_override(const ReplaySettings& s, const std::string& assignment);
 
 Json replay_summary_to_json(const ReplaySummary& s);
