@@ -11,8 +11,8 @@ Estimator::Estimator(const MagFilterSettings& filter, const GravityFilterSetting
                      const ObservabilitySettings& observability, const EstimatorSetup& setup)
     : mag_(filter, setup.field_aid_magnitude_uT),
       gravity_(gravity, filter),
-      monitor_(observability, setup.gyro_dt_s, setup.mag_rate_hz, std::sqrt(mag_.measurement_variance_uT2()),
-               filter.gyro_model, field_aid_weight(filter, std::sqrt(mag_.measurement_variance_uT2()))),
+      monitor_(observability, setup.gyro_dt_s, setup.mag_rate_hz, filter.r_uT, filter.gyro_model,
+               field_aid_weight(filter, filter.r_uT)),
       setup_(setup) {
   reset();
 }
@@ -33,19 +33,21 @@ void Estimator::reset() {
 void Estimator::set_filter_settings(const MagFilterSettings& filter, double field_aid_magnitude_uT) {
   mag_.set_settings(filter, field_aid_magnitude_uT);
   gravity_.set_filter_settings(filter);
-  const double r = std::sqrt(mag_.measurement_variance_uT2());
-  monitor_.set_noise(r, filter.gyro_model, field_aid_weight(filter, r));
+  // The window's resolution is a matter of the magnetometer's noise, which averages down
+  // over its instants; unmodelled soft iron (in the filter's R) does not.
+  monitor_.set_noise(filter.r_uT, filter.gyro_model, field_aid_weight(filter, filter.r_uT));
   setup_.field_aid_magnitude_uT = field_aid_magnitude_uT;
   if (!filter.field_aid.enabled) aid_started_ = false;
 }
 
-// Once the |T| = B aid runs it resolves what the motion leaves (the window's aided
-// directions). Without a valid window nothing has been resolved: at rest only the sum
-// T + dT is seen, so every [a; -a] stays alone.
+// The directions the window's turn does not excite beyond the gyro's errors (however
+// weakly the window resolves the others: the filter weighs weak information itself);
+// once the |T| = B aid runs, what it leaves. Without a valid window nothing has turned: at
+// rest only the sum T + dT is seen, so every [a; -a] stays alone.
 void Estimator::hand_unresolved_directions() {
   if (observability_.valid) {
-    mag_.set_unresolved_directions(aid_started_ ? observability_.unobservable_directions_aided
-                                                : observability_.unobservable_directions);
+    mag_.set_unresolved_directions(aid_started_ ? observability_.unexcited_directions_aided
+                                                : observability_.unexcited_directions);
     return;
   }
   std::vector<StateVec> rest;

@@ -130,6 +130,10 @@ ObservabilityResult ObservabilityMonitor::evaluate(double t_s, const Vec3& field
   const double s_threshold = threshold_sv(count_);
   r.threshold_sv = s_threshold;
   r.floor = spread_floor();
+  // The turn alone, whatever the magnetometer noise: below this the gyro's errors could
+  // have made it up (the filter must not learn there); above it, however weak, the
+  // information is real and the filter's own covariance weighs it.
+  const double s_excited = std::sqrt(1.0 - std::cos(std::min(kPi, rad(r.floor.total_deg))));
   r.spread_floor_deg = r.floor.total_deg;
   {
     const Instant& oldest = ring_[count_ == capacity_ ? head_ : 0];
@@ -160,13 +164,14 @@ ObservabilityResult ObservabilityMonitor::evaluate(double t_s, const Vec3& field
     r.singular_values[3 + j] = s_weak;
     r.spread_deg[j] = deg(std::acos(c[i]));
     r.resolution_uT[j] = s_weak > 0.0 ? mag_noise_uT_ / (sqrt_n * s_weak) : std::numeric_limits<double>::infinity();
-    if (s_weak > s_threshold) {
+    StateVec d;
+    d << V.col(i), -U.col(i);
+    d /= std::sqrt(2.0);
+    if (s_weak > s_threshold)
       ++r.rank;
-    } else {
-      StateVec d;
-      d << V.col(i), -U.col(i);
-      r.unobservable_directions.push_back(d / std::sqrt(2.0));
-    }
+    else
+      r.unobservable_directions.push_back(d);
+    if (!(s_weak > s_excited)) r.unexcited_directions.push_back(d);
   }
   r.observability_case = case_from_rank(r.rank);
 
@@ -177,6 +182,7 @@ ObservabilityResult ObservabilityMonitor::evaluate(double t_s, const Vec3& field
     r.rank_aided = r.rank;
     r.singular_values_aided = r.singular_values;
     r.unobservable_directions_aided = r.unobservable_directions;
+    r.unexcited_directions_aided = r.unexcited_directions;
     return r;
   }
   StateMat W = StateMat::Identity();
@@ -189,11 +195,11 @@ ObservabilityResult ObservabilityMonitor::evaluate(double t_s, const Vec3& field
   for (int i = 0; i < 6; ++i) {
     const double s = std::sqrt(std::max(0.0, eig.eigenvalues()[i]));
     r.singular_values_aided[5 - i] = s;
-    if (s > s_threshold) {
+    if (s > s_threshold)
       ++r.rank_aided;
-    } else {
+    else
       r.unobservable_directions_aided.push_back(eig.eigenvectors().col(i).normalized());
-    }
+    if (!(s > s_excited)) r.unexcited_directions_aided.push_back(eig.eigenvectors().col(i).normalized());
   }
   return r;
 }

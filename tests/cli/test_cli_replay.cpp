@@ -257,7 +257,12 @@ TEST_F(CliReplay, GenericAsynchronousWithTruth) {
 
 TEST_F(CliReplay, SunsidedAsynchronousWithoutTruth) {
   const std::string folder = sunsided();
-  const Json j = summary_of({folder, "--format", "sunsided"});
+  // The recording comes from the simulator's gyro, which has none of the scale-factor and
+  // misalignment errors a real sunsided board is assumed to have: with them stated the
+  // 2 s windows of this tumble read single-axis (its slowest direction turns 2.6 deg per
+  // window, within what 1 % errors fake), so the filter is told the truth here.
+  const Json j = summary_of({folder, "--format", "sunsided", "--set", "filter.gyro_model.scale_factor=0", "--set",
+                             "filter.gyro_model.misalignment_rad=0"});
   expect_summary_keys(j);
   EXPECT_EQ(j["format"], "sunsided");
   EXPECT_EQ(j["has_truth"], false);

@@ -12,9 +12,9 @@
 //             symmetric (positive definiteness over long runs is tested);
 //             NIS = nu^T S^-1 nu with nu = y - H x (chi-square, 3 dof, when consistent);
 //   observable_update: after the first reading, nothing is learnt along the directions
-//             n_j = [v_j; -u_j] / sqrt 2 the motion has not resolved (the observability
-//             monitor's unobservable directions: along them only the sum T + dT is seen,
-//             the split between T and dT is not):
+//             n_j = [v_j; -u_j] / sqrt 2 the motion has not excited (the observability
+//             monitor's directions whose turn is within what the gyro's errors fake: along
+//             them only the sum T + dT is seen, the split between T and dT is not):
 //             (1) the update leaves the splits alone, a Schmidt "consider" update
 //             K' = (E - N N^T) K with N = [n_1 ... n_m] (orthonormal), whose covariance by
 //             the Joseph form is exact for that gain, P' = P - K M^T + N (N^T K M^T N) N^T;

@@ -67,10 +67,14 @@ struct ObservabilityResult {
   std::array<double, 3> spread_deg{};       // of the three weak directions, descending
   std::array<double, 3> resolution_uT{};    // of the same directions, ascending
   std::vector<StateVec> unobservable_directions;  // unit [T part; dT part] in current body axes
+  // Those whose turn is within what the gyro's errors fake (the spread floor alone, not the
+  // window's resolution): the filter learns nothing along them (observable_update).
+  std::vector<StateVec> unexcited_directions;
   // With the |T| = B aid.
   int rank_aided = 3;  // the motion's case stays as above; the aid only adds rank
   std::array<double, 6> singular_values_aided{};
   std::vector<StateVec> unobservable_directions_aided;
+  std::vector<StateVec> unexcited_directions_aided;
 };
 
 // The most instants a window holds (72 MB of rotations); more is refused.
