@@ -643,6 +643,17 @@ std::function<int()> add_replay(CLI::App& app) {
                     sum.inclination_rmse_deg, sum.truth_samples_scored);
         for (const auto& b : sum.baselines)
           if (b.available) std::printf("  baseline %-14s heading RMSE %.2f deg\n", b.name.c_str(), b.heading_rmse_deg);
+        if (sum.broad_samples_scored > 0) {
+          std::printf("BROAD metric (movement == 1, %zu samples): heading %.2f deg, inclination %.2f deg (filter alone %.2f deg)\n",
+                      sum.broad_samples_scored, sum.broad_heading_rmse_deg, sum.broad_inclination_rmse_deg,
+                      sum.broad_heading_rmse_filter_deg);
+          for (const auto& b : sum.baselines)
+            if (b.available)
+              std::printf("  baseline %-14s BROAD heading %.2f deg, inclination %.2f deg\n", b.name.c_str(),
+                          b.broad_heading_rmse_deg, b.broad_inclination_rmse_deg);
+        } else {
+          std::printf("BROAD metric: %s\n", sum.broad_note.c_str());
+        }
       } else {
         std::printf("no ground truth: no heading errors\n");
       }

@@ -298,7 +298,7 @@ Replay::Replay(const Recording& recording, const Prepared& prepared)
     ellipsoid_note_ = e.what();
   }
   for (const char* n : {"fused", "filter", "uncompensated", "sphere_fit", "ellipsoid_fit", "complementary"})
-    scored_.push_back({n, {}, {}});
+    scored_.push_back({n, {}, {}, {}, {}});
   next_imu_ = imu_begin_;
   next_mag_ = mag_begin_;
   next_truth_ = 0;
@@ -367,13 +367,13 @@ bool Replay::step() {
       snap.has_truth = true;
       const Mat3& C_true = rec_.truth[next_truth_].C_nav_body;
       snap.C_nav_body_true = C_true;
-      score(C_true);
+      score(C_true, rec_.truth[next_truth_].movement);
     }
   }
   return true;
 }
 
-void Replay::score(const Mat3& C_true) {
+void Replay::score(const Mat3& C_true, bool movement) {
   const Tilt tilt = tilt_sincos_from_gravity(snapshot_.gravity_body_est_m_s2);
   const double d = rad(settings_.earth_field.declination_deg);
   const double cd = std::cos(d), sd = std::sin(d);
@@ -388,12 +388,23 @@ void Replay::score(const Mat3& C_true) {
   snapshot_.error_raw = field_error(m);
   snapshot_.fused_uses_filter = estimator_.attitude().fused_uses_filter;
   snapshot_.error_fused = snapshot_.fused_uses_filter ? snapshot_.error : snapshot_.error_raw;
-  if (snapshot_.t_s + 1e-9 < rec_.imu[imu_begin_].t_s + settings_.settle_s) return;
-  ++truth_scored_;
-  fused_from_filter_ += snapshot_.fused_uses_filter ? 1 : 0;
-  auto add = [](Scored& sc, const HeadingInclination& e) {
-    sc.heading.add(e.heading_rad);
-    sc.inclination.add(e.inclination_rad);
+  const bool broad = rec_.has_movement && movement;
+  const bool settled = snapshot_.t_s + 1e-9 >= rec_.imu[imu_begin_].t_s + settings_.settle_s;
+  if (!broad && !settled) return;
+  if (settled) {
+    ++truth_scored_;
+    fused_from_filter_ += snapshot_.fused_uses_filter ? 1 : 0;
+  }
+  if (broad) ++broad_scored_;
+  auto add = [&](Scored& sc, const HeadingInclination& e) {
+    if (settled) {
+      sc.heading.add(e.heading_rad);
+      sc.inclination.add(e.inclination_rad);
+    }
+    if (broad) {
+      sc.broad_heading.add(e.heading_rad);
+      sc.broad_inclination.add(e.inclination_rad);
+    }
   };
   add(scored_[0], snapshot_.error_fused);
   add(scored_[1], snapshot_.error);
@@ -426,6 +437,18 @@ ReplaySummary Replay::summary() const {
   r.heading_rmse_filter_deg = rms_deg(scored_[1].heading);
   r.heading_rmse_raw_deg = rms_deg(scored_[2].heading);
   r.filter_heading_share = truth_scored_ ? static_cast<double>(fused_from_filter_) / truth_scored_ : kNaN;
+  r.broad_heading_rmse_deg = rms_deg(scored_[0].broad_heading);
+  r.broad_inclination_rmse_deg = rms_deg(scored_[0].broad_inclination);
+  r.broad_heading_rmse_filter_deg = rms_deg(scored_[1].broad_heading);
+  r.broad_samples_scored = broad_scored_;
+  if (rec_.truth.empty())
+    r.broad_note = "no reference orientation: no BROAD metric";
+  else if (!rec_.has_movement)
+    r.broad_note = "the log has no movement column: no BROAD metric";
+  else if (broad_scored_ == 0)
+    r.broad_note = "no reference sample with movement == 1 in the replayed part";
+  else
+    r.broad_note = "RMS over the replayed samples with movement == 1 (no settle)";
   r.hard_iron_est_uT = estimator_.mag().hard_iron_body_uT();
   r.hard_iron_3sigma_uT = estimator_.mag().hard_iron_3sigma_uT();
   const Vec3 T = estimator_.mag().earth_field_body_uT();
@@ -456,6 +479,8 @@ ReplaySummary Replay::summary() const {
     b.name = scored_[i].name;
     b.heading_rmse_deg = rms_deg(scored_[i].heading);
     b.inclination_rmse_deg = rms_deg(scored_[i].inclination);
+    b.broad_heading_rmse_deg = rms_deg(scored_[i].broad_heading);
+    b.broad_inclination_rmse_deg = rms_deg(scored_[i].broad_inclination);
     b.available = true;
     if (b.name == "sphere_fit") {
       b.available = sphere_.has_value();

@@ -126,6 +126,9 @@ TEST_F(RecordingIo, BroadMapsSensorAxesToFrdAndTheQuaternionToCNavBody) {
   const Recording rec = load_recording(write("broad.csv", text), RecordingFormat::kBroad);
   EXPECT_EQ(rec.format, "broad");
   EXPECT_EQ(rec.source, path("broad.csv"));
+  EXPECT_TRUE(rec.has_movement);
+  EXPECT_FALSE(rec.truth[0].movement);
+  EXPECT_TRUE(rec.truth[1].movement);
   ASSERT_EQ(rec.imu.size(), 4u);
   ASSERT_EQ(rec.mag.size(), 4u);
   ASSERT_EQ(rec.truth.size(), 4u);
@@ -495,6 +498,19 @@ TEST_F(RecordingIo, ErrorMissingColumnOfEachFormatNamesTheColumn) {
                                    "q_w,q_x,q_y\n0,0,0,0,0,0,-9.8,1,2,3,1,0,0\n"),
                    RecordingFormat::kGeneric, "'q_z'");
   }
+}
+
+TEST_F(RecordingIo, BroadMovementColumnIsOptionalAndMustBeZeroOrOne) {
+  const std::string header_without =
+      "t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,mag_x_uT,mag_y_uT,mag_z_uT,q_w,q_x,q_y,q_z\n";
+  const Recording rec = load_recording(write("nomove.csv", header_without + "0,0,0,0,0,0,9.8,1,2,3,1,0,0,0\n"
+                                                                         "0.01,0,0,0,0,0,9.8,1,2,3,1,0,0,0\n"),
+                                       RecordingFormat::kBroad);
+  EXPECT_FALSE(rec.has_movement);
+  ASSERT_EQ(rec.truth.size(), 2u);
+  EXPECT_FALSE(rec.truth[1].movement);
+  expect_error_at(write("m.csv", kBroadHeader + "0,0,0,0,0,0,9.8,1,2,3,1,0,0,0,0\n0.01,0,0,0,0,0,9.8,1,2,3,1,0,0,0,2\n"),
+                  RecordingFormat::kBroad, 3, 15, "movement", "movement must be 0 or 1, got 2");
 }
 
 TEST_F(RecordingIo, ErrorUnparseableNumberNamesLineAndColumn) {

@@ -499,6 +499,52 @@ TEST(ReplayWindow, TFromTToAndSettleRestrictTheScoredSamples) {
   EXPECT_EQ(all.imu_samples, sim.rec.imu.size());
 }
 
+// BROAD's metric: the same errors, RMS over the rows marked movement == 1 of the whole
+// replayed part (no settle); absent, with a note, without a movement column.
+TEST(ReplayBroadMetric, CountsOnlyMovementRowsAndIgnoresSettle) {
+  SimRun sim = tumble30();
+  sim.rec.has_movement = true;
+  std::size_t moving = 0;
+  for (TruthRecord& t : sim.rec.truth) {
+    t.movement = t.t_s >= 5.0 && t.t_s < 25.0;
+    moving += t.movement ? 1 : 0;
+  }
+  ReplaySettings s = plain_settings();
+  s.settle_s = 10.0;
+  const ReplaySummary sum = replay(sim.rec, s);
+  EXPECT_EQ(sum.broad_samples_scored, moving);
+  EXPECT_GT(moving, 1900u);
+  EXPECT_TRUE(std::isfinite(sum.broad_heading_rmse_deg));
+  EXPECT_TRUE(std::isfinite(sum.broad_inclination_rmse_deg));
+  // 5-10 s (before settle) counts in BROAD's metric, not in the settled one: the early
+  // error is larger, and the two RMS differ.
+  EXPECT_NE(sum.broad_heading_rmse_deg, sum.heading_rmse_deg);
+  // Every movement row at once: the RMS over exactly those errors, step by step.
+  Replay r(sim.rec, s);
+  RunningRms h, inc;
+  std::size_t k = 0;
+  while (r.step()) {
+    const ReplaySnapshot& snap = r.snapshot();
+    if (!snap.has_truth) continue;
+    while (k < sim.rec.truth.size() && sim.rec.truth[k].t_s < snap.t_s) ++k;
+    if (sim.rec.truth[k].movement) {
+      h.add(snap.error_fused.heading_rad);
+      inc.add(snap.error_fused.inclination_rad);
+    }
+  }
+  EXPECT_NEAR(r.summary().broad_heading_rmse_deg, deg(h.rms()), 1e-9);
+  EXPECT_NEAR(r.summary().broad_inclination_rmse_deg, deg(inc.rms()), 1e-9);
+  for (const BaselineResult& b : sum.baselines)
+    if (b.available) EXPECT_TRUE(std::isfinite(b.broad_heading_rmse_deg)) << b.name;
+}
+
+TEST(ReplayBroadMetric, AbsentWithANoteWithoutAMovementColumn) {
+  const ReplaySummary sum = replay(tumble30().rec, plain_settings());
+  EXPECT_EQ(sum.broad_samples_scored, 0u);
+  EXPECT_TRUE(contains(sum.broad_note, "movement")) << sum.broad_note;
+  EXPECT_TRUE(std::isnan(sum.broad_heading_rmse_deg));
+}
+
 TEST(ReplayWindow, FewerThanTwoSamplesInTheWindowThrow) {
   const SimRun sim = simulate(preset("tumble", 2.0));
   ReplaySettings s = plain_settings();

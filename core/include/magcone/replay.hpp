@@ -9,7 +9,9 @@
 // With ground truth (C_true), errors are split as the BROAD benchmark does: the error
 // rotation C_est C_true^T in nav axes = twist about the vertical (heading error) times the
 // rest (inclination error, the angle of the swing). RMS over [t_from + settle, t_to], rows
-// without a valid reference skipped. Baselines on the same data, window and gravity estimate:
+// without a valid reference skipped. BROAD's own metric beside it (broad_*): the same errors,
+// RMS over the rows the log marks movement == 1 in the whole replayed part (no settle).
+// Baselines on the same data, window and gravity estimate:
 //   uncompensated  the raw reading, tilt-compensated (attitude.hpp);
 //   sphere_fit     m - c, c from fit_sphere over the window's readings;
 //   ellipsoid_fit  W (m - c), from fit_ellipsoid over the window;
@@ -143,6 +145,8 @@ struct BaselineResult {
   std::string note;                 // why not available, or what was fitted
   double heading_rmse_deg = 0.0;    // NaN without a reference
   double inclination_rmse_deg = 0.0;
+  double broad_heading_rmse_deg = 0.0;      // NaN without a movement column
+  double broad_inclination_rmse_deg = 0.0;
   Vec3 offset_uT = Vec3::Zero();    // fits: the hard-iron estimate
   double radius_uT = 0.0;           // fits: field magnitude as seen
   Mat3 soft_iron = Mat3::Identity();  // ellipsoid fit: W
@@ -180,6 +184,11 @@ struct ReplaySummary {
   // heading_rmse_filter_deg: the filter's heading alone, as the paper defines it.
   double heading_rmse_deg = 0.0, inclination_rmse_deg = 0.0, heading_rmse_raw_deg = 0.0;
   double heading_rmse_filter_deg = 0.0, filter_heading_share = 0.0;
+  // BROAD's metric (fused heading, its inclination; the filter alone): NaN, with a note,
+  // when the log has no movement column.
+  double broad_heading_rmse_deg = 0.0, broad_inclination_rmse_deg = 0.0, broad_heading_rmse_filter_deg = 0.0;
+  std::size_t broad_samples_scored = 0;
+  std::string broad_note;
   Vec3 hard_iron_est_uT = Vec3::Zero();
   Vec3 hard_iron_3sigma_uT = Vec3::Zero();
   double field_magnitude_est_uT = 0.0;     // |T| at the end
@@ -223,8 +232,9 @@ class Replay {
   struct Scored {
     std::string name;
     RunningRms heading, inclination;
+    RunningRms broad_heading, broad_inclination;
   };
-  void score(const Mat3& C_true);
+  void score(const Mat3& C_true, bool movement);
 
   const Recording& rec_;
   ReplaySettings settings_;
@@ -246,7 +256,7 @@ class Replay {
   std::array<std::size_t, 3> case_count_{}, case_count_aided_{};
   // Fused, filter, uncompensated, sphere, ellipsoid, complementary.
   std::vector<Scored> scored_;
-  std::size_t truth_scored_ = 0, fused_from_filter_ = 0;
+  std::size_t truth_scored_ = 0, fused_from_filter_ = 0, broad_scored_ = 0;
 };
 
 }  // namespace magcone

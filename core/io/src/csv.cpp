@@ -103,8 +103,11 @@ CsvTable parse_csv(const std::string& text, const std::string& source, bool allo
         if (t.header[c].empty())
           throw CsvError(source + ":" + std::to_string(line_no) + ": column " + std::to_string(c + 1) + " has an empty name");
       wanted.assign(t.header.size(), columns.empty());
-      for (const auto& name : columns) {
+      for (const auto& entry : columns) {
+        const bool optional = !entry.empty() && entry.back() == '?';
+        const std::string name = optional ? entry.substr(0, entry.size() - 1) : entry;
         const int c = t.column(name);
+        if (c < 0 && optional) continue;
         if (c < 0) throw CsvError(source + ": missing column '" + excerpt(name) + "'");
         wanted[static_cast<std::size_t>(c)] = true;
       }

@@ -127,7 +127,9 @@ void drop_held(Recording& rec) {
 Recording load_broad(const std::string& path) {
   const std::vector<std::string> cols{"t_s", "gyr_x_rad_s", "gyr_y_rad_s", "gyr_z_rad_s", "acc_x_m_s2", "acc_y_m_s2",
                                       "acc_z_m_s2", "mag_x_uT", "mag_y_uT", "mag_z_uT", "q_w", "q_x", "q_y", "q_z"};
-  const CsvTable t = read(path, true, cols);
+  std::vector<std::string> wanted = cols;
+  wanted.push_back("movement?");
+  const CsvTable t = read(path, true, wanted);
   int c[14];
   for (int i = 0; i < 14; ++i) c[i] = require_column(t, cols[i]);
   for (std::size_t r = 0; r < t.rows.size(); ++r)
@@ -139,6 +141,8 @@ Recording load_broad(const std::string& path) {
   rec.imu.reserve(t.rows.size());
   rec.mag.reserve(t.rows.size());
   rec.truth.reserve(t.rows.size());
+  const int movement = t.column("movement");
+  rec.has_movement = movement >= 0;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     check_finite(t, r, c + 1);
     check_finite(t, r, c + 4);
@@ -151,6 +155,11 @@ Recording load_broad(const std::string& path) {
     rec.mag.push_back({ts, frd_from_z_up(vec(t, r, c + 7, 1.0))});
     TruthRecord truth;
     truth.t_s = ts;
+    if (movement >= 0) {
+      const double mv = t.rows[r][movement];
+      if (mv != 0.0 && mv != 1.0) throw RecordingError(where(t, r, movement) + ": movement must be 0 or 1, got " + format_number(mv));
+      truth.movement = mv == 1.0;
+    }
     const Eigen::Vector4d q(t.rows[r][c[10]], t.rows[r][c[11]], t.rows[r][c[12]], t.rows[r][c[13]]);
     truth.valid = q.allFinite() && std::abs(q.norm() - 1.0) < 1e-3;
     if (q.allFinite() && !truth.valid)

@@ -52,6 +52,10 @@ Json replay_summary_to_json(const ReplaySummary& s) {
            {"note", b.note},
            {"heading_rmse_deg", b.available ? detail::nullable(b.heading_rmse_deg) : Json(nullptr)},
            {"inclination_rmse_deg", b.available ? detail::nullable(b.inclination_rmse_deg) : Json(nullptr)}};
+    if (s.broad_samples_scored > 0) {
+      j["broad_heading_rmse_deg"] = b.available ? detail::nullable(b.broad_heading_rmse_deg) : Json(nullptr);
+      j["broad_inclination_rmse_deg"] = b.available ? detail::nullable(b.broad_inclination_rmse_deg) : Json(nullptr);
+    }
     if (b.name == "sphere_fit" || b.name == "ellipsoid_fit") {
       j["offset_uT"] = b.available ? detail::vec_json(b.offset_uT) : Json(nullptr);
       j["radius_uT"] = b.available ? Json(b.radius_uT) : Json(nullptr);
@@ -74,7 +78,7 @@ Json replay_summary_to_json(const ReplaySummary& s) {
     bias["rest_gyro_std_deg_s"] = detail::vec_json(g.rest_gyro_std_rad_s * kDegPerRad);
     bias["rest_mag_r_uT"] = g.rest_r_uT;
   }
-  return Json{{"source", utf8_escaped(s.source)},
+  Json out{{"source", utf8_escaped(s.source)},
               {"format", s.format},
               {"t_from_s", s.t_from_s},
               {"t_to_s", s.t_to_s},
@@ -105,6 +109,15 @@ Json replay_summary_to_json(const ReplaySummary& s) {
               {"dominant_case_aided", case_name(s.dominant_case_aided)},
               {"gyro_bias", bias},
               {"baselines", baselines}};
+  // BROAD's metric: absent, with the reason, when the log cannot give it.
+  out["broad_metric_note"] = s.broad_note;
+  if (s.broad_samples_scored > 0) {
+    out["broad_heading_rmse_deg"] = detail::nullable(s.broad_heading_rmse_deg);
+    out["broad_inclination_rmse_deg"] = detail::nullable(s.broad_inclination_rmse_deg);
+    out["broad_heading_rmse_filter_deg"] = detail::nullable(s.broad_heading_rmse_filter_deg);
+    out["broad_samples_scored"] = s.broad_samples_scored;
+  }
+  return out;
 }
 
 void write_replay_csv_header(std::ostream& os) {

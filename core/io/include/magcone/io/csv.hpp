@@ -31,7 +31,8 @@ struct CsvTable {
 
 // allow_nan: accept "nan"/"NaN" and empty cells as NaN (for recordings with gaps).
 // columns: when not empty, only these columns are parsed (a missing one is an error) and
-// every other cell is left NaN unread, so text columns elsewhere in the file do no harm.
+// every other cell is left NaN unread, so text columns elsewhere in the file do no harm; a
+// name ending in '?' is parsed when present and may be absent.
 CsvTable read_csv(const std::string& path, bool allow_nan = false, const std::vector<std::string>& columns = {});
 CsvTable parse_csv(const std::string& text, const std::string& source, bool allow_nan = false,
                    const std::vector<std::string>& columns = {});
