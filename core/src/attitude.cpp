@@ -81,6 +81,7 @@ AttitudeEstimate attitude_from_vectors(const Vec3& gravity_body, const Mat3& gra
   a.heading_field_sigma_rad = sig.field_rad;
   a.heading_sigma_rad = declination_sigma_rad > 0.0 ? std::hypot(sig.total_rad, declination_sigma_rad) : sig.total_rad;
   a.fused_uses_filter = a.heading_field_sigma_rad <= fallback_sigma_rad;
+  a.heading_fallback_rad = a.heading_raw_rad;
   a.heading_fused_rad = a.fused_uses_filter ? a.euler.yaw_rad : a.heading_raw_rad;
   return a;
 }

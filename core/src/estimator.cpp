@@ -25,6 +25,10 @@ void Estimator::reset() {
   observability_ = ObservabilityResult{};
   observability_updated_ = false;
   last_mag_body_uT_.setZero();
+  fallback_F_uT_.setZero();
+  fallback_dT_uT_.setZero();
+  fallback_on_ = false;
+  t_last_mag_s_ = 0.0;
   aid_applied_ = false;
   aid_started_ = false;
   hand_unresolved_directions();
@@ -65,6 +69,7 @@ void Estimator::step(const SensorSample& s, bool evaluate_now) {
     const Mat3 A = body_vector_transition(s.gyro_body_rad_s, s.dt_s, mag_.settings().propagation);
     mag_.predict(A, s.gyro_body_rad_s, s.dt_s);
     gravity_.predict(A, s.gyro_body_rad_s, s.dt_s);
+    if (fallback_on_) fallback_F_uT_ = (A * fallback_F_uT_).eval();
     monitor_.push_gyro(s.gyro_body_rad_s, s.dt_s);
   }
   if (s.has_accel) gravity_.update(s.accel_body_m_s2);
@@ -84,11 +89,30 @@ void Estimator::step(const SensorSample& s, bool evaluate_now) {
       if (aid_started_) hand_unresolved_directions();
     }
     if (aid_started_) aid_applied_ = mag_.update_field_magnitude();
+    const double tau = mag_.settings().fallback_smoothing_s;
+    const Vec3 dT = mag_.hard_iron_body_uT();
+    if (tau <= 0.0) {
+      fallback_on_ = false;
+    } else if (!fallback_on_) {
+      fallback_F_uT_ = s.mag_body_uT - dT;
+      fallback_on_ = true;
+    } else {
+      fallback_F_uT_ -= dT - fallback_dT_uT_;
+      if (!mag_.rejected_last_update())
+        fallback_F_uT_ += std::min(1.0, (s.t_s - t_last_mag_s_) / tau) * (s.mag_body_uT - dT - fallback_F_uT_);
+    }
+    fallback_dT_uT_ = dT;
+    t_last_mag_s_ = s.t_s;
   }
   attitude_ = attitude_from_vectors(gravity_.gravity_body_m_s2(), gravity_.P(), mag_.earth_field_body_uT(),
                                     mag_.P().block<3, 3>(state::kEarthField, state::kEarthField), last_mag_body_uT_,
                                     setup_.declination_rad, rad(mag_.settings().heading_fallback_sigma_deg),
                                     rad(mag_.settings().declination_sigma_deg));
+  if (fallback_on_) {
+    attitude_.heading_fallback_rad =
+        wrap_pi(magnetic_heading(fallback_F_uT_, tilt_sincos_from_gravity(gravity_.gravity_body_m_s2())) + setup_.declination_rad);
+    if (!attitude_.fused_uses_filter) attitude_.heading_fused_rad = attitude_.heading_fallback_rad;
+  }
 }
 
 }  // namespace magcone

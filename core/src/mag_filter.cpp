@@ -32,6 +32,8 @@ void MagFilter::reset() {
   if (settings_.bounded_prior)
     P_.block<3, 3>(kEarthField, kEarthField) =
         Mat3::Identity() * (settings_.field_bound_uT * settings_.field_bound_uT / 3.0);
+  if (settings_.hard_iron_prior_uT > 0.0)
+    P_.block<3, 3>(kHardIron, kHardIron) = Mat3::Identity() * (settings_.hard_iron_prior_uT * settings_.hard_iron_prior_uT);
   A_.setIdentity();
   K_.setZero();
   innovation_uT_.setZero();
@@ -42,6 +44,9 @@ void MagFilter::reset() {
   tau_s_ = 0.0;
   elapsed_s_ = since_update_s_ = update_interval_s_ = 0.0;
   first_update_done_ = projected_last_ = false;
+  rejected_last_ = changed_last_ = false;
+  reject_run_s_ = 0.0;
+  rejected_count_ = change_count_ = 0;
   unresolved_.clear();
   P_last_update_ = P_;
   P0_ = P_;
@@ -79,23 +84,52 @@ void MagFilter::predict(const Mat3& A, const Vec3& gyro_body_rad_s, double dt_s)
   P_.block<3, 3>(kEarthField, kEarthField) = 0.5 * (P_TT + P_TT.transpose()) + Q_T_;
   P_.block<3, 3>(kEarthField, kHardIron) = P_Td;
   P_.block<3, 3>(kHardIron, kEarthField) = P_Td.transpose();
+  const double field_walk = settings_.field_walk_uT_sqrt_s;
+  if (field_walk > 0.0) P_.diagonal().segment<3>(kEarthField).array() += field_walk * field_walk * dt_s;
   const double walk = settings_.hard_iron_walk_uT_sqrt_s;
   if (walk > 0.0) P_.diagonal().segment<3>(kHardIron).array() += walk * walk * dt_s;
 }
 
 void MagFilter::update(const Vec3& mag_body_uT) {
+  const double interval_s = since_update_s_;
   if (since_update_s_ > 0.0)
     update_interval_s_ = update_interval_s_ > 0.0 ? 0.9 * update_interval_s_ + 0.1 * since_update_s_ : since_update_s_;
   since_update_s_ = 0.0;
   // With H = [E E]:  M = P H^T = P_left + P_right (6x3),  H P H^T = M_top + M_bottom.
-  const GainMat M = P_.leftCols<3>() + P_.rightCols<3>();
+  GainMat M = P_.leftCols<3>() + P_.rightCols<3>();
   S_ = M.topRows<3>() + M.bottomRows<3>();
   S_.diagonal().array() += measurement_variance_uT2();
-  const Mat3 S_inv = symmetric_inverse3(S_);
-  K_ = M * S_inv;
+  Mat3 S_inv = symmetric_inverse3(S_);
   innovation_uT_ = mag_body_uT - (x_.segment<3>(kEarthField) + x_.segment<3>(kHardIron));
   nis_ = innovation_uT_.dot(S_inv * innovation_uT_);
-  projected_last_ = settings_.observable_update && first_update_done_ && !unresolved_.empty();
+  rejected_last_ = changed_last_ = false;
+  const MagGateSettings& gate = settings_.gate;
+  if (gate.enabled && first_update_done_) {
+    if (nis_ <= gate.nis_gate) {
+      reject_run_s_ = 0.0;
+    } else {
+      reject_run_s_ += interval_s;
+      if (reject_run_s_ < gate.change_after_s) {
+        rejected_last_ = true;
+        ++rejected_count_;
+        return;
+      }
+      // The hard iron has changed: dT's covariance grows by the step the innovation shows
+      // (nu nu^T) and change_sigma^2 E, and this reading is taken in full.
+      P_.block<3, 3>(kHardIron, kHardIron) += innovation_uT_ * innovation_uT_.transpose() +
+                                              Mat3::Identity() * (gate.change_sigma_uT * gate.change_sigma_uT);
+      reject_run_s_ = 0.0;
+      changed_last_ = true;
+      ++change_count_;
+      M = P_.leftCols<3>() + P_.rightCols<3>();
+      S_ = M.topRows<3>() + M.bottomRows<3>();
+      S_.diagonal().array() += measurement_variance_uT2();
+      S_inv = symmetric_inverse3(S_);
+    }
+  }
+  const StateMat P_pre = P_;
+  K_ = M * S_inv;
+  projected_last_ = settings_.observable_update && first_update_done_ && !unresolved_.empty() && !changed_last_;
   first_update_done_ = true;
   if (!projected_last_) {
     x_ += K_ * innovation_uT_;
@@ -122,7 +156,7 @@ void MagFilter::update(const Vec3& mag_body_uT) {
   StateMat P = P_ - G + N * NtGN * N.transpose();
   // (2) No information kept about the split n_j = [v; -u] / sqrt 2 beyond what its own
   // sum s_j = [v; u] / sqrt 2 says: c = P_nn - P_ns^2 / P_ss does not fall below its value
-  // after the previous update (refining the sum leaves c alone).
+  // before this update (refining the sum leaves c alone).
   auto split_given_sum = [](const StateMat& Pm, const StateVec& n, const StateVec& sum) {
     const double ss = sum.dot(Pm * sum);
     const double ns = n.dot(Pm * sum);
@@ -133,7 +167,7 @@ void MagFilter::update(const Vec3& mag_body_uT) {
     sum.segment<3>(kHardIron) = -n.segment<3>(kHardIron);
     const double c = split_given_sum(P, n, sum);
     // Never beyond the prior's split variance: the restored variance ratchets otherwise.
-    const double lost = std::min(split_given_sum(P_last_update_, n, sum), n.dot(P0_ * n)) - c;
+    const double lost = std::min(split_given_sum(P_pre, n, sum), n.dot(P0_ * n)) - c;
     if (lost > 0.0) P += lost * (n * n.transpose());
   }
   P_ = 0.5 * (P + P.transpose());

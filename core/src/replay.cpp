@@ -1,6 +1,8 @@
 // Replay of recordings with baselines and BROAD-style errors (replay.hpp).
 #include "magcone/replay.hpp"
 
+#include <Eigen/Cholesky>
+
 #include <algorithm>
 #include <cstdio>
 #include <limits>
@@ -15,6 +17,14 @@ ReplaySettings replay_defaults(const std::string& format) {
   ReplaySettings s;
   MagFilterSettings& f = s.filter;
   f.declination_sigma_deg = 3.0;
+  // Real magnetometers (issue 11): their lag behind the gyro estimated from the recording;
+  // the innovation test with hard-iron change detection; the fallback heading gyro-aided
+  // (5 s). For calibrated devices below, a split of T and dT learnt only from turns of 20
+  // deg or more (a real sensor's model errors, a field that is not uniform indoors and
+  // unmodelled soft iron of about 1 uT, would fake a split from a few degrees).
+  s.magnetometer_delay.estimate = true;
+  f.gate.enabled = true;
+  f.fallback_smoothing_s = 5.0;
   if (format == "sunsided") {
     f.gyro_model.bias_deg_s = 0.05;
     f.gyro_model.scale_factor = 0.01;
@@ -23,6 +33,14 @@ ReplaySettings replay_defaults(const std::string& format) {
   } else {
     f.gyro_model.bias_deg_s = 0.005;
     f.soft_iron_sigma = 0.01;
+  }
+  if (format == "broad" || format == "xio") {
+    // A calibrated device (generic: unknown, its hard iron may be anything): the hard iron
+    // left is small (1 uT) until the gate sees it change, and the filter's heading is
+    // trusted unless it is nearly blind (20 deg).
+    f.hard_iron_prior_uT = 1.0;
+    f.heading_fallback_sigma_deg = 20.0;
+    s.observability.min_spread_deg = 20.0;
   }
   return s;
 }
@@ -163,9 +181,103 @@ double median_dt(const std::vector<double>& t) {
 
 }  // namespace
 
+MagDelayEstimate estimate_magnetometer_delay(const Recording& rec, const Vec3& bias, const MagDelaySettings& set) {
+  MagDelayEstimate e;
+  // a_k = dm/dt + w x m = w x dT at each interior reading (central difference over its
+  // neighbours), w interpolated at the reading's time minus the trial delay.
+  const std::size_t n = rec.mag.size();
+  if (n < 3 || rec.imu.size() < 3) {
+    e.note = "too few samples to estimate the magnetometer delay";
+    return e;
+  }
+  std::vector<double> gaps;
+  gaps.reserve(n);
+  for (std::size_t k = 1; k < n; ++k) gaps.push_back(rec.mag[k].t_s - rec.mag[k - 1].t_s);
+  std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+  const double median_gap = gaps[gaps.size() / 2];
+  struct Point {
+    double t;
+    Vec3 m, dm;
+  };
+  std::vector<Point> pts;
+  pts.reserve(n);
+  // The replay takes gyro sample i as the rate over (t_{i-1}, t_i] (it propagates to t_i
+  // with it), so the rate is interpolated between those intervals' midpoints: a recording
+  // whose magnetometer is on time then gives a delay of 0.
+  const auto& imu = rec.imu;
+  auto mid = [&](std::size_t i) { return i == 0 ? imu[0].t_s : 0.5 * (imu[i - 1].t_s + imu[i].t_s); };
+  auto gyro_at = [&](double t, std::size_t& hint) {
+    while (hint + 1 < imu.size() && mid(hint + 1) <= t) ++hint;
+    while (hint > 0 && mid(hint) > t) --hint;
+    if (t <= mid(0)) return Vec3(imu.front().gyro_body_rad_s - bias);
+    if (hint + 1 >= imu.size()) return Vec3(imu.back().gyro_body_rad_s - bias);
+    const double a = (t - mid(hint)) / (mid(hint + 1) - mid(hint));
+    return Vec3((1.0 - a) * imu[hint].gyro_body_rad_s + a * imu[hint + 1].gyro_body_rad_s - bias);
+  };
+  std::size_t hint = 0;
+  constexpr double kMinRate_rad_s = 0.5;  // slow turns say nothing about a lag of milliseconds
+  for (std::size_t k = 1; k + 1 < n; ++k) {
+    const double span = rec.mag[k + 1].t_s - rec.mag[k - 1].t_s;
+    if (!(span > 0.0) || span > 4.0 * median_gap) continue;
+    const double t = rec.mag[k].t_s;
+    if (gyro_at(t, hint).norm() < kMinRate_rad_s) continue;
+    pts.push_back({t, rec.mag[k].mag_body_uT, (rec.mag[k + 1].mag_body_uT - rec.mag[k - 1].mag_body_uT) / span});
+  }
+  e.samples = pts.size();
+  if (pts.size() < 200) {
+    e.note = "too little rotation (fewer than 200 readings above 0.5 rad/s) to estimate the magnetometer delay";
+    return e;
+  }
+  auto residual = [&](double delay) {
+    Mat3 WtW = Mat3::Zero();
+    Vec3 Wta = Vec3::Zero();
+    double aa = 0.0;
+    std::size_t h = 0;
+    for (const Point& p : pts) {
+      const Vec3 w = gyro_at(p.t - delay, h);
+      const Vec3 a = p.dm + w.cross(p.m);
+      const Mat3 W = skew(w);
+      WtW += W.transpose() * W;
+      Wta += W.transpose() * a;
+      aa += a.squaredNorm();
+    }
+    const Vec3 dT = WtW.ldlt().solve(Wta);
+    return std::sqrt(std::max(0.0, (aa - dT.dot(Wta)) / static_cast<double>(pts.size())));
+  };
+  const double step = std::max(set.step_s, 1e-5);
+  const int half = static_cast<int>(std::min(1000.0, std::floor(set.max_s / step)));
+  std::vector<double> r(static_cast<std::size_t>(2 * half + 1));
+  for (int i = -half; i <= half; ++i) r[static_cast<std::size_t>(i + half)] = residual(i * step);
+  const std::size_t best = static_cast<std::size_t>(std::min_element(r.begin(), r.end()) - r.begin());
+  double delay = (static_cast<double>(best) - half) * step;
+  if (best > 0 && best + 1 < r.size()) {
+    const double y0 = r[best - 1], y1 = r[best], y2 = r[best + 1];
+    const double den = y0 - 2.0 * y1 + y2;
+    if (den > 0.0) delay += 0.5 * step * (y0 - y2) / den;
+  }
+  e.rms_at_delay_uT_s = residual(delay);
+  e.rms_at_zero_uT_s = residual(0.0);
+  // Taken only where it stands out of the noise: the fit's gain over no lag, N (rms0^2 -
+  // rms^2) / rms^2, is chi-square with 1 dof when there is no lag (about 10 at most over the
+  // search's trials); 30 leaves room for neighbouring differences sharing a reading.
+  const double N = static_cast<double>(pts.size());
+  const double rms2 = e.rms_at_delay_uT_s * e.rms_at_delay_uT_s;
+  const double gain = rms2 > 0.0 ? N * (e.rms_at_zero_uT_s * e.rms_at_zero_uT_s - rms2) / rms2 : 0.0;
+  if (!(gain > 30.0)) {
+    e.note = "no lag stands out of the noise (fit gain " + std::to_string(gain) + " < 30): none applied";
+    return e;
+  }
+  e.found = true;
+  e.delay_s = delay;
+  e.note = best == 0 || best + 1 == r.size() ? "estimated from the recording, at the edge of the search range"
+                                              : "estimated from the recording's rotation";
+  return e;
+}
+
 struct Replay::Prepared {
   ReplaySettings settings;
   GyroBiasReport bias;
+  MagDelayEstimate delay;
   double gyro_dt_s = 0.01, mag_rate_hz = 100.0;
 };
 
@@ -214,6 +326,12 @@ Replay::Prepared Replay::prepare(const Recording& rec, const ReplaySettings& in)
   if (in.noise_from_rest && b.rest_r_uT > 0.0) p.settings.filter.r_uT = std::max(b.rest_r_uT, 0.01);
   if (in.noise_from_rest && b.found) p.settings.filter.gyro_model.noise_deg_s = deg(b.rest_gyro_std_rad_s.maxCoeff());
 
+  if (in.magnetometer_delay.estimate) {
+    p.delay = estimate_magnetometer_delay(rec, b.bias_rad_s, in.magnetometer_delay);
+  } else {
+    p.delay.delay_s = in.magnetometer_delay.value_s;
+    p.delay.note = in.magnetometer_delay.value_s != 0.0 ? "given value" : "none";
+  }
   std::vector<double> ti, tm;
   for (const auto& r : rec.imu) ti.push_back(r.t_s);
   for (const auto& r : rec.mag) tm.push_back(r.t_s);
@@ -253,6 +371,7 @@ Replay::Replay(const Recording& recording, const Prepared& prepared)
     : rec_(recording),
       settings_(prepared.settings),
       bias_(prepared.bias),
+      delay_(prepared.delay),
       estimator_(settings_.filter, settings_.gravity_filter, settings_.observability,
                  estimator_setup(settings_, prepared.gyro_dt_s, prepared.mag_rate_hz)),
       complementary_(settings_.complementary, rad(settings_.earth_field.declination_deg)) {
@@ -260,8 +379,8 @@ Replay::Replay(const Recording& recording, const Prepared& prepared)
   imu_end_ = upper_index(rec_.imu, settings_.t_to_s);
   if (imu_end_ < imu_begin_ + 2) throw std::invalid_argument(rec_.source + ": fewer than 2 gyro samples in the replay window");
   // Magnetometer samples before the first gyro sample have nothing to propagate from.
-  mag_begin_ = lower_index(rec_.mag, rec_.imu[imu_begin_].t_s);
-  mag_end_ = upper_index(rec_.mag, settings_.t_to_s);
+  mag_begin_ = lower_index(rec_.mag, rec_.imu[imu_begin_].t_s + delay_.delay_s);
+  mag_end_ = upper_index(rec_.mag, settings_.t_to_s + delay_.delay_s);
   if (mag_end_ < mag_begin_ + 2) throw std::invalid_argument(rec_.source + ": fewer than 2 magnetometer samples in the replay window");
 
   std::vector<Vec3> window;
@@ -307,7 +426,7 @@ Replay::Replay(const Recording& recording, const Prepared& prepared)
 bool Replay::step() {
   if (done()) return false;
   SensorSample s;
-  const bool imu_next = next_imu_ < imu_end_ && (next_mag_ >= mag_end_ || rec_.imu[next_imu_].t_s <= rec_.mag[next_mag_].t_s);
+  const bool imu_next = next_imu_ < imu_end_ && (next_mag_ >= mag_end_ || rec_.imu[next_imu_].t_s <= mag_t(next_mag_));
   if (imu_next) {
     const ImuRecord& r = rec_.imu[next_imu_++];
     s.t_s = r.t_s;
@@ -316,13 +435,13 @@ bool Replay::step() {
     s.accel_body_m_s2 = r.accel_body_m_s2;
     gyro_prev_ = s.gyro_body_rad_s;
     ++imu_done_;
-    if (next_mag_ < mag_end_ && rec_.mag[next_mag_].t_s == r.t_s) {
+    if (next_mag_ < mag_end_ && mag_t(next_mag_) == r.t_s) {
       s.has_mag = true;
       s.mag_body_uT = rec_.mag[next_mag_++].mag_body_uT;
     }
   } else {
-    const MagRecord& m = rec_.mag[next_mag_++];
-    s.t_s = m.t_s;
+    const MagRecord& m = rec_.mag[next_mag_];
+    s.t_s = mag_t(next_mag_++);
     s.gyro_body_rad_s = gyro_prev_;  // zero-order hold between gyro samples
     s.has_mag = true;
     s.mag_body_uT = m.mag_body_uT;
@@ -387,7 +506,7 @@ void Replay::score(const Mat3& C_true, bool movement) {
   snapshot_.error = field_error(snapshot_.field_body_est_uT);
   snapshot_.error_raw = field_error(m);
   snapshot_.fused_uses_filter = estimator_.attitude().fused_uses_filter;
-  snapshot_.error_fused = snapshot_.fused_uses_filter ? snapshot_.error : snapshot_.error_raw;
+  snapshot_.error_fused = snapshot_.fused_uses_filter ? snapshot_.error : field_error(estimator_.fallback_field_body_uT());
   const bool broad = rec_.has_movement && movement;
   const bool settled = snapshot_.t_s + 1e-9 >= rec_.imu[imu_begin_].t_s + settings_.settle_s;
   if (!broad && !settled) return;
@@ -462,6 +581,9 @@ ReplaySummary Replay::summary() const {
   r.observability_rank_min = rank_min_;
   r.observability_rank_max = rank_max_;
   r.gyro_bias = bias_;
+  r.magnetometer_delay = delay_;
+  r.mag_rejected = estimator_.mag().rejected_updates();
+  r.hard_iron_changes = estimator_.mag().hard_iron_changes();
   auto shares = [](const std::array<std::size_t, 3>& count, std::array<double, 3>& share, ObservabilityCase& dominant) {
     const std::size_t total = count[0] + count[1] + count[2];
     std::size_t best = 0;

@@ -164,6 +164,13 @@ class CliReplay : public magcone::test::CliTest {
     return path("sunsided");
   }
   std::string generic(double rest_s = 0.0) const { return write("generic.csv", generic_text(sim(rest_s))); }
+  // The defaults of a device nothing is known of (replay-settings --format generic), as a
+  // settings file: read over any format's own defaults, it replaces them all.
+  std::string unknown_device() const {
+    const magcone::test::Result r = cli({"replay-settings", "--format", "generic"});
+    EXPECT_EQ(r.status, 0) << describe(r);
+    return write("unknown_device.json", r.out);
+  }
 
   // replay ... --summary - --quiet, parsed.
   Json summary_of(std::vector<std::string> args) const {
@@ -210,10 +217,13 @@ void expect_summary_keys(const Json& j) {
 
 // ---------------------------------------------------------------------------------------
 // Each format end to end: the mapping must be right for the filter to find the hard iron.
+// broad and xio are calibrated devices whose defaults know their residual hard iron to
+// 1 uT and learn a split only from large turns; these synthetic files carry 30 uT, so they
+// are replayed with the defaults of a device nothing is known of (generic's).
 
 TEST_F(CliReplay, BroadWithTruthFindsTheHardIronAndScoresTheHeading) {
   const std::string file = broad();
-  const Json j = summary_of({file, "--format", "broad", "--settle", "10"});
+  const Json j = summary_of({file, "--format", "broad", "--settle", "10", "--settings", unknown_device()});
   expect_summary_keys(j);
   EXPECT_EQ(j["format"], "broad");
   EXPECT_EQ(j["source"], file);
@@ -283,14 +293,15 @@ TEST_F(CliReplay, SunsidedAsynchronousWithoutTruth) {
 
 TEST_F(CliReplay, XioDropsHeldValuesUnlessKept) {
   const std::string file = xio();
-  const Json j = summary_of({file, "--format", "xio", "--gyro-bias", "none"});
+  const Json j = summary_of({file, "--format", "xio", "--gyro-bias", "none", "--settings", unknown_device()});
   expect_summary_keys(j);
   EXPECT_EQ(j["format"], "xio");
   EXPECT_EQ(j["has_truth"], false);
   EXPECT_EQ(j["imu_samples"], 2000);
   EXPECT_EQ(j["mag_samples"], 400);  // 20 Hz
   EXPECT_LT((vec3(j["hard_iron_est_uT"]) - kHardIron).norm(), 0.5) << j["hard_iron_est_uT"];
-  const Json kept = summary_of({file, "--format", "xio", "--gyro-bias", "none", "--keep-held-mag"});
+  const Json kept =
+      summary_of({file, "--format", "xio", "--gyro-bias", "none", "--keep-held-mag", "--settings", unknown_device()});
   EXPECT_EQ(kept["mag_samples"], 2000);
   EXPECT_NE(kept["hard_iron_est_uT"], j["hard_iron_est_uT"]);
 }

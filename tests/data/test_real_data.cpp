@@ -102,10 +102,11 @@ TEST_P(BroadUndisturbed, NoWorseThanTheCalibratedMagnetometer) {
   ASSERT_TRUE(s.has_truth);
   // Calibrated magnetometer, no magnet: the filter must not make the heading worse (by
   // more than 1 deg) and must find (almost) no hard iron. The rest at the start is
-  // unobservable: there the fused heading is the uncompensated one.
+  // unobservable, but the device's defaults know its residual hard iron to 1 uT: the
+  // filter's heading is trusted from the first reading.
   EXPECT_LE(s.heading_rmse_deg, s.heading_rmse_raw_deg + 1.0);
   EXPECT_LT(s.hard_iron_est_uT.norm(), 2.0);
-  EXPECT_LT(s.filter_heading_share, 1.0);
+  EXPECT_GT(s.filter_heading_share, 0.9);
   EXPECT_GT(s.nis_mean, 0.5);
   EXPECT_LT(s.nis_mean, 12.0);  // 3 dof; the indoor field's non-uniformity shows in fast motion
   EXPECT_GT(s.filter_heading_share, 0.5);

@@ -48,7 +48,8 @@ struct AttitudeEstimate {
   double heading_raw_rad = 0.0;    // same formula on the raw magnetometer (no hard-iron removal)
   double heading_sigma_rad = 0.0;        // the filter heading's 1-sigma: P_TT, P_GG and the site's declination sigma
   double heading_field_sigma_rad = 0.0;  // the part from P_TT alone (the fallback test)
-  double heading_fused_rad = 0.0;  // filter heading when trusted, else heading_raw_rad
+  double heading_fallback_rad = 0.0;  // the fallback: heading_raw_rad, or the estimator's smoothed one
+  double heading_fused_rad = 0.0;  // filter heading when trusted, else heading_fallback_rad
   bool fused_uses_filter = false;
 };
 

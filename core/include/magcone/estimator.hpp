@@ -9,7 +9,10 @@
 // |T| = B is applied at every magnetometer sample); then attitude_from_vectors(G, P_GG, T,
 // P_TT) gives the Euler angles, the heading's 1-sigma, and the same formula on the raw
 // reading gives the uncompensated heading, which the fused heading falls back to while
-// the filter cannot vouch for its own.
+// the filter cannot vouch for its own (with filter.fallback_smoothing_s > 0 the fallback is
+// instead F, an estimate of the reading minus dT: F <- A F at every gyro step, F += a (m -
+// dT - F) with a = dt_mag / tau at every reading the gate accepts, and F moves with every
+// change of dT, so it stays a reading compensated by the current hard iron).
 #pragma once
 
 #include <vector>
@@ -50,6 +53,9 @@ class Estimator {
   const AttitudeEstimate& attitude() const { return attitude_; }
   const Mat3& last_transition() const { return mag_.A(); }
   const Vec3& last_mag_body_uT() const { return last_mag_body_uT_; }
+  // What the fallback heading is computed from: F (fallback_smoothing_s > 0, once a reading
+  // came) or the raw reading.
+  const Vec3& fallback_field_body_uT() const { return fallback_on_ ? fallback_F_uT_ : last_mag_body_uT_; }
   bool field_aid_applied() const { return aid_applied_; }
   bool field_aid_started() const { return aid_started_; }
   double declination_rad() const { return setup_.declination_rad; }
@@ -68,6 +74,10 @@ class Estimator {
   ObservabilityResult observability_;
   bool observability_updated_ = false;
   Vec3 last_mag_body_uT_ = Vec3::Zero();
+  Vec3 fallback_F_uT_ = Vec3::Zero();
+  Vec3 fallback_dT_uT_ = Vec3::Zero();  // dT when F was last moved
+  bool fallback_on_ = false;
+  double t_last_mag_s_ = 0.0;
   bool aid_applied_ = false;
   bool aid_started_ = false;
 };

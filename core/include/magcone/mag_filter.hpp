@@ -20,8 +20,11 @@
 //             the Joseph form is exact for that gain, P' = P - K M^T + N (N^T K M^T N) N^T;
 //             a correction of the sum along such an axis goes half to T, half to dT;
 //             (2) the variance of each split n_j given its own sum s_j = [v_j; u_j] / sqrt 2,
-//             c = P_nn - P_ns^2 / P_ss, is then kept at least at its value after the previous
-//             update (adding the shortfall times n n^T, which raises c by exactly that):
+//             c = P_nn - P_ns^2 / P_ss, is then kept at least at its value before this
+//             update (adding the shortfall times n n^T, which raises c by exactly that; the
+//             value before, not after the previous update: in a fast turn the predict rotates
+//             T's covariance past the fixed body axis v, and a reference from before it would
+//             refill every axis in turn, pumping P up to the prior):
 //             gyro noise posing as a turn (it is inside Phi, so the filter takes it for a
 //             known rotation) would otherwise tell it a little about the split at every
 //             step, directly or by correlating the split with the sum (then T alone along
@@ -30,7 +33,12 @@
 //             The first reading always takes the full update: the prior's split of the sum
 //             (bounded_prior: P0_TT = bound^2/3 E, the covariance of a field of magnitude
 //             bound in an unknown direction) is knowledge, not noise;
-// Initial x_0 = 0, P_0 = p0_range^2 E (bounded_prior: P0_TT as above). Every product uses
+//   gate (beyond the paper, settings.hpp MagGateSettings): a reading with NIS > nis_gate is
+//             not used; failing for change_after_s means the hard iron changed: P_dd +=
+//             nu nu^T + change_sigma^2 E and that reading is taken in full (no projection):
+//             T, known from before, stays and the step goes into dT;
+// Initial x_0 = 0, P_0 = p0_range^2 E (bounded_prior: P0_TT as above; hard_iron_prior:
+// P0_dd = sigma^2 E). Every product uses
 // the 3x3 block structure of Phi and H; nothing 6x6 is multiplied densely.
 #pragma once
 
@@ -96,6 +104,11 @@ class MagFilter {
   int projected_directions() const { return static_cast<int>(unresolved_.size()); }
   bool projected_last_update() const { return projected_last_; }
   double field_aid_innovation_uT() const { return aid_innovation_uT_; }
+  // The gate (settings().gate): the last reading was not used / re-inflated dT; counts.
+  bool rejected_last_update() const { return rejected_last_; }
+  bool hard_iron_change_last_update() const { return changed_last_; }
+  std::size_t rejected_updates() const { return rejected_count_; }
+  std::size_t hard_iron_changes() const { return change_count_; }
 
   const MagFilterSettings& settings() const { return settings_; }
   double measurement_variance_uT2() const;  // R = this times E
@@ -119,6 +132,9 @@ class MagFilter {
   double tau_s_ = 0.0;
   double elapsed_s_ = 0.0, since_update_s_ = 0.0, update_interval_s_ = 0.0;
   bool first_update_done_ = false, projected_last_ = false;
+  bool rejected_last_ = false, changed_last_ = false;
+  double reject_run_s_ = 0.0;
+  std::size_t rejected_count_ = 0, change_count_ = 0;
   std::vector<StateVec> unresolved_;  // n_j, orthonormal
   StateMat P_last_update_ = StateMat::Zero();
   StateMat P0_ = StateMat::Zero();

@@ -71,6 +71,41 @@ void describe(V& v, GyroBiasSettings& s) {
   v.field("detect_max_mag_std_uT", s.detect_max_mag_std_uT, Meta{"uT", 0.0, 1000.0, "largest per-axis magnetometer standard deviation at rest (a steady spin turns the reading)"});
 }
 
+// A magnetometer's reading lags the gyro's (its own low-pass filter, the bus): a reading
+// stamped t is the field at t - delay, and an unmodelled lag turns every fast rotation into
+// a field error of |w| delay |T| (200 deg/s, 14 ms: 2 uT), which the filter absorbs into T
+// and dT. estimate: the delay that best fits the recording's own kinematics, dm/dt = -w x
+// (m - dT) with a constant dT (least squares in dT for each trial delay, searched over
+// [-max_s, max_s] in steps of step_s and refined by a parabola through the best three);
+// otherwise value_s. Readings are then taken at t - delay.
+struct MagDelaySettings {
+  bool estimate = false;
+  double value_s = 0.0;
+  double max_s = 0.1;
+  double step_s = 0.001;
+};
+
+template <class V>
+void describe(V& v, MagDelaySettings& s) {
+  v.field("estimate", s.estimate, Meta{"", 0, 0, "estimate the magnetometer's lag behind the gyro from the recording (else value_s)"});
+  v.field("value_s", s.value_s, Meta{"s", -1.0, 1.0, "the lag when not estimated: a reading stamped t is the field at t - value_s"});
+  v.field("max_s", s.max_s, Meta{"s", 0.0, 1.0, "largest lag searched (either sign)"});
+  v.field("step_s", s.step_s, Meta{"s", 1e-5, 0.1, "search step (then refined by a parabola)"});
+}
+
+struct MagDelayEstimate {
+  bool found = false;
+  double delay_s = 0.0;
+  std::size_t samples = 0;          // magnetometer derivatives used (|w| large enough)
+  double rms_at_delay_uT_s = 0.0;   // fit residual RMS of dm/dt at the delay, and at 0
+  double rms_at_zero_uT_s = 0.0;
+  std::string note;
+};
+
+// The lag search of MagDelaySettings over the whole recording (gyro bias removed first).
+MagDelayEstimate estimate_magnetometer_delay(const Recording& recording, const Vec3& gyro_bias_rad_s,
+                                             const MagDelaySettings& settings);
+
 struct ReplaySettings {
   double t_from_s = -1e9;  // replay window (clipped to the recording)
   double t_to_s = 1e9;
@@ -82,6 +117,7 @@ struct ReplaySettings {
   // observability threshold, instead of filter.r_uT and observability's floor defaults.
   bool noise_from_rest = true;
   GyroBiasSettings gyro_bias;
+  MagDelaySettings magnetometer_delay;
   MagFilterSettings filter;
   GravityFilterSettings gravity_filter;
   ObservabilitySettings observability;
@@ -96,6 +132,7 @@ void describe(V& v, ReplaySettings& s) {
   v.object("earth_field", s.earth_field, Meta{"", 0, 0, "field at the recording site (aid and declination)"});
   v.field("noise_from_rest", s.noise_from_rest, Meta{"", 0, 0, "take R (three-sigma rule) and the gyro noise from the rest period"});
   v.object("gyro_bias", s.gyro_bias, Meta{"", 0, 0, "gyro bias removal"});
+  v.object("magnetometer_delay", s.magnetometer_delay, Meta{"", 0, 0, "the magnetometer's lag behind the gyro"});
   v.object("filter", s.filter, Meta{"", 0, 0, "magnetometer Kalman filter [T; dT]"});
   v.object("gravity_filter", s.gravity_filter, Meta{"", 0, 0, "gravity channel"});
   v.object("observability", s.observability, Meta{"", 0, 0, "windowed observability analysis"});
@@ -114,6 +151,13 @@ void describe(V& v, ReplaySettings& s) {
 //     scale factor 1 % and misalignment 1 % (the MPU6050's datasheet tolerances are +-3 %
 //     and +-2 %), soft iron 5 % (the full-sphere recording's ellipsoid fit has entries of
 //     1 to 12 % off the identity).
+// Beyond the paper, for every real recording (issue 11): the magnetometer's lag estimated
+// from the recording (magnetometer_delay), the innovation gate with hard-iron change
+// detection (filter.gate) and a gyro-aided fallback heading (filter.fallback_smoothing_s =
+// 5 s); for the calibrated devices (broad, xio) a residual hard iron of 1 uT
+// (filter.hard_iron_prior_uT), a T/dT split learnt only from turns of 20 deg or more
+// (observability.min_spread_deg: the model errors of a real sensor would fake one from a
+// few degrees) and the filter's heading trusted until its 1-sigma exceeds 20 deg.
 ReplaySettings replay_defaults(const std::string& format);
 
 // Heading and inclination errors of one estimate against the reference.
@@ -205,6 +249,8 @@ struct ReplaySummary {
   std::array<double, 3> case_share_aided{};  // the same with the |T| = B aid
   ObservabilityCase dominant_case_aided = ObservabilityCase::kNoRotation;
   GyroBiasReport gyro_bias;
+  MagDelayEstimate magnetometer_delay;      // the lag used (estimated or given)
+  std::size_t mag_rejected = 0, hard_iron_changes = 0;  // the filter's gate
   std::vector<BaselineResult> baselines;
 };
 
@@ -222,6 +268,7 @@ class Replay {
   const ObservabilityResult& observability() const { return estimator_.observability(); }
   const ReplaySettings& settings() const { return settings_; }
   const GyroBiasReport& gyro_bias() const { return bias_; }
+  const MagDelayEstimate& magnetometer_delay() const { return delay_; }
   ReplaySummary summary() const;
 
  private:
@@ -239,6 +286,8 @@ class Replay {
   const Recording& rec_;
   ReplaySettings settings_;
   GyroBiasReport bias_;
+  MagDelayEstimate delay_;
+  double mag_t(std::size_t k) const { return rec_.mag[k].t_s - delay_.delay_s; }
   std::size_t imu_begin_ = 0, imu_end_ = 0, mag_begin_ = 0, mag_end_ = 0;
   std::size_t next_imu_ = 0, next_mag_ = 0, next_truth_ = 0;
   Estimator estimator_;

@@ -245,6 +245,29 @@ void describe(V& v, FieldAidSettings& s) {
   v.field("gate_uT", s.gate_uT, Meta{"uT", 1e-3, 1e4, "the aid starts once T is known to this 1-sigma in all but its weakest direction"});
 }
 
+// Beyond the paper, for real magnetometers (issue 11): an innovation test on each reading,
+// and a hard iron that may change. A reading whose NIS exceeds nis_gate (chi-square, 3 dof)
+// is not used: T and dT are only propagated, the gyro carries the heading. When readings
+// keep failing the test for change_after_s, a constant dT cannot explain them: the hard
+// iron has changed (a magnet switched on or off, a field that moved with the vehicle), so
+// dT's covariance is re-inflated by the innovation's size (plus change_sigma_uT^2) and that
+// reading is taken in full, the observability projection set aside for it: T, known from
+// before, keeps its value and the step goes into dT.
+struct MagGateSettings {
+  bool enabled = false;
+  double nis_gate = 16.27;      // chi-square 3 dof, 99.9 %
+  double change_after_s = 1.0;  // rejected this long without a break: the hard iron changed
+  double change_sigma_uT = 2.0; // added to the re-inflated dT 1-sigma
+};
+
+template <class V>
+void describe(V& v, MagGateSettings& s) {
+  v.field("enabled", s.enabled, Meta{"", 0, 0, "innovation (chi-square) test on every reading; a lasting failure re-inflates dT"});
+  v.field("nis_gate", s.nis_gate, Meta{"1", 1.0, 1e6, "readings with NIS above this are not used (chi-square, 3 dof: 16.27 is 99.9 %)"});
+  v.field("change_after_s", s.change_after_s, Meta{"s", 0.0, 1e6, "rejected this long without a break: the hard iron has changed and is relearnt"});
+  v.field("change_sigma_uT", s.change_sigma_uT, Meta{"uT", 0.0, 1e4, "added to the innovation's size in the re-inflated dT 1-sigma"});
+}
+
 // What the filter assumes about its gyro (1-sigma sizes; none of them is estimated):
 //   w_meas = (E + S + M) w + b(t) + n,  S = diag(scale factor), M = misalignment,
 //   b(t) = b_0 + a random walk, n white. process_noise.hpp turns this into the Q of every
@@ -282,6 +305,9 @@ struct MagFilterSettings {
   double q_uT2 = 1.27e-7;     // constant model: D_pred, magcone-cli tune-q on the default gyro and field
   GyroErrorModel gyro_model;  // gyro_errors model; also the observability floor
   double hard_iron_walk_uT_sqrt_s = 0.001;  // dT random walk (0: the paper's constant hard iron)
+  // The field is not the same everywhere indoors (steel, wiring: BROAD's lab varies 40-46
+  // uT): moving through it, T wanders in nav axes. A random walk of T (0: a uniform field).
+  double field_walk_uT_sqrt_s = 0.0;
   // Updates change nothing along directions the motion has not resolved (observability.hpp),
   // so gyro noise cannot pose as the information that separates T from dT.
   bool observable_update = true;
@@ -293,12 +319,22 @@ struct MagFilterSettings {
   // sigma B on each axis: R = (r^2 + (sigma B)^2) E, B = the site's field magnitude.
   double soft_iron_sigma = 0.0;
   double p0_range_uT = 800.0; // P0 = range^2 on every state (x0 = 0)
+  // A calibrated magnetometer's residual hard iron is known to be small: P0_dd = sigma^2 E
+  // (0: p0_range_uT, the paper's "we know nothing").
+  double hard_iron_prior_uT = 0.0;
+  MagGateSettings gate;
   FieldAidSettings field_aid;
   double heading_fallback_sigma_deg = 2.0;  // fused heading: filter's only while its 1-sigma is below
   // The field's direction at the site is known to this (a local anomaly, steel indoors, a
   // map's error): it adds to the sigma of every magnetic heading alike, so it is left out of
   // the fallback test, which compares two magnetic headings.
   double declination_sigma_deg = 0.0;
+  // While the filter cannot vouch for its heading, the fused heading is that of the
+  // reading minus the estimated dT, low-passed in the nav frame over this time constant
+  // (the body vector F propagated by the gyro's A, F += dt/tau (m - dT - F), not corrected
+  // by readings the gate rejects): a gyro-aided magnetometer heading. 0: the raw reading,
+  // the paper's fallback.
+  double fallback_smoothing_s = 0.0;
 };
 
 template <class V>
@@ -308,15 +344,19 @@ void describe(V& v, MagFilterSettings& s) {
   v.field("q_uT2", s.q_uT2, Meta{"uT^2", 0.0, 1e4, "constant model: Q = q E on the T block, the variance of the one-step prediction error (tune-q)"});
   v.object("gyro_model", s.gyro_model, Meta{"", 0, 0, "the gyro errors the filter assumes (gyro_errors model and observability floor)"});
   v.field("hard_iron_walk_uT_sqrt_s", s.hard_iron_walk_uT_sqrt_s, Meta{"uT/sqrt(s)", 0.0, 1e3, "random walk of dT, so a changed hard iron is relearnt (0: the paper's constant dT)"});
+  v.field("field_walk_uT_sqrt_s", s.field_walk_uT_sqrt_s, Meta{"uT/sqrt(s)", 0.0, 1e3, "random walk of T: a field that is not uniform where the vehicle moves (0: uniform)"});
   v.field("observable_update", s.observable_update, Meta{"", 0, 0, "no update along directions the motion has not resolved (after the first reading)"});
   v.field("bounded_prior", s.bounded_prior, Meta{"", 0, 0, "P0 of T from field_bound_uT instead of p0_range_uT"});
   v.field("field_bound_uT", s.field_bound_uT, Meta{"uT", 1.0, 1e4, "no Earth field exceeds this: P0_TT = bound^2 / 3 E (bounded_prior)"});
   v.field("r_uT", s.r_uT, Meta{"uT", 1e-4, 1e3, "R = r^2 E: magnetometer noise sigma (tune-r)"});
   v.field("soft_iron_sigma", s.soft_iron_sigma, Meta{"1", 0.0, 1.0, "1-sigma of the unmodelled soft iron per matrix entry: R grows by (sigma B)^2, B the site's field"});
   v.field("p0_range_uT", s.p0_range_uT, Meta{"uT", 1e-3, 1e5, "P0 = range^2 E (x0 = 0): we know almost nothing (dT always, T without bounded_prior)"});
+  v.field("hard_iron_prior_uT", s.hard_iron_prior_uT, Meta{"uT", 0.0, 1e5, "1-sigma of dT at the start for a calibrated magnetometer (0: p0_range_uT)"});
+  v.object("gate", s.gate, Meta{"", 0, 0, "innovation test and hard-iron change detection"});
   v.object("field_aid", s.field_aid, Meta{"", 0, 0, "|T| = B magnetic-map aid"});
   v.field("heading_fallback_sigma_deg", s.heading_fallback_sigma_deg, Meta{"deg", 0.0, 180.0, "the fused heading is the filter's while the filter's own heading 1-sigma is below this, else the uncompensated magnetometer's (the paper's invariant fallback)"});
   v.field("declination_sigma_deg", s.declination_sigma_deg, Meta{"deg", 0.0, 90.0, "1-sigma of the field's direction at the site (local anomaly, indoors): added to the heading sigma, not to the fallback test"});
+  v.field("fallback_smoothing_s", s.fallback_smoothing_s, Meta{"s", 0.0, 1e4, "fallback heading: the reading minus dT, gyro-propagated and low-passed over this (0: the raw reading)"});
 }
 
 // Gravity channel: G_body propagated by the same transition as T and corrected by the

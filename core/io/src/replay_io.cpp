@@ -109,6 +109,16 @@ Json replay_summary_to_json(const ReplaySummary& s) {
               {"dominant_case_aided", case_name(s.dominant_case_aided)},
               {"gyro_bias", bias},
               {"baselines", baselines}};
+  const MagDelayEstimate& d = s.magnetometer_delay;
+  Json delay{{"delay_s", d.delay_s}, {"note", d.note}};
+  if (d.found) {
+    delay["samples"] = d.samples;
+    delay["fit_rms_at_delay_uT_s"] = d.rms_at_delay_uT_s;
+    delay["fit_rms_at_zero_uT_s"] = d.rms_at_zero_uT_s;
+  }
+  out["magnetometer_delay"] = delay;
+  out["mag_rejected"] = s.mag_rejected;
+  out["hard_iron_changes"] = s.hard_iron_changes;
   // BROAD's metric: absent, with the reason, when the log cannot give it.
   out["broad_metric_note"] = s.broad_note;
   if (s.broad_samples_scored > 0) {
