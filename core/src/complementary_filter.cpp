@@ -9,22 +9,6 @@ namespace magcone {
 
 namespace {
 
-// Unit quaternion of the rotation by |v| about v. Below 0.05 rad (every gyro step at 100 Hz
-// under 2.9 rad/s) cos(t/2) and sin(t/2)/t come from their series (error under 1e-17).
-Eigen::Quaterniond quaternion_from_rotvec(const Vec3& v) {
-  const double t2 = v.squaredNorm();
-  double c, s;  // cos(t/2), sin(t/2) / t
-  if (t2 < 0.05 * 0.05) {
-    c = 1.0 - t2 / 8.0 * (1.0 - t2 / 48.0 * (1.0 - t2 / 120.0));
-    s = 0.5 * (1.0 - t2 / 24.0 * (1.0 - t2 / 80.0 * (1.0 - t2 / 168.0)));
-  } else {
-    const double t = std::sqrt(t2);
-    c = std::cos(0.5 * t);
-    s = std::sin(0.5 * t) / t;
-  }
-  return Eigen::Quaterniond(c, s * v.x(), s * v.y(), s * v.z());
-}
-
 // Fraction of the error removed over one sensor interval: exact for de/dt = -k e.
 double gain_fraction(double k_1_s, double dt_s) { return -std::expm1(-k_1_s * dt_s); }
 

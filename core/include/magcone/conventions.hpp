@@ -92,6 +92,22 @@ inline Mat3 rotation_from_rotvec(const Vec3& rotvec) {
   return R;
 }
 
+// Unit quaternion of the same rotation, q = (cos(t/2), sin(t/2) v / t). Below t = 0.05 rad
+// cos(t/2) and sin(t/2)/t come from their series (error under 1e-17): no sin/cos per step.
+inline Eigen::Quaterniond quaternion_from_rotvec(const Vec3& v) {
+  const double t2 = v.squaredNorm();
+  double c, s;  // cos(t/2), sin(t/2) / t
+  if (t2 < 0.05 * 0.05) {
+    c = 1.0 - t2 / 8.0 * (1.0 - t2 / 48.0 * (1.0 - t2 / 120.0));
+    s = 0.5 * (1.0 - t2 / 24.0 * (1.0 - t2 / 80.0 * (1.0 - t2 / 168.0)));
+  } else {
+    const double t = std::sqrt(t2);
+    c = std::cos(0.5 * t);
+    s = std::sin(0.5 * t) / t;
+  }
+  return Eigen::Quaterniond(c, s * v.x(), s * v.y(), s * v.z());
+}
+
 // Inverse of rotation_from_rotvec for a proper rotation matrix (angle in [0, pi]).
 inline Vec3 rotvec_from_rotation(const Mat3& R) {
   const Eigen::AngleAxisd aa(R);
