@@ -70,7 +70,7 @@ template <int N>
 void VqfLowPass<N>::reset() {
   running_ = false;
   count_ = 0.0;
-  for (int i = 0; i < N; ++i) sum_[i] = z_[i][0] = z_[i][1] = 0.0;
+  for (int i = 0; i < N; ++i) sum_[i] = z0_[i] = z1_[i] = 0.0;
 }
 
 template <int N>
@@ -84,8 +84,8 @@ void VqfLowPass<N>::step(const double* x, double* out) {
     if (count_ * dt_s_ >= tau_s_) {
       // Steady state for a constant input equal to the mean (scipy's lfilter_zi).
       for (int i = 0; i < N; ++i) {
-        z_[i][0] = out[i] * (1.0 - b0_);
-        z_[i][1] = out[i] * (b2_ - a2_);
+        z0_[i] = out[i] * (1.0 - b0_);
+        z1_[i] = out[i] * (b2_ - a2_);
       }
       running_ = true;
     }
@@ -94,9 +94,9 @@ void VqfLowPass<N>::step(const double* x, double* out) {
   // Transposed direct form II (scipy.signal.lfilter).
   for (int i = 0; i < N; ++i) {
     const double xi = x[i];
-    const double y = b0_ * xi + z_[i][0];
-    z_[i][0] = b1_ * xi - a1_ * y + z_[i][1];
-    z_[i][1] = b2_ * xi - a2_ * y;
+    const double y = b0_ * xi + z0_[i];
+    z0_[i] = b1_ * xi - a1_ * y + z1_[i];
+    z1_[i] = b2_ * xi - a2_ * y;
     out[i] = y;
   }
 }
@@ -239,12 +239,15 @@ void Vqf::update_accel(const Vec3& accel_body_m_s2) {
   if (!update) return;
   // The clipped innovation also bounds what the first inclination correction can do.
   e = e.cwiseMax(-bias_clip_rad_s_).cwiseMin(bias_clip_rad_s_);
-  Mat3 S = R * bias_P_ * R.transpose();
+  // K = P R^T S^-1, S = W + R P R^T, P <- P - K R P, with P symmetric: A = R P gives
+  // P R^T = A^T and K R P = K A, three 3x3 products where the plain form takes seven. S is
+  // symmetric and, with W > 0, positive definite: its adjugate inverse exists.
+  const Mat3 A = R * bias_P_;
+  Mat3 S = A * R.transpose();
   S.diagonal() += w;
-  // S = W + R P R^T with W > 0 is positive definite: the inverse exists.
-  const Mat3 K = bias_P_ * R.transpose() * S.inverse();
+  const Mat3 K = A.transpose() * symmetric_inverse3(S);
   bias_flu_rad_s_ += K * e;
-  bias_P_ -= K * R * bias_P_;
+  bias_P_ -= K * A;
   bias_flu_rad_s_ = bias_flu_rad_s_.cwiseMax(-bias_clip_rad_s_).cwiseMin(bias_clip_rad_s_);
 }
 

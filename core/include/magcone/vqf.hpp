@@ -133,7 +133,7 @@ class VqfLowPass {
   bool running_ = false;
   double count_ = 0.0;
   double sum_[N] = {};
-  double z_[N][2] = {};
+  double z0_[N] = {}, z1_[N] = {};  // the two delays, channel by channel (vectorises)
 };
 
 class Vqf {
