@@ -167,6 +167,7 @@ struct Replay::Prepared {
   ReplaySettings settings;
   GyroBiasReport bias;
   double gyro_dt_s = 0.01, mag_rate_hz = 100.0;
+  double mag_mean_dt_s = 0.01;  // VQF's fixed magnetometer interval
 };
 
 Replay::Prepared Replay::prepare(const Recording& rec, const ReplaySettings& in) {
@@ -219,6 +220,7 @@ Replay::Prepared Replay::prepare(const Recording& rec, const ReplaySettings& in)
   for (const auto& r : rec.mag) tm.push_back(r.t_s);
   p.gyro_dt_s = median_dt(ti);
   p.mag_rate_hz = 1.0 / median_dt(tm);
+  p.mag_mean_dt_s = (tm.back() - tm.front()) / static_cast<double>(tm.size() - 1);
   // No sensor samples faster than 100 kHz: such time stamps are in another unit or broken,
   // and the window's buffers would be sized from them.
   for (const auto& [what, dt] : {std::pair<const char*, double>{"gyro", p.gyro_dt_s}, {"magnetometer", 1.0 / p.mag_rate_hz}}) {
@@ -255,7 +257,9 @@ Replay::Replay(const Recording& recording, const Prepared& prepared)
       bias_(prepared.bias),
       estimator_(settings_.filter, settings_.gravity_filter, settings_.observability,
                  estimator_setup(settings_, prepared.gyro_dt_s, prepared.mag_rate_hz)),
-      complementary_(settings_.complementary, rad(settings_.earth_field.declination_deg)) {
+      complementary_(settings_.complementary, rad(settings_.earth_field.declination_deg)),
+      vqf_(settings_.vqf, prepared.gyro_dt_s, prepared.gyro_dt_s, prepared.mag_mean_dt_s,
+           rad(settings_.earth_field.declination_deg)) {
   imu_begin_ = lower_index(rec_.imu, settings_.t_from_s);
   imu_end_ = upper_index(rec_.imu, settings_.t_to_s);
   if (imu_end_ < imu_begin_ + 2) throw std::invalid_argument(rec_.source + ": fewer than 2 gyro samples in the replay window");
@@ -297,7 +301,7 @@ Replay::Replay(const Recording& recording, const Prepared& prepared)
   } catch (const std::invalid_argument& e) {
     ellipsoid_note_ = e.what();
   }
-  for (const char* n : {"fused", "filter", "uncompensated", "sphere_fit", "ellipsoid_fit", "complementary"})
+  for (const char* n : {"fused", "filter", "uncompensated", "sphere_fit", "ellipsoid_fit", "complementary", "vqf"})
     scored_.push_back({n, {}, {}, {}, {}});
   next_imu_ = imu_begin_;
   next_mag_ = mag_begin_;
@@ -307,9 +311,11 @@ Replay::Replay(const Recording& recording, const Prepared& prepared)
 bool Replay::step() {
   if (done()) return false;
   SensorSample s;
+  const ImuRecord* imu = nullptr;
   const bool imu_next = next_imu_ < imu_end_ && (next_mag_ >= mag_end_ || rec_.imu[next_imu_].t_s <= rec_.mag[next_mag_].t_s);
   if (imu_next) {
     const ImuRecord& r = rec_.imu[next_imu_++];
+    imu = &r;
     s.t_s = r.t_s;
     s.gyro_body_rad_s = r.gyro_body_rad_s - bias_.bias_rad_s;
     s.has_accel = true;
@@ -335,6 +341,11 @@ bool Replay::step() {
 
   estimator_.step(s, done());
   complementary_.step(s);
+  if (imu) {
+    vqf_.update_gyro(imu->gyro_body_rad_s);
+    vqf_.update_accel(imu->accel_body_m_s2);
+  }
+  if (s.has_mag) vqf_.update_mag(s.mag_body_uT);
   const MagFilter& mag = estimator_.mag();
   if (s.has_mag && s.t_s + 1e-9 >= rec_.imu[imu_begin_].t_s + settings_.settle_s) nis_.add(mag.nis());
   if (estimator_.observability_updated()) {
@@ -412,6 +423,7 @@ void Replay::score(const Mat3& C_true, bool movement) {
   if (sphere_) add(scored_[3], field_error(apply(*sphere_, m)));
   if (ellipsoid_) add(scored_[4], field_error(apply(*ellipsoid_, m)));
   if (complementary_.initialised()) add(scored_[5], split_error(complementary_.C_nav_body(), C_true));
+  add(scored_[6], split_error(vqf_.C_nav_body(), C_true));
 }
 
 void Replay::run() {
@@ -499,8 +511,11 @@ ReplaySummary Replay::summary() const {
       }
     } else if (b.name == "uncompensated") {
       b.note = "raw magnetometer, tilt-compensated with the same gravity estimate";
-    } else {
+    } else if (b.name == "complementary") {
       b.note = "invariant complementary filter (no hard-iron state)";
+    } else {
+      b.note = "VQF (Laidig and Seel 2023), its default parameters, on the raw gyro (its own bias estimate, the "
+               "rest-period bias not removed), its own tilt";
     }
     r.baselines.push_back(b);
   }

@@ -57,7 +57,7 @@ TEST(LabRecording, TumbleLogReplaysInThePanelsStateAndScoresAgainstItsReference)
   const ReplaySummary sum = lab.recording()->summary();
   EXPECT_LT(sum.heading_rmse_filter_deg, 1.0);
   EXPECT_GT(sum.heading_rmse_raw_deg, 20.0) << "the uncompensated heading is far off with 31 uT of hard iron";
-  EXPECT_EQ(sum.baselines.size(), 4u);
+  EXPECT_EQ(sum.baselines.size(), 5u);
 }
 
 TEST(LabRecording, WithoutAReferenceTheTruthIsUnknownAndTheEstimateStillConverges) {

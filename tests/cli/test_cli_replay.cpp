@@ -198,7 +198,7 @@ void expect_summary_keys(const Json& j) {
   EXPECT_TRUE(j["samples"].is_number_unsigned());
   EXPECT_GE(j["wall_time_s"].get<double>(), 0.0);
   EXPECT_GE(j["parse_time_s"].get<double>(), 0.0);
-  for (const char* b : {"uncompensated", "sphere_fit", "ellipsoid_fit", "complementary"}) {
+  for (const char* b : {"uncompensated", "sphere_fit", "ellipsoid_fit", "complementary", "vqf"}) {
     ASSERT_TRUE(j["baselines"].contains(b)) << "no baseline " << b;
     EXPECT_TRUE(j["baselines"][b].contains("heading_rmse_deg")) << b;
     EXPECT_TRUE(j["baselines"][b].contains("available")) << b;

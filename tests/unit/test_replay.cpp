@@ -635,11 +635,12 @@ TEST(ReplayBaselines, SphereFitOnATumbleRecoversTheHardIron) {
   const Scenario sc = preset("tumble", 30.0);
   const SimRun& sim = tumble30();
   const ReplaySummary r = replay(sim.rec, ReplaySettings{});
-  ASSERT_EQ(r.baselines.size(), 4u);
+  ASSERT_EQ(r.baselines.size(), 5u);
   EXPECT_EQ(r.baselines[0].name, "uncompensated");
   EXPECT_EQ(r.baselines[1].name, "sphere_fit");
   EXPECT_EQ(r.baselines[2].name, "ellipsoid_fit");
   EXPECT_EQ(r.baselines[3].name, "complementary");
+  EXPECT_EQ(r.baselines[4].name, "vqf");
   const BaselineResult& sphere = baseline(r, "sphere_fit");
   ASSERT_TRUE(sphere.available) << sphere.note;
   EXPECT_LT((sphere.offset_uT - sc.magnetometer.hard_iron_uT).norm(), 0.1) << sphere.offset_uT.transpose();

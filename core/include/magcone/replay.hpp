@@ -15,7 +15,13 @@
 //   uncompensated  the raw reading, tilt-compensated (attitude.hpp);
 //   sphere_fit     m - c, c from fit_sphere over the window's readings;
 //   ellipsoid_fit  W (m - c), from fit_ellipsoid over the window;
-//   complementary  the invariant complementary filter (complementary_filter.hpp).
+//   complementary  the invariant complementary filter (complementary_filter.hpp);
+//   vqf            VQF (vqf.hpp) with its default parameters on the RAW gyro (it estimates
+//                  its own bias: the rest-period bias is not removed for it), gyro and
+//                  accelerometer at every IMU sample, the magnetometer whenever a new
+//                  sample arrives, with VQF's fixed intervals: the median gyro interval and
+//                  the mean interval of the new magnetometer samples (so its heading gain
+//                  and timers run at the rate the samples really come); its own tilt.
 #pragma once
 
 #include <array>
@@ -30,6 +36,7 @@
 #include "magcone/observability.hpp"
 #include "magcone/recording.hpp"
 #include "magcone/settings.hpp"
+#include "magcone/vqf.hpp"
 
 namespace magcone {
 
@@ -86,6 +93,7 @@ struct ReplaySettings {
   GravityFilterSettings gravity_filter;
   ObservabilitySettings observability;
   ComplementaryFilterSettings complementary;
+  VqfSettings vqf;
 };
 
 template <class V>
@@ -100,6 +108,7 @@ void describe(V& v, ReplaySettings& s) {
   v.object("gravity_filter", s.gravity_filter, Meta{"", 0, 0, "gravity channel"});
   v.object("observability", s.observability, Meta{"", 0, 0, "windowed observability analysis"});
   v.object("complementary", s.complementary, Meta{"", 0, 0, "complementary-filter baseline"});
+  v.object("vqf", s.vqf, Meta{"", 0, 0, "VQF baseline (Laidig and Seel 2023), VQF's default parameters"});
 }
 
 // The defaults for a real recording, by the device its format comes from (the scenario's
@@ -243,6 +252,7 @@ class Replay {
   std::size_t next_imu_ = 0, next_mag_ = 0, next_truth_ = 0;
   Estimator estimator_;
   ComplementaryFilter complementary_;
+  Vqf vqf_;
   std::optional<SphereFit> sphere_;
   std::optional<EllipsoidFit> ellipsoid_;
   std::string sphere_note_, ellipsoid_note_;
@@ -254,7 +264,7 @@ class Replay {
   RunningMean nis_;
   int rank_min_ = 6, rank_max_ = 0;
   std::array<std::size_t, 3> case_count_{}, case_count_aided_{};
-  // Fused, filter, uncompensated, sphere, ellipsoid, complementary.
+  // Fused, filter, uncompensated, sphere, ellipsoid, complementary, vqf.
   std::vector<Scored> scored_;
   std::size_t truth_scored_ = 0, fused_from_filter_ = 0, broad_scored_ = 0;
 };
