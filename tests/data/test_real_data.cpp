@@ -115,6 +115,46 @@ TEST_P(BroadUndisturbed, NoWorseThanTheCalibratedMagnetometer) {
 INSTANTIATE_TEST_SUITE_P(Trials, BroadUndisturbed,
                          ::testing::Values("01_undisturbed_slow_rotation_A", "07_undisturbed_fast_rotation_B"));
 
+// The VQF port against the published figures: VQF with its default parameters (the python
+// vqf package on BROAD's original data, every row's magnetometer value included), BROAD's
+// metric in deg. Trial 28 has a magnet in the room: VQF's disturbance rejection at work.
+struct PublishedVqf {
+  const char* trial;
+  double heading_deg, inclination_deg;
+};
+
+class BroadVqf : public ::testing::TestWithParam<PublishedVqf> {};
+
+TEST_P(BroadVqf, MatchesThePublishedFigures) {
+  const PublishedVqf& p = GetParam();
+  const std::string relative = std::string("broad/") + p.trial + ".csv";
+  LOAD_OR_SKIP(rec, relative, kBroad);
+  // As the replay runs it: only new magnetometer samples (held repeats dropped), VQF's
+  // magnetometer interval their mean. Held values carry no news but the original run
+  // updated with them every row, so the heading differs a little (up to 0.25 deg, trial 33).
+  const ReplaySummary s = replay(rec, broad_settings(-1e9, 1e9, 0.0));
+  const BaselineResult& v = baseline(s, "vqf");
+  ASSERT_TRUE(v.available);
+  EXPECT_NEAR(v.broad_heading_rmse_deg, p.heading_deg, 0.5);
+  EXPECT_NEAR(v.broad_inclination_rmse_deg, p.inclination_deg, 0.05);
+  // Fed as the original was (every row's value, held ones too), the port gives the
+  // published figures to their last digit.
+  io::RecordingLoadOptions keep;
+  keep.drop_held_mag = false;
+  const ReplaySummary held = replay(io::load_recording(rec_path, io::RecordingFormat::kBroad, keep),
+                                    broad_settings(-1e9, 1e9, 0.0));
+  EXPECT_NEAR(baseline(held, "vqf").broad_heading_rmse_deg, p.heading_deg, 0.006);
+  EXPECT_NEAR(baseline(held, "vqf").broad_inclination_rmse_deg, p.inclination_deg, 0.006);
+}
+
+INSTANTIATE_TEST_SUITE_P(Trials, BroadVqf,
+                         ::testing::Values(PublishedVqf{"01_undisturbed_slow_rotation_A", 1.89, 0.60},
+                                           PublishedVqf{"07_undisturbed_fast_rotation_B", 1.43, 1.02},
+                                           PublishedVqf{"28_disturbed_stationary_magnet_A", 3.86, 1.21}),
+                         [](const ::testing::TestParamInfo<PublishedVqf>& param_info) {
+                           return std::string(param_info.param.trial).substr(0, 2);
+                         });
+
 // The sunsided gyro's bias (about 4.5 deg/s on x) comes from the unmoved recording; moved
 // recordings have no rest period of their own, so it is applied to them as a value (as a
 // user gives it on the command line), over the replay's defaults for the format.
