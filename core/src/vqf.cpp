@@ -73,8 +73,9 @@ void VqfLowPass<N>::reset() {
   for (int i = 0; i < N; ++i) sum_[i] = z0_[i] = z1_[i] = 0.0;
 }
 
+// Inline: it runs for 25 channels per sample, where a call costs as much as the arithmetic.
 template <int N>
-void VqfLowPass<N>::step(const double* x, double* out) {
+inline void VqfLowPass<N>::step(const double* x, double* out) {
   if (!running_) {
     count_ += 1.0;
     for (int i = 0; i < N; ++i) {

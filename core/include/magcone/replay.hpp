@@ -20,8 +20,9 @@
 //                  its own bias: the rest-period bias is not removed for it), gyro and
 //                  accelerometer at every IMU sample, the magnetometer whenever a new
 //                  sample arrives, with VQF's fixed intervals: the median gyro interval and
-//                  the mean interval of the new magnetometer samples (so its heading gain
-//                  and timers run at the rate the samples really come); its own tilt.
+//                  the mean interval of the recording's new magnetometer samples (so its
+//                  heading gain and timers run at the rate the samples really come); its
+//                  own tilt.
 #pragma once
 
 #include <array>
