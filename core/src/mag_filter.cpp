@@ -3,12 +3,16 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
+
 #include "magcone/process_noise.hpp"
 
 namespace magcone {
 
 using state::kEarthField;
 using state::kHardIron;
+
+constexpr double kAcceptWeight = 2.0;
 
 Mat3 body_vector_transition(const Vec3& gyro_body_rad_s, double dt_s, Propagation form) {
   const Vec3 theta = gyro_body_rad_s * dt_s;
@@ -106,7 +110,9 @@ void MagFilter::update(const Vec3& mag_body_uT) {
   const MagGateSettings& gate = settings_.gate;
   if (gate.enabled && first_update_done_) {
     if (nis_ <= gate.nis_gate) {
-      reject_run_s_ = 0.0;
+      // A reading that passes now and then does not end a lasting disturbance: the run
+      // shrinks by twice the time accepted, so it grows while over a third are rejected.
+      reject_run_s_ = std::max(0.0, reject_run_s_ - kAcceptWeight * interval_s);
     } else {
       reject_run_s_ += interval_s;
       if (reject_run_s_ < gate.change_after_s) {

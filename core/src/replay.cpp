@@ -4,6 +4,7 @@
 #include <Eigen/Cholesky>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
@@ -433,7 +434,10 @@ bool Replay::step() {
   if (done()) return false;
   SensorSample s;
   const ImuRecord* imu = nullptr;
-  const bool imu_next = next_imu_ < imu_end_ && (next_mag_ >= mag_end_ || rec_.imu[next_imu_].t_s <= mag_t(next_mag_));
+  // A reading within a nanosecond of a gyro sample joins it (t - delay is rounded).
+  constexpr double kSameInstant_s = 1e-9;
+  const bool imu_next =
+      next_imu_ < imu_end_ && (next_mag_ >= mag_end_ || rec_.imu[next_imu_].t_s <= mag_t(next_mag_) + kSameInstant_s);
   if (imu_next) {
     const ImuRecord& r = rec_.imu[next_imu_++];
     imu = &r;
@@ -443,14 +447,16 @@ bool Replay::step() {
     s.accel_body_m_s2 = r.accel_body_m_s2;
     gyro_prev_ = s.gyro_body_rad_s;
     ++imu_done_;
-    if (next_mag_ < mag_end_ && mag_t(next_mag_) == r.t_s) {
+    if (next_mag_ < mag_end_ && std::abs(mag_t(next_mag_) - r.t_s) <= kSameInstant_s) {
       s.has_mag = true;
       s.mag_body_uT = rec_.mag[next_mag_++].mag_body_uT;
     }
   } else {
     const MagRecord& m = rec_.mag[next_mag_];
     s.t_s = mag_t(next_mag_++);
-    s.gyro_body_rad_s = gyro_prev_;  // zero-order hold between gyro samples
+    // Gyro sample i is the rate over (t_{i-1}, t_i]: a reading in between is reached with
+    // the next sample's rate (the last one's after the final sample).
+    s.gyro_body_rad_s = next_imu_ < imu_end_ ? Vec3(rec_.imu[next_imu_].gyro_body_rad_s - bias_.bias_rad_s) : gyro_prev_;
     s.has_mag = true;
     s.mag_body_uT = m.mag_body_uT;
   }

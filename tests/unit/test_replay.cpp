@@ -499,6 +499,71 @@ TEST(ReplayWindow, TFromTToAndSettleRestrictTheScoredSamples) {
   EXPECT_EQ(all.imu_samples, sim.rec.imu.size());
 }
 
+// ---------------------------------------------------------------------------------------
+// The magnetometer's lag behind the gyro, estimated from the recording.
+
+// Hand-held shaking (Euler-angle sines of 0.5-0.9 Hz): the rate changes fast, which is what
+// shows a lag in dm/dt = -w x (m - dT) (a steady spin looks the same at any lag).
+const SimRun& shaking30() {
+  static const SimRun r = [] {
+    Scenario sc = preset("tumble", 30.0);
+    MotionSegment m;
+    m.type = SegmentType::kHarmonic;
+    m.duration_s = 30.0;
+    m.yaw = {60.0, 0.5, 0.0, 0.0};
+    m.pitch = {30.0, 0.7, 40.0, 0.0};
+    m.roll = {40.0, 0.9, 80.0, 0.0};
+    sc.motion.segments = {m};
+    return simulate(sc);
+  }();
+  return r;
+}
+
+TEST(ReplayMagDelay, EstimatesAKnownLagAndFindsNoneWhereThereIsNone) {
+  // The readings stamped 12 or 25 ms late (each is the field of that long before its
+  // stamp): the fit finds the lag to a fraction of a millisecond; on time, and in a steady
+  // tumble whose rates hardly change, no lag stands out of the noise and none is applied.
+  MagDelaySettings d;
+  d.estimate = true;
+  for (const SimRun* run : {&shaking30(), &tumble30()}) {
+    const MagDelayEstimate none = estimate_magnetometer_delay(run->rec, Vec3::Zero(), d);
+    EXPECT_FALSE(none.found) << none.note << " " << none.delay_s;
+    EXPECT_EQ(none.delay_s, 0.0);
+  }
+  for (double lag_s : {0.012, 0.025}) {
+    Recording late = shaking30().rec;
+    for (MagRecord& m : late.mag) m.t_s += lag_s;
+    const MagDelayEstimate e = estimate_magnetometer_delay(late, Vec3::Zero(), d);
+    ASSERT_TRUE(e.found) << e.note;
+    EXPECT_NEAR(e.delay_s, lag_s, 1e-3);
+    EXPECT_LT(e.rms_at_delay_uT_s, e.rms_at_zero_uT_s);
+  }
+}
+
+TEST(ReplayMagDelay, RemovingTheLagRestoresTheHeading) {
+  // A 25 ms lag while shaking costs the filter its heading (the field it sees is the body's
+  // of 25 ms before, against the tilt of now); with the lag estimated and every reading
+  // taken at t - delay it is as good as on time, and the replay reports what it used.
+  Recording late = shaking30().rec;
+  for (MagRecord& m : late.mag) m.t_s += 0.025;
+  ReplaySettings s = plain_settings();
+  s.settle_s = 10.0;
+  const ReplaySummary on_time = replay(shaking30().rec, s);
+  const ReplaySummary lagged = replay(late, s);
+  s.magnetometer_delay.estimate = true;
+  const ReplaySummary fixed = replay(late, s);
+  EXPECT_TRUE(fixed.magnetometer_delay.found) << fixed.magnetometer_delay.note;
+  EXPECT_NEAR(fixed.magnetometer_delay.delay_s, 0.025, 1e-3);
+  EXPECT_GT(lagged.heading_rmse_filter_deg, 2.0 * on_time.heading_rmse_filter_deg);
+  EXPECT_LT(fixed.heading_rmse_filter_deg, 1.2 * on_time.heading_rmse_filter_deg);
+  // A given value is used as given.
+  s.magnetometer_delay.estimate = false;
+  s.magnetometer_delay.value_s = 0.025;
+  const ReplaySummary given = replay(late, s);
+  EXPECT_DOUBLE_EQ(given.magnetometer_delay.delay_s, 0.025);
+  EXPECT_LT(given.heading_rmse_filter_deg, 1.2 * on_time.heading_rmse_filter_deg);
+}
+
 // BROAD's metric: the same errors, RMS over the rows marked movement == 1 of the whole
 // replayed part (no settle); absent, with a note, without a movement column.
 TEST(ReplayBroadMetric, CountsOnlyMovementRowsAndIgnoresSettle) {

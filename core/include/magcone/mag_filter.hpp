@@ -34,7 +34,8 @@
 //             (bounded_prior: P0_TT = bound^2/3 E, the covariance of a field of magnitude
 //             bound in an unknown direction) is knowledge, not noise;
 //   gate (beyond the paper, settings.hpp MagGateSettings): a reading with NIS > nis_gate is
-//             not used; failing for change_after_s means the hard iron changed: P_dd +=
+//             not used; failing for change_after_s (less twice the time passing) means
+//             the hard iron changed: P_dd +=
 //             nu nu^T + change_sigma^2 E and that reading is taken in full (no projection):
 //             T, known from before, stays and the step goes into dT;
 // Initial x_0 = 0, P_0 = p0_range^2 E (bounded_prior: P0_TT as above; hard_iron_prior:

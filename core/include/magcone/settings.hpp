@@ -248,7 +248,7 @@ void describe(V& v, FieldAidSettings& s) {
 // Beyond the paper, for real magnetometers (issue 11): an innovation test on each reading,
 // and a hard iron that may change. A reading whose NIS exceeds nis_gate (chi-square, 3 dof)
 // is not used: T and dT are only propagated, the gyro carries the heading. When readings
-// keep failing the test for change_after_s, a constant dT cannot explain them: the hard
+// keep failing the test for change_after_s (net of twice the time they pass), a constant dT cannot explain them: the hard
 // iron has changed (a magnet switched on or off, a field that moved with the vehicle), so
 // dT's covariance is re-inflated by the innovation's size (plus change_sigma_uT^2) and that
 // reading is taken in full, the observability projection set aside for it: T, known from
@@ -256,7 +256,10 @@ void describe(V& v, FieldAidSettings& s) {
 struct MagGateSettings {
   bool enabled = false;
   double nis_gate = 16.27;      // chi-square 3 dof, 99.9 %
-  double change_after_s = 1.0;  // rejected this long without a break: the hard iron changed
+  // A magnet passing by fails the test for a second or two; one attached to the vehicle
+  // stays. The run counts rejected time less twice the accepted, so readings that pass now
+  // and then do not end a lasting change.
+  double change_after_s = 3.0;
   double change_sigma_uT = 2.0; // added to the re-inflated dT 1-sigma
 };
 
@@ -264,7 +267,7 @@ template <class V>
 void describe(V& v, MagGateSettings& s) {
   v.field("enabled", s.enabled, Meta{"", 0, 0, "innovation (chi-square) test on every reading; a lasting failure re-inflates dT"});
   v.field("nis_gate", s.nis_gate, Meta{"1", 1.0, 1e6, "readings with NIS above this are not used (chi-square, 3 dof: 16.27 is 99.9 %)"});
-  v.field("change_after_s", s.change_after_s, Meta{"s", 0.0, 1e6, "rejected this long without a break: the hard iron has changed and is relearnt"});
+  v.field("change_after_s", s.change_after_s, Meta{"s", 0.0, 1e6, "rejected this long (less twice the time accepted): the hard iron has changed and is relearnt"});
   v.field("change_sigma_uT", s.change_sigma_uT, Meta{"uT", 0.0, 1e4, "added to the innovation's size in the re-inflated dT 1-sigma"});
 }
 
