@@ -33,7 +33,7 @@ endif()
 
 set(MAGCONE_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
 # The app's presets (assets/scenarios), in the order of its picker and keys 1-8.
-set(MAGCONE_PRESET_ORDER static spin-z-level spin-x spin-x-field-aid tumble rest-spin-tumble paper-overconfident gyro-errors)
+set(MAGCONE_PRESET_ORDER static spin-z-level spin-x spin-x-field-aid tumble rest-spin-tumble paper-overconfident gyro-errors hard-iron-step)
 
 add_subdirectory(core)
 if(MAGCONE_BUILD_FUZZ)

@@ -33,6 +33,11 @@ void SensorSimulator::set_error_models(const GyroSettings& gyro, const Accelerom
   mag_.hard_iron_uT = mag.hard_iron_uT;
   mag_.soft_iron = mag.soft_iron;
   mag_.noise_uT = mag.noise_uT;
+  mag_.hard_iron_step_at_s = mag.hard_iron_step_at_s;
+  mag_.hard_iron_step_uT = mag.hard_iron_step_uT;
+  mag_.disturbance_from_s = mag.disturbance_from_s;
+  mag_.disturbance_duration_s = mag.disturbance_duration_s;
+  mag_.disturbance_nav_uT = mag.disturbance_nav_uT;
 }
 
 SensorSample SensorSimulator::sample(double t_s, double dt_s, const Mat3& C_prev, const Mat3& C_now, Rng& rng) {
@@ -58,7 +63,9 @@ SensorSample SensorSimulator::sample(double t_s, double dt_s, const Mat3& C_prev
   if (t_s + slack >= next_mag_s_) {
     next_mag_s_ += 1.0 / mag_.rate_hz;
     const Vec3 T_body = C_now.transpose() * field_nav_uT_;
-    s.mag_body_uT = clip(mag_.soft_iron * T_body + mag_.hard_iron_uT + rng.normal3(mag_.noise_uT), mag_.range_uT);
+    const Vec3 disturbance_body = C_now.transpose() * disturbance_nav_at(mag_, t_s);
+    s.mag_body_uT = clip(mag_.soft_iron * T_body + hard_iron_at(mag_, t_s) + disturbance_body + rng.normal3(mag_.noise_uT),
+                         mag_.range_uT);
     s.has_mag = true;
   }
   return s;

@@ -47,6 +47,11 @@ void copy_live_settings(Scenario& dst, const Scenario& src) {
   dst.magnetometer.hard_iron_uT = src.magnetometer.hard_iron_uT;
   dst.magnetometer.soft_iron = src.magnetometer.soft_iron;
   dst.magnetometer.noise_uT = src.magnetometer.noise_uT;
+  dst.magnetometer.hard_iron_step_at_s = src.magnetometer.hard_iron_step_at_s;
+  dst.magnetometer.hard_iron_step_uT = src.magnetometer.hard_iron_step_uT;
+  dst.magnetometer.disturbance_from_s = src.magnetometer.disturbance_from_s;
+  dst.magnetometer.disturbance_duration_s = src.magnetometer.disturbance_duration_s;
+  dst.magnetometer.disturbance_nav_uT = src.magnetometer.disturbance_nav_uT;
   const double p0 = dst.filter.p0_range_uT;
   dst.filter = src.filter;
   dst.filter.p0_range_uT = p0;
@@ -112,7 +117,7 @@ bool Simulation::step() {
   s.euler_true = euler_from_C_nav_body(truth.C_nav_body);
   s.rate_body_true_rad_s = truth.rate_body_rad_s;
   s.field_body_true_uT = scenario_.magnetometer.soft_iron * (truth.C_nav_body.transpose() * field_nav_uT_);
-  s.hard_iron_body_true_uT = scenario_.magnetometer.hard_iron_uT;
+  s.hard_iron_body_true_uT = hard_iron_at(scenario_.magnetometer, t);
   s.gravity_body_true_m_s2 = truth.C_nav_body.transpose() * Vec3(0.0, 0.0, kStandardGravity_m_s2);
   s.sensors = sample;
   copy_estimate(estimator_, s);
@@ -171,7 +176,7 @@ Summary Simulation::summary() const {
   m.nis_mean = consistency_nis_.mean();
   m.heading_outside_3sigma_share = consistency_outside_.mean();
   m.heading_nees_mean = consistency_heading_nees_.mean();
-  m.hard_iron_true_uT = scenario_.magnetometer.hard_iron_uT;
+  m.hard_iron_true_uT = hard_iron_at(scenario_.magnetometer, snapshot_.t_s);
   m.hard_iron_est_uT = estimator_.mag().hard_iron_body_uT();
   m.hard_iron_3sigma_uT = estimator_.mag().hard_iron_3sigma_uT();
   m.hard_iron_err_uT = (m.hard_iron_est_uT - m.hard_iron_true_uT).norm();

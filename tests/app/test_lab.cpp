@@ -477,9 +477,9 @@ TEST(LabEdit, PaperSwitchIsLiveAndItsBoundedPriorActsAtReset) {
 
 TEST(LabPresets, EveryPresetLoadsAndRuns) {
   const auto& presets = magcone::lab::embedded_presets();
-  ASSERT_EQ(presets.size(), 8u);
-  const char* expected[] = {"static",           "spin-z-level",        "spin-x",     "spin-x-field-aid", "tumble",
-                            "rest-spin-tumble", "paper-overconfident", "gyro-errors"};
+  ASSERT_EQ(presets.size(), 9u);
+  const char* expected[] = {"static",           "spin-z-level",        "spin-x",      "spin-x-field-aid", "tumble",
+                            "rest-spin-tumble", "paper-overconfident", "gyro-errors", "hard-iron-step"};
   Lab lab;
   EXPECT_EQ(lab.preset_name(), "rest-spin-tumble") << "the default preset";
   for (std::size_t i = 0; i < presets.size(); ++i) {

@@ -26,7 +26,7 @@ namespace {
 using namespace magcone::test;
 
 const std::vector<std::string> kPresets{"static",           "spin-x",   "spin-x-field-aid",    "spin-z-level",
-                                        "tumble",           "rest-spin-tumble", "paper-overconfident", "gyro-errors"};
+                                        "tumble",           "rest-spin-tumble", "paper-overconfident", "gyro-errors", "hard-iron-step"};
 
 class Cli : public magcone::test::CliTest {
  protected:

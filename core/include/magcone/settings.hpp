@@ -208,7 +208,27 @@ struct MagnetometerSettings {
   Mat3 soft_iron = Mat3::Identity();
   double noise_uT = 0.3;
   double range_uT = 800.0;
+  // Beyond a constant hard iron (issue 11): from hard_iron_step_at_s on (negative: never)
+  // the vehicle's own field is hard_iron_uT + hard_iron_step_uT (a magnet attached, a part
+  // magnetised); a magnet in the room adds disturbance_nav_uT, fixed in nav axes, from
+  // disturbance_from_s for disturbance_duration_s (the vehicle passing it).
+  double hard_iron_step_at_s = -1.0;
+  Vec3 hard_iron_step_uT = Vec3::Zero();
+  double disturbance_from_s = -1.0;
+  double disturbance_duration_s = 0.0;
+  Vec3 disturbance_nav_uT = Vec3::Zero();
 };
+
+// The hard iron and the room's disturbance at time t (MagnetometerSettings).
+inline Vec3 hard_iron_at(const MagnetometerSettings& m, double t_s) {
+  return m.hard_iron_step_at_s >= 0.0 && t_s >= m.hard_iron_step_at_s ? Vec3(m.hard_iron_uT + m.hard_iron_step_uT)
+                                                                       : m.hard_iron_uT;
+}
+inline Vec3 disturbance_nav_at(const MagnetometerSettings& m, double t_s) {
+  const bool on = m.disturbance_from_s >= 0.0 && t_s >= m.disturbance_from_s &&
+                  t_s < m.disturbance_from_s + m.disturbance_duration_s;
+  return on ? m.disturbance_nav_uT : Vec3::Zero();
+}
 
 template <class V>
 void describe(V& v, MagnetometerSettings& s) {
@@ -217,6 +237,11 @@ void describe(V& v, MagnetometerSettings& s) {
   v.field("soft_iron", s.soft_iron, Meta{"1", -10.0, 10.0, "soft-iron matrix W_soft (rows), identity = none"});
   v.field("noise_uT", s.noise_uT, Meta{"uT", 0.0, 100.0, "white noise sigma per axis"});
   v.field("range_uT", s.range_uT, Meta{"uT", 1.0, 1e5, "measurement range; readings clip at +-range"});
+  v.field("hard_iron_step_at_s", s.hard_iron_step_at_s, Meta{"s", -1.0, 1e7, "the hard iron changes by hard_iron_step_uT at this time (negative: never)"});
+  v.field("hard_iron_step_uT", s.hard_iron_step_uT, Meta{"uT", -1000.0, 1000.0, "change of the hard iron (a magnet attached)"});
+  v.field("disturbance_from_s", s.disturbance_from_s, Meta{"s", -1.0, 1e7, "a magnet in the room adds its field from this time (negative: never)"});
+  v.field("disturbance_duration_s", s.disturbance_duration_s, Meta{"s", 0.0, 1e7, "for this long"});
+  v.field("disturbance_nav_uT", s.disturbance_nav_uT, Meta{"uT", -1000.0, 1000.0, "its field, fixed in nav axes (NED)"});
 }
 
 // ---------------------------------------------------------------------------------------
