@@ -1,12 +1,16 @@
 // Gravity channel with a full 3x3 covariance (gravity_filter.hpp).
 #include "magcone/gravity_filter.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "magcone/process_noise.hpp"
 
 namespace magcone {
 
 GravityFilter::GravityFilter(const GravityFilterSettings& settings, const MagFilterSettings& filter)
-    : settings_(settings), process_model_(filter.process_model), gyro_model_(filter.gyro_model) {
+    : settings_(settings), process_model_(filter.process_model) {
+  set_filter_settings(filter);
   reset();
 }
 
@@ -19,6 +23,10 @@ void GravityFilter::reset() {
   G_.setZero();
   P_ = Mat3::Identity() * (settings_.p0_range_m_s2 * settings_.p0_range_m_s2);
   elapsed_s_ = since_update_s_ = update_interval_s_ = 0.0;
+  accel_var_m2_s4_ = 0.0;
+  r_used_m_s2_ = settings_.r_m_s2;
+  F_.setZero();
+  lowpass_started_ = false;
 }
 
 void GravityFilter::predict(const Mat3& A, const Vec3& gyro_body_rad_s, double dt_s) {
@@ -30,22 +38,61 @@ void GravityFilter::predict(const Mat3& A, const Vec3& gyro_body_rad_s, double d
   } else {
     const GyroErrorRates rates = gyro_error_rates(gyro_model_, gyro_body_rad_s, elapsed_s_);
     const double dt_meas = update_interval_s_ > 0.0 ? update_interval_s_ : dt_s;
-    const double tau = correlation_horizon_s(G_, rates.correlated_rad2_s2, settings_.r_m_s2, dt_meas, dt_s);
+    // The memory over which correlated gyro errors add up is set by the R the updates use
+    // (r itself, unless accel_adaptive has raised it).
+    const double tau = correlation_horizon_s(G_, rates.correlated_rad2_s2, r_used_m_s2_, dt_meas, dt_s);
     Q = vector_process_noise(G_, P_, rotation_error_variance(rates, dt_s, tau));
   }
   G_ = (A * G_).eval();
+  if (settings_.accel_lowpass_s > 0.0) F_ = (A * F_).eval();
   const Mat3 P = A * P_ * A.transpose();
   P_ = 0.5 * (P + P.transpose()) + Q;
 }
 
 void GravityFilter::update(const Vec3& accel_body_m_s2) {
+  const double since = since_update_s_;
   if (since_update_s_ > 0.0)
     update_interval_s_ = update_interval_s_ > 0.0 ? 0.9 * update_interval_s_ + 0.1 * since_update_s_ : since_update_s_;
   since_update_s_ = 0.0;
+  // The reading low-passed in the gyro-propagated (nearly inertial) frame: F follows G's
+  // transition in predict, so gravity passes unchanged and only what moves in nav is
+  // smoothed.
+  Vec3 z = accel_body_m_s2;
+  if (settings_.accel_lowpass_s > 0.0) {
+    if (lowpass_started_ && since > 0.0)
+      F_ += (1.0 - std::exp(-since / settings_.accel_lowpass_s)) * (accel_body_m_s2 - F_);
+    else if (!lowpass_started_)
+      F_ = accel_body_m_s2;
+    lowpass_started_ = true;
+    z = F_;
+  }
+  const double r2 = settings_.r_m_s2 * settings_.r_m_s2;
+  double R = r2;
+  if (settings_.accel_adaptive) {
+    // The body's own acceleration as far as the reading shows it beyond what R and P
+    // already explain: its size along G (| |a| - g |) and the innovation across G; held
+    // (taps are short) and forgotten over accel_release_s. Per sample it counts 2 tau / dt
+    // times: a correlated push is not averaged away as if every sample were new.
+    const double noise = 3.0 * settings_.r_m_s2;
+    double seen = std::abs(accel_body_m_s2.norm() - kStandardGravity_m_s2) - noise;
+    if (G_.norm() > 0.0) {
+      const Vec3 nu = -z - G_;
+      const Vec3 d = G_.normalized();
+      const Vec3 across = nu - d * d.dot(nu);
+      seen = std::max(seen, across.norm() - std::sqrt(std::max(0.0, P_.trace() - d.dot(P_ * d))) - noise);
+    }
+    seen = std::max(seen, 0.0);
+    if (since > 0.0) accel_var_m2_s4_ *= std::exp(-since / settings_.accel_release_s);
+    accel_var_m2_s4_ = std::max(accel_var_m2_s4_, seen * seen);
+    const double dt_meas = update_interval_s_ > 0.0 ? update_interval_s_ : since;
+    const double weight = dt_meas > 0.0 ? std::max(1.0, 2.0 * settings_.accel_correlation_s / dt_meas) : 1.0;
+    R += weight * accel_var_m2_s4_;
+  }
+  r_used_m_s2_ = std::sqrt(R);
   Mat3 S = P_;
-  S.diagonal().array() += settings_.r_m_s2 * settings_.r_m_s2;
+  S.diagonal().array() += R;
   const Mat3 K = P_ * symmetric_inverse3(S);
-  G_ += K * (-accel_body_m_s2 - G_);
+  G_ += K * (-z - G_);
   const Mat3 P = P_ - K * P_;
   P_ = 0.5 * (P + P.transpose());
   // Gravity's magnitude is known; only its direction is estimated (the derived Q acts

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <string>
+#include <utility>
 
 #include "magcone/gravity_filter.hpp"
 #include "magcone/mag_filter.hpp"
@@ -223,6 +225,142 @@ TEST(GravityFilter, ConstantModelScalarVarianceRecursion) {
   f.reset();
   EXPECT_DOUBLE_EQ(f.variance_m2_s4(), 100.0);
   EXPECT_EQ(f.gravity_body_m_s2().norm(), 0.0);
+}
+
+// Linear acceleration: a slow tumble at 100 Hz whose accelerometer also carries the body's
+// own acceleration: pushes (a sustained 3 m/s^2, horizontal in nav, turning slowly, for 1 s
+// every 5 s: the velocity changes for good), taps (a knock of 38 m/s^2, mostly horizontal, for 20 ms and its rebound, every 3 s) or a shake (3 m/s^2 back and forth at
+// 1 Hz, horizontal, from a standstill: a hand moving the sensor about a place). Returns the
+// largest and mean tilt error from 5 s on and the mean NEES across G (2 dof) there.
+enum Disturbance { kPushes = 1, kTaps = 2, kShake = 4 };
+
+struct AccelRun {
+  double worst_tilt_deg = 0.0, mean_tilt_deg = 0.0, nees = 0.0;
+};
+
+AccelRun run_with_accelerations(const GravityFilterSettings& gs, int disturbances, std::uint64_t seed = 77) {
+  MotionSettings m = tumble();
+  m.segments[0].rate_deg_s = 20.0;
+  m.segments[0].rate2_deg_s = -10.0;
+  const MotionProfile motion(m);
+  GyroSettings gyro;  // 0.05 deg/s noise, no bias: the gyro the filter's model describes
+  AccelerometerSettings accel;  // 0.02 m/s^2 noise, every sample
+  SensorSimulator sensors(gyro, accel, MagnetometerSettings{}, Vec3(20.0, 0.0, 45.0));
+  GravityFilter filter(gs, MagFilterSettings{});
+  Rng rng(seed);
+  AccelRun out;
+  double nees_sum = 0.0, tilt_sum = 0.0;
+  int n = 0;
+  const double dt_s = 0.01;
+  Mat3 C_prev = motion.at(0.0).C_nav_body;
+  for (int k = 0; k <= 4000; ++k) {
+    const double t_s = k * dt_s;
+    const Mat3 C_now = motion.at(t_s).C_nav_body;
+    SensorSample s = sensors.sample(t_s, k == 0 ? 0.0 : dt_s, C_prev, C_now, rng);
+    Vec3 a_nav = Vec3::Zero();
+    const int in5 = k % 500, in3 = k % 300;  // samples into the 5 s and 3 s cycles
+    if ((disturbances & kPushes) && k > 400 && in5 >= 200 && in5 < 300)
+      a_nav += Vec3(3.0 * std::sin(0.7 * t_s), 3.0 * std::cos(0.7 * t_s), 0.0);
+    if ((disturbances & kTaps) && k > 400 && in3 >= 100 && in3 < 104)  // a knock and the rebound
+      a_nav += (in3 < 102 ? 1.0 : -1.0) * Vec3(30.0, -20.0, 10.0);
+    if ((disturbances & kShake) && k > 400) a_nav += Vec3(3.0, 1.0, 0.0) * std::cos(2.0 * kPi * (t_s - 4.0));
+    s.accel_body_m_s2 += C_now.transpose() * a_nav;  // specific force gains the body's acceleration
+    if (s.dt_s > 0.0) filter.predict(body_vector_transition(s.gyro_body_rad_s, s.dt_s, Propagation::kExact), s.gyro_body_rad_s, s.dt_s);
+    if (s.has_accel) filter.update(s.accel_body_m_s2);
+    if (t_s >= 5.0) {
+      const Vec3 G_true = C_now.transpose() * Vec3(0.0, 0.0, kStandardGravity_m_s2);
+      const double tilt = deg(angle_between(filter.gravity_body_m_s2(), G_true));
+      out.worst_tilt_deg = std::max(out.worst_tilt_deg, tilt);
+      tilt_sum += tilt;
+      const Vec3 d = filter.gravity_body_m_s2().normalized();
+      Eigen::Matrix<double, 3, 2> B;
+      B.col(0) = d.unitOrthogonal();
+      B.col(1) = d.cross(B.col(0));
+      const Eigen::Vector2d e2 = B.transpose() * (filter.gravity_body_m_s2() - G_true);
+      const Eigen::Matrix2d P2 = B.transpose() * filter.P() * B;
+      nees_sum += e2.dot(P2.ldlt().solve(e2));
+      ++n;
+    }
+    C_prev = C_now;
+  }
+  out.mean_tilt_deg = tilt_sum / n;
+  out.nees = nees_sum / n;
+  return out;
+}
+
+GravityFilterSettings adaptive_settings() {
+  GravityFilterSettings g = simulated_gravity_filter();
+  g.accel_adaptive = true;
+  return g;
+}
+
+GravityFilterSettings lowpass_settings(double r_m_s2) {
+  GravityFilterSettings g = simulated_gravity_filter();
+  g.r_m_s2 = r_m_s2;
+  g.accel_lowpass_s = 1.0;
+  return g;
+}
+
+TEST(GravityFilterLinearAcceleration, PushesAndTapsDoNotTiltTheAdaptiveChannel) {
+  for (const int d : {int{kPushes}, int{kTaps}, kPushes | kTaps}) {
+    const AccelRun plain = run_with_accelerations(simulated_gravity_filter(), d);
+    const AccelRun adaptive = run_with_accelerations(adaptive_settings(), d);
+    SCOPED_TRACE(d);
+    // The plain channel (R = (0.02 m/s^2)^2) follows a 3 m/s^2 push a good part of the way
+    // (all of it would be atan(3 / 9.8) = 17 deg) and is knocked over by each tap (measured
+    // 6.0, 1.8 and 6.9 deg at worst); the adaptive one keeps to the gyro while the reading
+    // shows more than gravity (0.03 to 0.06 deg).
+    EXPECT_GT(plain.worst_tilt_deg, 1.5);
+    EXPECT_LT(adaptive.worst_tilt_deg, 0.2);
+    EXPECT_LT(adaptive.worst_tilt_deg, 0.1 * plain.worst_tilt_deg);
+    // And its covariance still covers its error (across G, 2 dof): not over-confident.
+    EXPECT_LT(adaptive.nees, 4.0);
+  }
+}
+
+TEST(GravityFilterLinearAcceleration, NavFrameLowPassAveragesOutAShake) {
+  // A shake's acceleration has no lasting mean in nav; gravity has nothing else. With the
+  // same R (r = 0.1 m/s^2, a real accelerometer's noise) the plain channel follows the shake
+  // (measured 0.59 deg at worst, 0.19 on average), the low-passed one a fifth of that.
+  GravityFilterSettings plain_settings = simulated_gravity_filter();
+  plain_settings.r_m_s2 = 0.1;
+  const AccelRun plain = run_with_accelerations(plain_settings, kShake);
+  const AccelRun lowpass = run_with_accelerations(lowpass_settings(0.1), kShake);
+  EXPECT_GT(plain.worst_tilt_deg, 0.4);
+  EXPECT_LT(lowpass.mean_tilt_deg, 0.3 * plain.mean_tilt_deg);
+  EXPECT_LT(lowpass.worst_tilt_deg, 0.3 * plain.worst_tilt_deg);
+  // Nothing but gravity and noise: no lag (the low-pass turns with the body) and the
+  // covariance still covers the error.
+  const AccelRun quiet = run_with_accelerations(lowpass_settings(0.02), 0);
+  EXPECT_LT(quiet.worst_tilt_deg, 0.1);
+  EXPECT_GT(quiet.nees, 0.5);
+  EXPECT_LT(quiet.nees, 3.0);
+}
+
+TEST(GravityFilterLinearAcceleration, WithoutAccelerationsTheAdaptiveChannelIsThePlainOne) {
+  // Nothing but gravity and noise: seen stays (almost always) 0, so R = r^2 E and the two
+  // channels agree; both are consistent.
+  const AccelRun plain = run_with_accelerations(simulated_gravity_filter(), 0);
+  const AccelRun adaptive = run_with_accelerations(adaptive_settings(), 0);
+  EXPECT_LT(adaptive.worst_tilt_deg, 0.1);
+  EXPECT_NEAR(adaptive.mean_tilt_deg, plain.mean_tilt_deg, 0.1 * plain.mean_tilt_deg + 1e-3);
+  EXPECT_GT(adaptive.nees, 1.0);
+  EXPECT_LT(adaptive.nees, 3.0);
+  const GravityFilterSettings gs = adaptive_settings();
+  GravityFilter f(gs, MagFilterSettings{});
+  f.update(Vec3(0.0, 0.0, -kStandardGravity_m_s2));
+  EXPECT_DOUBLE_EQ(f.r_used_m_s2(), gs.r_m_s2);
+  // A reading 5 m/s^2 longer than g: R grows by what lies beyond 3 r.
+  f.predict(Mat3::Identity(), Vec3::Zero(), 0.01);
+  f.update(Vec3(0.0, 0.0, -kStandardGravity_m_s2 - 5.0));
+  const double seen = 5.0 - 3.0 * gs.r_m_s2;
+  EXPECT_NEAR(f.r_used_m_s2(), std::sqrt(gs.r_m_s2 * gs.r_m_s2 + seen * seen), 1e-9);
+  // ... and forgets it over accel_release_s.
+  for (int k = 0; k < 1000; ++k) {
+    f.predict(Mat3::Identity(), Vec3::Zero(), 0.01);
+    f.update(Vec3(0.0, 0.0, -kStandardGravity_m_s2));
+  }
+  EXPECT_LT(f.r_used_m_s2(), 1.01 * gs.r_m_s2);
 }
 
 }  // namespace

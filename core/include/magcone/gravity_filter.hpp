@@ -9,6 +9,39 @@
 // implies for G (gyro_errors, process_noise.hpp: perpendicular to G, so P is no longer a
 // multiple of E and is kept as a full 3x3 matrix).
 // Initial G_0 = 0, P_0 = p0_range^2 E, as for the field.
+//
+// Linear acceleration. The reading is -G + a + n, a the body's own acceleration
+// (translation, centripetal, taps, vibration), which R = r^2 E alone takes for gravity.
+// Two remedies, each a setting:
+//
+// accel_lowpass_s = tau_f (the one replays use). The reading is first low-passed in the
+// gyro-propagated frame, F <- A F in predict, F += (1 - exp(-dt / tau_f)) (accel - F) at each
+// reading, and the update takes G_meas = -F. Gravity is fixed in that (nearly inertial)
+// frame, so it passes unchanged and without lag; the body's acceleration is the derivative
+// of a velocity that stays bounded (a hand moves back and forth, a centripetal acceleration
+// turns with the body), so in that frame it has no lasting mean and the low-pass removes
+// all but (velocity change) / tau_f of it. With the update's own smoothing the chain is a
+// second-order low-pass of what moves in nav (as VQF's, whose tauAcc is 3 s) where the
+// update alone is a first-order one: a 1 Hz shake is cut by (f_c / f)^2, not f_c / f. R stays
+// r^2 E with r the accelerometer's noise: low-passing white noise keeps its information
+// rate (per-sample variance r^2 dt / (2 tau_f), correlated over 2 tau_f), so R = r^2 E per
+// update weighs it as the raw readings would be weighed. Not in R: the gyro's drift within
+// tau_f (small against the update's own memory) and what the low-pass leaves of a.
+//
+// accel_adaptive (off in every preset and replay default: a tool to compare). R grows by what
+// the reading shows of a beyond what R and P explain:
+//   seen = max(| |accel| - g | - 3 r,  |innovation across G| - sigma_P(across G) - 3 r, 0)
+// (|accel| - g misses a push across gravity, the innovation sees it), held at its largest
+// and decaying as exp(-t / accel_release_s) (a tap is over in milliseconds, the shake it
+// starts is not), added to R with the weight max(1, 2 tau / dt), tau = accel_correlation_s
+// (samples of one push are not independent). Rather than a gate, which leaves the tilt to
+// the gyro for all of a long manoeuvre and reopens with whatever the gyro drifted to; and
+// the memory over which correlated gyro errors add up (the correlation horizon of the
+// gyro-error Q) is taken with the R in use, so the longer the filter leans on the gyro the
+// more Q it books. On BROAD (scripts/benchmark-broad) it halves the fast-translation trial's
+// inclination error but doubles the fast-rotation trials', whose centripetal accelerations
+// last the whole trial (and average out in nav: the low-pass's case) while the gyro's
+// unmodelled errors at 800 deg/s take over once the reading is weighed down.
 #pragma once
 
 #include "magcone/conventions.hpp"
@@ -30,6 +63,8 @@ class GravityFilter {
   const Mat3& P() const { return P_; }
   double variance_m2_s4() const { return P_.trace() / 3.0; }   // mean per axis
   const GravityFilterSettings& settings() const { return settings_; }
+  // The accelerometer sigma the last update used (r, or more under accel_adaptive).
+  double r_used_m_s2() const { return r_used_m_s2_; }
 
  private:
   GravityFilterSettings settings_;
@@ -38,6 +73,11 @@ class GravityFilter {
   Vec3 G_ = Vec3::Zero();
   Mat3 P_ = Mat3::Zero();
   double elapsed_s_ = 0.0, since_update_s_ = 0.0, update_interval_s_ = 0.0;
+  double accel_var_m2_s4_ = 0.0;  // held size^2 of the linear acceleration seen (accel_adaptive)
+  double r_used_m_s2_ = 0.0;
+  Vec3 F_ = Vec3::Zero();         // the low-passed reading (accel_lowpass_s)
+  bool lowpass_started_ = false;
+  Vec3 w_ = Vec3::Zero(), wdot_ = Vec3::Zero();      // sqrt of the last update's R per axis
 };
 
 }  // namespace magcone

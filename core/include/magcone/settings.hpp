@@ -361,10 +361,19 @@ void describe(V& v, MagFilterSettings& s) {
 
 // Gravity channel: G_body propagated by the same transition as T and corrected by the
 // accelerometer (G_meas = -accel).
+// Linear acceleration (gravity_filter.hpp): the reading is -G + a + n with a the body's own
+// acceleration. accel_lowpass_s averages it out in the nav frame before the update (a hand's
+// velocity stays bounded, so its acceleration has no lasting mean there); accel_adaptive
+// instead sizes it from what the reading shows (| |a| - g | and the innovation across G) and
+// weighs the reading down by it.
 struct GravityFilterSettings {
   double q_m_s2_sq = 1e-6;     // constant model: variance of the one-step prediction error of G
   double r_m_s2 = 0.5;         // accelerometer sigma as the filter sees it (noise + small manoeuvres)
   double p0_range_m_s2 = 16.0 * kStandardGravity_m_s2;
+  double accel_lowpass_s = 0.0;       // the reading low-passed in the nav frame first (0: off)
+  bool accel_adaptive = false;        // R grows with the linear acceleration the reading shows
+  double accel_correlation_s = 0.0;   // its samples count as one per this time (0: each alone)
+  double accel_release_s = 0.3;       // the acceleration's size is remembered this long (decay)
 };
 
 template <class V>
@@ -372,6 +381,10 @@ void describe(V& v, GravityFilterSettings& s) {
   v.field("q_m_s2_sq", s.q_m_s2_sq, Meta{"(m/s^2)^2", 0.0, 1e4, "constant model (filter.process_model): Q = q E, the variance of the one-step prediction error of G"});
   v.field("r_m_s2", s.r_m_s2, Meta{"m/s^2", 1e-4, 1e3, "R = r^2 E: accelerometer sigma including small manoeuvre accelerations"});
   v.field("p0_range_m_s2", s.p0_range_m_s2, Meta{"m/s^2", 1e-3, 1e5, "P0 = range^2 E (x0 = 0)"});
+  v.field("accel_lowpass_s", s.accel_lowpass_s, Meta{"s", 0.0, 100.0, "time constant of a low-pass of the accelerometer in the gyro-propagated (nearly inertial) frame before the update (0: off): gravity passes, the body's own acceleration, whose integral (the velocity) stays bounded, averages out"});
+  v.field("accel_adaptive", s.accel_adaptive, Meta{"", 0, 0, "R grows by the linear acceleration the reading shows beyond 3 r (| |a| - g | and the innovation across G beyond its sigma; held, decaying), weighted for its correlation over accel_correlation_s: accelerations, taps and vibration are not taken for gravity"});
+  v.field("accel_correlation_s", s.accel_correlation_s, Meta{"s", 0.0, 100.0, "correlation time of manoeuvre accelerations (accel_adaptive): per sample their variance counts max(1, 2 tau / dt) times, so a sustained push is not averaged away as if each sample were new (0: every sample counts alone; on BROAD larger values lose more to gyro drift than they gain)"});
+  v.field("accel_release_s", s.accel_release_s, Meta{"s", 1e-3, 1e3, "time constant over which the held acceleration size decays once | |a| - g | is small again (accel_adaptive)"});
 }
 
 // The simulated vehicle only rotates about its accelerometer, which then measures gravity
