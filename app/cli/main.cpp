@@ -637,6 +637,11 @@ std::function<int()> add_replay(CLI::App& app) {
       std::printf("gyro bias: %s [%.3f %.3f %.3f] deg/s (%s)\n", gyro_bias_mode_choices().name_of(sum.gyro_bias.mode),
                   deg(sum.gyro_bias.bias_rad_s.x()), deg(sum.gyro_bias.bias_rad_s.y()), deg(sum.gyro_bias.bias_rad_s.z()),
                   sum.gyro_bias.note.c_str());
+      if (sum.gyro_bias.rest_updates > 0)
+        std::printf("gyro bias tracked at rest: %d updates, the last at %.1f s; at the end [%.3f %.3f %.3f] +- %.4f deg/s\n",
+                    sum.gyro_bias.rest_updates, sum.gyro_bias.last_rest_to_s, deg(sum.gyro_bias.bias_end_rad_s.x()),
+                    deg(sum.gyro_bias.bias_end_rad_s.y()), deg(sum.gyro_bias.bias_end_rad_s.z()),
+                    deg(sum.gyro_bias.bias_sigma_end_rad_s));
       if (sum.has_truth) {
         std::printf("heading RMSE after %.1f s: %.2f deg (filter alone %.2f deg, trusted %.0f %% of the time), inclination %.2f deg (%zu reference samples)\n",
                     sum.settle_s, sum.heading_rmse_deg, sum.heading_rmse_filter_deg, 100.0 * sum.filter_heading_share,

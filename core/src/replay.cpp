@@ -25,6 +25,11 @@ ReplaySettings replay_defaults(const std::string& format) {
   s.magnetometer_delay.estimate = true;
   f.gate.enabled = true;
   f.fallback_smoothing_s = 5.0;
+  s.gyro_bias.track_rest = true;
+  // A hand-held or carried device: the accelerometer carries the body's own acceleration,
+  // averaged out in the nav frame over 1 s, and R is its noise alone.
+  s.gravity_filter.accel_lowpass_s = 1.0;
+  s.gravity_filter.r_m_s2 = 0.1;
   if (format == "sunsided") {
     f.gyro_model.bias_deg_s = 0.05;
     f.gyro_model.scale_factor = 0.01;
@@ -422,6 +427,22 @@ Replay::Replay(const Recording& recording, const Prepared& prepared)
   }
   for (const char* n : {"fused", "filter", "uncompensated", "sphere_fit", "ellipsoid_fit", "complementary", "vqf"})
     scored_.push_back({n, {}, {}, {}, {}});
+  // Rest tracking starts from the removed bias with the variance of its estimate: the
+  // rest period's white noise over its samples; a given value is taken as known to
+  // 0.1 deg/s, nothing to 1 deg/s. Windows reaching into that rest period are not used again.
+  bias_.bias_end_rad_s = bias_.bias_rad_s;
+  if (bias_.found) {
+    const double n = static_cast<double>(std::max<std::size_t>(1, upper_index(rec_.imu, bias_.to_s) - lower_index(rec_.imu, bias_.from_s)));
+    track_var_rad2_s2_ = bias_.rest_gyro_std_rad_s.cwiseAbs2().maxCoeff() / n;
+    track_next_from_s_ = bias_.to_s;
+  } else {
+    track_var_rad2_s2_ = std::pow(rad(bias_.mode == GyroBiasMode::kValue ? 0.1 : 1.0), 2);
+    track_next_from_s_ = -std::numeric_limits<double>::infinity();
+  }
+  bias_.bias_sigma_end_rad_s = std::sqrt(track_var_rad2_s2_);
+  track_imu_from_ = imu_begin_;
+  track_mag_from_ = track_mag_to_ = mag_begin_;
+  track_t_prev_ = rec_.imu[imu_begin_].t_s;
   next_imu_ = imu_begin_;
   next_mag_ = mag_begin_;
   next_mag_vqf_ = lower_index(rec_.mag, rec_.imu[imu_begin_].t_s);
@@ -437,8 +458,9 @@ bool Replay::step() {
   if (imu_next) {
     const ImuRecord& r = rec_.imu[next_imu_++];
     imu = &r;
+    if (settings_.gyro_bias.track_rest && settings_.gyro_bias.mode != GyroBiasMode::kNone) track_bias(next_imu_ - 1);
     s.t_s = r.t_s;
-    s.gyro_body_rad_s = r.gyro_body_rad_s - bias_.bias_rad_s;
+    s.gyro_body_rad_s = r.gyro_body_rad_s - bias_.bias_end_rad_s;
     s.has_accel = true;
     s.accel_body_m_s2 = r.accel_body_m_s2;
     gyro_prev_ = s.gyro_body_rad_s;
@@ -505,6 +527,53 @@ bool Replay::step() {
     }
   }
   return true;
+}
+
+// The trailing window (t - detect_window_s, t] of raw readings; once samples have left it,
+// it spans the whole length, and when it is at rest by the detect limits and starts after
+// the last window used, its mean gyro is one measurement of the bias.
+void Replay::track_bias(std::size_t i) {
+  const GyroBiasSettings& g = settings_.gyro_bias;
+  const ImuRecord& r = rec_.imu[i];
+  const double t = r.t_s;
+  track_var_rad2_s2_ += std::pow(rad(g.track_walk_deg_s_sqrt_s), 2) * std::max(0.0, t - track_t_prev_);
+  track_t_prev_ = t;
+  track_gyro_.add(r.gyro_body_rad_s, 1.0);
+  track_accel_.add(r.accel_body_m_s2, 1.0);
+  for (; track_mag_to_ < rec_.mag.size() && rec_.mag[track_mag_to_].t_s <= t; ++track_mag_to_)
+    track_mag_.add(rec_.mag[track_mag_to_].mag_body_uT, 1.0);
+  bool full = false;
+  for (; track_imu_from_ < i && rec_.imu[track_imu_from_].t_s <= t - g.detect_window_s; ++track_imu_from_) {
+    track_gyro_.add(rec_.imu[track_imu_from_].gyro_body_rad_s, -1.0);
+    track_accel_.add(rec_.imu[track_imu_from_].accel_body_m_s2, -1.0);
+    full = true;
+  }
+  for (; track_mag_from_ < track_mag_to_ && rec_.mag[track_mag_from_].t_s <= t - g.detect_window_s; ++track_mag_from_)
+    track_mag_.add(rec_.mag[track_mag_from_].mag_body_uT, -1.0);
+  full = full || (track_imu_from_ > imu_begin_);
+  bias_.bias_sigma_end_rad_s = std::sqrt(track_var_rad2_s2_);
+  if (!full || rec_.imu[track_imu_from_].t_s <= track_next_from_s_) return;
+  const double n = static_cast<double>(i + 1 - track_imu_from_);
+  const double n_mag = static_cast<double>(track_mag_to_ - track_mag_from_);
+  if (n < 10 || n_mag < 2) return;
+  auto max_var = [](const Moments& m, double count) {
+    const Vec3 mean = m.s1 / count;
+    return (m.s2 / count - mean.cwiseAbs2()).maxCoeff();
+  };
+  const double var_gyro = max_var(track_gyro_, n);
+  if (var_gyro > std::pow(rad(g.detect_max_std_deg_s), 2) ||
+      max_var(track_accel_, n) > g.detect_max_accel_std_m_s2 * g.detect_max_accel_std_m_s2 ||
+      max_var(track_mag_, n_mag) > g.detect_max_mag_std_uT * g.detect_max_mag_std_uT)
+    return;
+  const Vec3 z = track_gyro_.s1 / n;
+  const double R = std::max(var_gyro, 0.0) / n;
+  const double K = track_var_rad2_s2_ / (track_var_rad2_s2_ + R);
+  bias_.bias_end_rad_s += K * (z - bias_.bias_end_rad_s);
+  track_var_rad2_s2_ *= 1.0 - K;
+  bias_.bias_sigma_end_rad_s = std::sqrt(track_var_rad2_s2_);
+  ++bias_.rest_updates;
+  bias_.last_rest_to_s = t;
+  track_next_from_s_ = t;
 }
 
 void Replay::score(const Mat3& C_true, bool movement) {

@@ -156,6 +156,89 @@ INSTANTIATE_TEST_SUITE_P(Trials, BroadVqf,
                            return std::string(param_info.param.trial).substr(0, 2);
                          });
 
+// BROAD's own metric, whole trial from t = 0, the benchmark's parameter set (the replay's
+// defaults), with the gravity channel's accelerometer handling chosen.
+enum class Tilt { kDefaults, kPlain, kAdaptive };
+ReplaySummary broad_whole(const Recording& rec, Tilt tilt, bool track_rest = true) {
+  ReplaySettings s = broad_settings(-1e9, 1e9, 0.0);
+  if (tilt == Tilt::kPlain) s.gravity_filter = GravityFilterSettings{};  // every reading gravity + noise, r = 0.5
+  if (tilt == Tilt::kAdaptive) {
+    s.gravity_filter = GravityFilterSettings{};
+    s.gravity_filter.accel_adaptive = true;
+  }
+  s.gyro_bias.track_rest = track_rest;
+  return replay(rec, s);
+}
+
+// Hand-held translation: the accelerometer carries the hand's acceleration beside gravity.
+// The nav-frame low-pass (the defaults) averages it out: BROAD's inclination error at most
+// VQF's figure plus a margin, and well under the plain channel's on the fast trial
+// (measured: 10: 0.48 -> 0.44, 14: 0.53 -> 0.48, 15: 1.33 -> 0.52; VQF 0.30, 0.41, 0.47).
+struct TranslationTrial {
+  const char* name;
+  double at_most_deg;  // VQF's figure + 0.2 deg
+};
+class BroadTranslation : public ::testing::TestWithParam<TranslationTrial> {};
+
+TEST_P(BroadTranslation, NavFrameLowPassKeepsTheTilt) {
+  LOAD_OR_SKIP(rec, std::string("broad/") + GetParam().name + ".csv", kBroad);
+  const ReplaySummary plain = broad_whole(rec, Tilt::kPlain);
+  const ReplaySummary lowpass = broad_whole(rec, Tilt::kDefaults);
+  EXPECT_LT(lowpass.broad_inclination_rmse_deg, GetParam().at_most_deg);
+  EXPECT_LT(lowpass.broad_inclination_rmse_deg, plain.broad_inclination_rmse_deg);
+}
+
+INSTANTIATE_TEST_SUITE_P(Trials, BroadTranslation,
+                         ::testing::Values(TranslationTrial{"10_undisturbed_slow_translation_A", 0.50},
+                                           TranslationTrial{"14_undisturbed_slow_translation_with_breaks_B", 0.61},
+                                           TranslationTrial{"15_undisturbed_fast_translation_A", 0.67}));
+
+TEST(RealData, BroadFastTranslationLowPassHalvesThePlainError) {
+  LOAD_OR_SKIP(rec, "broad/15_undisturbed_fast_translation_A.csv", kBroad);
+  const ReplaySummary plain = broad_whole(rec, Tilt::kPlain);
+  const ReplaySummary lowpass = broad_whole(rec, Tilt::kDefaults);
+  const ReplaySummary adaptive = broad_whole(rec, Tilt::kAdaptive);
+  EXPECT_GT(plain.broad_inclination_rmse_deg, 1.1);
+  EXPECT_LT(lowpass.broad_inclination_rmse_deg, 0.5 * plain.broad_inclination_rmse_deg);
+  // The adaptive R (off by default) helps here too, though not as much ...
+  EXPECT_LT(adaptive.broad_inclination_rmse_deg, 0.7 * plain.broad_inclination_rmse_deg);
+}
+
+TEST(RealData, BroadFastRotationAdaptiveRLosesToTheLowPass) {
+  // ... and in fast rotation it leans on a gyro whose errors at 800 deg/s outgrow the
+  // centripetal accelerations it weighs down, which the low-pass averages out instead
+  // (measured: plain 1.91, adaptive 5.2, low-pass 1.28; VQF 1.21).
+  LOAD_OR_SKIP(rec, "broad/28_disturbed_stationary_magnet_A.csv", kBroad);
+  const ReplaySummary plain = broad_whole(rec, Tilt::kPlain);
+  const ReplaySummary lowpass = broad_whole(rec, Tilt::kDefaults);
+  const ReplaySummary adaptive = broad_whole(rec, Tilt::kAdaptive);
+  EXPECT_LT(lowpass.broad_inclination_rmse_deg, 1.45);
+  EXPECT_LT(lowpass.broad_inclination_rmse_deg, 0.8 * plain.broad_inclination_rmse_deg);
+  EXPECT_GT(adaptive.broad_inclination_rmse_deg, plain.broad_inclination_rmse_deg);
+}
+
+// Trials with breaks (rests between motion segments): the bias is re-measured at each rest,
+// and this calibrated gyro's bias barely moves over a trial (a few thousandths of a deg/s),
+// so the tilt and heading stay as they are.
+class BroadBreaks : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(BroadBreaks, TrackRestUpdatesAtTheBreaksAndChangesLittle) {
+  LOAD_OR_SKIP(rec, std::string("broad/") + GetParam() + ".csv", kBroad);
+  const ReplaySummary fixed = broad_whole(rec, Tilt::kDefaults, false);
+  const ReplaySummary tracked = broad_whole(rec, Tilt::kDefaults, true);
+  ASSERT_TRUE(tracked.gyro_bias.found);
+  EXPECT_GE(tracked.gyro_bias.rest_updates, 5);
+  EXPECT_GT(tracked.gyro_bias.last_rest_to_s, tracked.t_to_s - 10.0);  // the rest at the end
+  EXPECT_LT(deg((tracked.gyro_bias.bias_end_rad_s - tracked.gyro_bias.bias_rad_s).norm()), 0.03);
+  EXPECT_LT(deg(tracked.gyro_bias.bias_sigma_end_rad_s), 0.01);
+  EXPECT_LT(std::abs(tracked.broad_inclination_rmse_deg - fixed.broad_inclination_rmse_deg), 0.1);
+  EXPECT_LT(std::abs(tracked.broad_heading_rmse_deg - fixed.broad_heading_rmse_deg), 0.2);
+}
+
+INSTANTIATE_TEST_SUITE_P(Trials, BroadBreaks,
+                         ::testing::Values("04_undisturbed_slow_rotation_with_breaks_A",
+                                           "14_undisturbed_slow_translation_with_breaks_B"));
+
 // The sunsided gyro's bias (about 4.5 deg/s on x) comes from the unmoved recording; moved
 // recordings have no rest period of their own, so it is applied to them as a value (as a
 // user gives it on the command line), over the replay's defaults for the format.

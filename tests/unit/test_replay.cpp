@@ -351,6 +351,71 @@ TEST(ReplayGyroBias, NoRestPeriodIsReportedAsNotFound) {
   EXPECT_FALSE(j["gyro_bias"].contains("rest_from_s"));
 }
 
+// Rest, tumble, rest, tumble; the gyro's bias steps during the first tumble (at 9 s), so
+// the first rest measures the old one and only the second rest the new one.
+const Vec3 kBias1DegS(2.0, -1.5, 1.0), kBias2DegS(2.4, -1.1, 0.7);
+
+SimRun bias_step_run() {
+  Scenario sc = load_preset("tumble");
+  sc.name = "rest-tumble-rest-tumble";
+  MotionSegment rest;
+  rest.type = SegmentType::kStatic;
+  rest.duration_s = 5.0;
+  MotionSegment tumble = sc.motion.segments.at(0);
+  tumble.duration_s = 8.0;
+  sc.motion.segments = {rest, tumble, rest, tumble};
+  sc.duration_s = 36.0;
+  SimRun r = simulate(sc);
+  drop_first_sample(r);
+  for (ImuRecord& m : r.rec.imu) m.gyro_body_rad_s += (m.t_s < 9.0 ? kBias1DegS : kBias2DegS) * kRadPerDeg;
+  return r;
+}
+
+TEST(ReplayGyroBias, TrackRestFindsTheBiasOfTheSecondRest) {
+  const SimRun sim = bias_step_run();
+  ReplaySettings s;  // detect
+  s.settle_s = 20.0;  // score the second tumble
+  s.gyro_bias.track_rest = false;
+  const ReplaySummary fixed = replay(sim.rec, s);
+  s.gyro_bias.track_rest = true;
+  // By the default walk (0.002 deg/s/sqrt(s)) a step of 0.5 deg/s in 13 s is a 20-sigma
+  // event: the update weighs the old estimate in and the new rest windows take it most of
+  // the way. A gyro that does that is stated as one that wanders that much.
+  const ReplaySummary cautious = replay(sim.rec, s);
+  for (int i = 0; i < 3; ++i) {
+    const double step = kBias2DegS[i] - kBias1DegS[i];
+    EXPECT_GT((deg(cautious.gyro_bias.bias_end_rad_s[i]) - kBias1DegS[i]) / step, 0.8) << "axis " << i;
+  }
+  s.gyro_bias.track_walk_deg_s_sqrt_s = 0.1;
+  const ReplaySummary tracked = replay(sim.rec, s);
+  // The first rest gives the old bias either way.
+  ASSERT_TRUE(fixed.gyro_bias.found);
+  EXPECT_LT(fixed.gyro_bias.to_s, 5.0 + 1e-9);
+  for (const ReplaySummary* r : {&fixed, &tracked})
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(deg(r->gyro_bias.bias_rad_s[i]), kBias1DegS[i], 0.01) << "axis " << i;
+  EXPECT_EQ(fixed.gyro_bias.rest_updates, 0);
+  EXPECT_EQ(fixed.gyro_bias.bias_end_rad_s, fixed.gyro_bias.bias_rad_s);
+  // Tracking takes the second rest's (13-18 s) and only that: no window inside a tumble.
+  EXPECT_GE(tracked.gyro_bias.rest_updates, 1);
+  EXPECT_LE(tracked.gyro_bias.rest_updates, 3);  // 5 s of rest, one fresh 2 s window at a time
+  EXPECT_GT(tracked.gyro_bias.last_rest_to_s, 15.0);
+  EXPECT_LE(tracked.gyro_bias.last_rest_to_s, 18.0 + 1e-9);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(deg(tracked.gyro_bias.bias_end_rad_s[i]), kBias2DegS[i], 0.01) << "axis " << i;
+  // Its sigma says how well: the rest windows' mean of 0.05 deg/s noise, then the walk over
+  // the last tumble.
+  EXPECT_LT(deg(tracked.gyro_bias.bias_sigma_end_rad_s), 0.5);
+  EXPECT_GT(deg(tracked.gyro_bias.bias_sigma_end_rad_s), 0.1 * std::sqrt(18.0) * 0.9);
+  // And it pays: the second tumble's heading against the stale bias's.
+  EXPECT_LT(tracked.heading_rmse_filter_deg, 0.5 * fixed.heading_rmse_filter_deg)
+      << tracked.heading_rmse_filter_deg << " against " << fixed.heading_rmse_filter_deg;
+  const io::Json j = io::replay_summary_to_json(tracked);
+  EXPECT_EQ(j["gyro_bias"]["rest_updates"], tracked.gyro_bias.rest_updates);
+  EXPECT_NEAR(j["gyro_bias"]["bias_end_deg_s"][0].get<double>(), kBias2DegS[0], 0.01);
+  // Mode none tracks nothing.
+  s.gyro_bias.mode = GyroBiasMode::kNone;
+  EXPECT_EQ(replay(sim.rec, s).gyro_bias.rest_updates, 0);
+}
+
 // A steady spin has a gyro as quiet as a resting one (per-axis standard deviation = noise)
 // and, about the vertical, a constant accelerometer too; detect must not take it for a rest
 // period and subtract the spin rate as "bias" (that turns the spin into no rotation and
@@ -742,6 +807,11 @@ ReplaySettings changed_settings() {
   s.filter.q_uT2 = 1e-5;
   s.filter.field_aid.enabled = true;
   s.gravity_filter.r_m_s2 = 0.8;
+  s.gravity_filter.accel_adaptive = true;
+  s.gravity_filter.accel_correlation_s = 0.05;
+  s.gravity_filter.accel_release_s = 2.0;
+  s.gyro_bias.track_rest = true;
+  s.gyro_bias.track_walk_deg_s_sqrt_s = 0.01;
   s.observability.window_s = 3.0;
   s.complementary.k_mag_1_s = 0.25;
   return s;
@@ -767,7 +837,13 @@ TEST(ReplaySettingsJson, RoundTripKeepsEveryChangedField) {
   EXPECT_EQ(back.filter.r_uT, 0.7);
   EXPECT_TRUE(back.filter.field_aid.enabled);
   EXPECT_EQ(back.gravity_filter.r_m_s2, 0.8);
-  EXPECT_EQ(back.observability.window_s, 3.0);
+  EXPECT_TRUE(back.gravity_filter.accel_adaptive);
+  EXPECT_EQ(back.gravity_filter.accel_correlation_s, 0.05);
+  EXPECT_EQ(back.gravity_filter.accel_release_s, 2.0);
+  EXPECT_TRUE(back.gyro_bias.track_rest);
+  EXPECT_EQ(back.gyro_bias.track_walk_deg_s_sqrt_s, 0.01);
+  EXPECT_EQ(j["gravity_filter"]["accel_adaptive"], true);
+  EXPECT_EQ(j["gyro_bias"]["track_rest"], true);
   EXPECT_EQ(back.complementary.k_mag_1_s, 0.25);
   // Defaults survive too, and differ from the changed settings.
   EXPECT_EQ(io::to_json(io::from_json<ReplaySettings>(io::to_json(ReplaySettings{}))), io::to_json(ReplaySettings{}));
@@ -777,6 +853,12 @@ TEST(ReplaySettingsJson, RoundTripKeepsEveryChangedField) {
   EXPECT_EQ(partial.settle_s, 4.0);
   EXPECT_EQ(partial.gyro_bias.mode, GyroBiasMode::kDetect);
   EXPECT_TRUE(partial.noise_from_rest);
+  EXPECT_FALSE(partial.gyro_bias.track_rest);
+  EXPECT_FALSE(partial.gravity_filter.accel_adaptive);
+  // Real recordings track the bias at rest; the adaptive R is there to switch on.
+  EXPECT_TRUE(replay_defaults("broad").gyro_bias.track_rest);
+  EXPECT_TRUE(replay_defaults("sunsided").gyro_bias.track_rest);
+  EXPECT_FALSE(replay_defaults("broad").gravity_filter.accel_adaptive);
 }
 
 TEST(ReplaySettingsJson, ApplyOverrideSetsKeysAndRejectsBadOnes) {

@@ -65,6 +65,13 @@ struct GyroBiasSettings {
   double detect_max_std_deg_s = 0.5;
   double detect_max_accel_std_m_s2 = 0.1;
   double detect_max_mag_std_uT = 2.0;
+  // Re-estimation during the run (modes detect, window, value): whenever the trailing
+  // detect_window_s is at rest by the same three limits, its mean gyro updates the bias by a
+  // Kalman update (per axis; measurement variance std^2 / n of the window, the bias walking
+  // by track_walk_deg_s_sqrt_s in between), one update per fresh window. Causal: a window
+  // updates the bias of the samples after it, not its own.
+  bool track_rest = false;
+  double track_walk_deg_s_sqrt_s = 0.002;
 };
 
 template <class V>
@@ -77,6 +84,8 @@ void describe(V& v, GyroBiasSettings& s) {
   v.field("detect_max_std_deg_s", s.detect_max_std_deg_s, Meta{"deg/s", 0.0, 100.0, "largest per-axis gyro standard deviation at rest"});
   v.field("detect_max_accel_std_m_s2", s.detect_max_accel_std_m_s2, Meta{"m/s^2", 0.0, 100.0, "largest per-axis accelerometer standard deviation at rest"});
   v.field("detect_max_mag_std_uT", s.detect_max_mag_std_uT, Meta{"uT", 0.0, 1000.0, "largest per-axis magnetometer standard deviation at rest (a steady spin turns the reading)"});
+  v.field("track_rest", s.track_rest, Meta{"", 0, 0, "re-estimate the bias at every rest period during the run (the detect limits over the trailing detect_window_s): a small Kalman update per fresh rest window"});
+  v.field("track_walk_deg_s_sqrt_s", s.track_walk_deg_s_sqrt_s, Meta{"deg/s/sqrt(s)", 0.0, 10.0, "how fast the bias may wander between rest periods (track_rest): the variance the tracked bias gains per second"});
 }
 
 // A magnetometer's reading lags the gyro's (its own low-pass filter, the bus): a reading
@@ -153,7 +162,11 @@ void describe(V& v, ReplaySettings& s) {
 // defaults describe the lab's simulated sensors). For every recording the field's direction
 // indoors is taken as known to 3 deg (filter.declination_sigma_deg: BROAD's lab field varies
 // 40-46 uT in magnitude, so its direction varies by degrees too) and the gyro's white noise
-// is measured over the rest period (noise_from_rest). Then, as 1-sigma sizes:
+// is measured over the rest period (noise_from_rest), and the bias again at every later rest
+// (gyro_bias.track_rest). The gravity channel low-passes the accelerometer in the nav frame
+// over 1 s (gravity_filter.accel_lowpass_s: a held or carried device's own acceleration
+// averages out there) and takes R from the accelerometer's noise, 0.1 m/s^2 (BROAD's at rest:
+// 0.07 to 0.11 m/s^2 rms in | |a| - g |). Then, as 1-sigma sizes:
 //   calibrated IMU (broad: myon aktos-t; xio: x-io NGIMU; generic): bias left after the
 //     rest-period removal 0.005 deg/s, scale factor and misalignment calibrated out (0),
 //     soft iron 1 %;
@@ -187,9 +200,15 @@ struct GyroBiasReport {
   GyroBiasMode mode = GyroBiasMode::kNone;
   bool found = false;               // a rest period was used (detect/window)
   double from_s = 0.0, to_s = 0.0;  // that period
-  Vec3 bias_rad_s = Vec3::Zero();   // subtracted from every gyro reading
+  Vec3 bias_rad_s = Vec3::Zero();   // subtracted from every gyro reading (until a rest update)
   Vec3 rest_gyro_std_rad_s = Vec3::Zero();
   double rest_r_uT = 0.0;           // three-sigma magnetometer sigma over the rest period (0: none)
+  // track_rest: rest windows used during the run, the bias subtracted now (the end, after
+  // a run; bias_rad_s without track_rest) and its 1-sigma.
+  int rest_updates = 0;
+  Vec3 bias_end_rad_s = Vec3::Zero();
+  double bias_sigma_end_rad_s = 0.0;
+  double last_rest_to_s = 0.0;      // end of the last rest window used (rest_updates > 0)
   std::string note;                 // why nothing was found, etc.
 };
 
@@ -292,6 +311,21 @@ class Replay {
     RunningRms broad_heading, broad_inclination;
   };
   void score(const Mat3& C_true, bool movement);
+  void track_bias(std::size_t imu_index);
+
+  // Trailing window of raw readings for track_rest (per-axis sums and sums of squares).
+  struct Moments {
+    Vec3 s1 = Vec3::Zero(), s2 = Vec3::Zero();
+    void add(const Vec3& v, double sign) {
+      s1 += sign * v;
+      s2 += sign * v.cwiseAbs2();
+    }
+  };
+  std::size_t track_imu_from_ = 0, track_mag_from_ = 0, track_mag_to_ = 0;
+  Moments track_gyro_, track_accel_, track_mag_;
+  double track_var_rad2_s2_ = 0.0;  // variance of the tracked bias, per axis
+  double track_next_from_s_ = 0.0;  // a fresh window starts at or after this
+  double track_t_prev_ = 0.0;
 
   const Recording& rec_;
   ReplaySettings settings_;

@@ -78,6 +78,10 @@ Json replay_summary_to_json(const ReplaySummary& s) {
     bias["rest_gyro_std_deg_s"] = detail::vec_json(g.rest_gyro_std_rad_s * kDegPerRad);
     bias["rest_mag_r_uT"] = g.rest_r_uT;
   }
+  bias["rest_updates"] = g.rest_updates;
+  bias["bias_end_deg_s"] = detail::vec_json(g.bias_end_rad_s * kDegPerRad);
+  bias["bias_sigma_end_deg_s"] = g.bias_sigma_end_rad_s * kDegPerRad;
+  if (g.rest_updates > 0) bias["last_rest_to_s"] = g.last_rest_to_s;
   Json out{{"source", utf8_escaped(s.source)},
               {"format", s.format},
               {"t_from_s", s.t_from_s},
