@@ -301,6 +301,12 @@ void replay_section(lab::Lab& lab, UiState& ui) {
     ImGui::SameLine();
     if (ImGui::RadioButton("from a rest period", &bias, 1)) changed = true;
     rs.gyro_bias.mode = bias == 0 ? GyroBiasMode::kNone : GyroBiasMode::kDetect;
+    ImGui::BeginDisabled(rs.gyro_bias.mode == GyroBiasMode::kNone);
+    changed |= checkbox(ui, "track the bias at every rest", rs.gyro_bias.track_rest, Apply::kRestart,
+                        "re-estimate the gyro bias whenever the last 2 s are at rest (gyro, accelerometer and "
+                        "magnetometer steady), not only at the first rest: a small Kalman update per rest window, "
+                        "so a long recording with breaks does not drift");
+    ImGui::EndDisabled();
     changed |= checkbox(ui, "|T| = B aid", rs.filter.field_aid.enabled, Apply::kRestart,
                         "the filter also knows the field magnitude B of the place below");
   }
@@ -313,12 +319,46 @@ void replay_section(lab::Lab& lab, UiState& ui) {
                        deg(b.bias_rad_s.y()), deg(b.bias_rad_s.z()), b.from_s, b.to_s);
   else
     ImGui::TextWrapped("gyro bias: %s", b.note.empty() ? "none removed" : b.note.c_str());
+  if (b.rest_updates > 0)
+    ImGui::TextWrapped("tracked at %d rest windows (the last ending %.1f s): (%.3f, %.3f, %.3f) +- %.4f deg/s now",
+                       b.rest_updates, b.last_rest_to_s, deg(b.bias_end_rad_s.x()), deg(b.bias_end_rad_s.y()),
+                       deg(b.bias_end_rad_s.z()), deg(b.bias_sigma_end_rad_s));
   ImGui::PopStyleColor();
   if (ImGui::CollapsingHeader("Filter##replay", ImGuiTreeNodeFlags_DefaultOpen)) {
     wrapped_coloured(ImGui::GetColorU32(ImGuiCol_TextDisabled),
                      ("starts from the defaults for " + rec.format + " recordings").c_str());
     const double rest_noise = rs.noise_from_rest && b.found ? run.settings().filter.gyro_model.noise_deg_s : 0.0;
     changed |= filter_model_section(ui, rs.filter, false, rest_noise);
+  }
+  if (ImGui::CollapsingHeader("Gravity channel##replay", ImGuiTreeNodeFlags_DefaultOpen)) {
+    GravityFilterSettings& g = rs.gravity_filter;
+    changed |= slider(ui, "accel sigma", g.r_m_s2, 0.01, 5.0, "%.2f m/s2", Apply::kRestart, true,
+                      "R = r^2 E: the accelerometer's noise and the small manoeuvres the filter takes as noise");
+    bool lowpass = g.accel_lowpass_s > 0.0;
+    if (checkbox(ui, "low-pass the accelerometer in nav", lowpass, Apply::kRestart,
+                 "the reading is gravity plus the body's own acceleration; low-passed in the gyro-propagated "
+                 "(nearly inertial) frame, gravity passes and the acceleration of a held or carried device, whose "
+                 "velocity stays bounded, averages out (with the update's own smoothing: a second-order low-pass, "
+                 "as VQF's). Off: every reading is taken as gravity plus noise.")) {
+      g.accel_lowpass_s = lowpass ? 1.0 : 0.0;
+      changed = true;
+    }
+    if (lowpass)
+      changed |= slider(ui, "low-pass tau", g.accel_lowpass_s, 0.05, 10.0, "%.2f s", Apply::kRestart, true,
+                        "time constant of the low-pass in the nav frame: longer removes slower accelerations and lets "
+                        "more of the gyro's drift in");
+    changed |= checkbox(ui, "R grows with linear acceleration", g.accel_adaptive, Apply::kRestart,
+                        "the reading is gravity plus the body's own acceleration: R grows by what the reading shows "
+                        "of it beyond 3 r (| |a| - g | and the innovation across gravity), held and decaying, so pushes, "
+                        "taps and vibration are not taken for gravity. The tilt then leans on the gyro: on BROAD it "
+                        "helps fast translation, and hurts fast rotation, where the gyro's own errors take over.");
+    ImGui::BeginDisabled(!g.accel_adaptive);
+    changed |= slider(ui, "accel release", g.accel_release_s, 0.01, 10.0, "%.2f s", Apply::kRestart, true,
+                      "how long the size of a seen acceleration is remembered (it decays with this time constant)");
+    changed |= slider(ui, "accel correlation", g.accel_correlation_s, 0.0, 1.0, "%.3f s", Apply::kRestart, false,
+                      "samples of one push count as one per this time: its variance is weighted max(1, 2 tau / dt) "
+                      "(0: every sample counts alone)");
+    ImGui::EndDisabled();
   }
   if (changed) lab.reload_recording();
 }
