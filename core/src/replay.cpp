@@ -472,7 +472,9 @@ bool Replay::step() {
   } else {
     const MagRecord& m = rec_.mag[next_mag_];
     s.t_s = mag_t(next_mag_++);
-    s.gyro_body_rad_s = gyro_prev_;  // zero-order hold between gyro samples
+    // Gyro sample i is the rate over (t_{i-1}, t_i]: a reading between two gyro samples
+    // is reached with the next one's rate (the latest one's after the last).
+    s.gyro_body_rad_s = next_imu_ < imu_end_ ? Vec3(rec_.imu[next_imu_].gyro_body_rad_s - bias_.bias_end_rad_s) : gyro_prev_;
     s.has_mag = true;
     s.mag_body_uT = m.mag_body_uT;
   }

@@ -4,8 +4,9 @@
 //   gyro/accel sample at t:  dt = t - t_prev, w = gyro_body_rad_s - b_gyro (b_gyro from a
 //                            rest period, see GyroBiasSettings); a magnetometer sample at the
 //                            same instant joins the same step;
-//   magnetometer-only at t:  propagated from t_prev with the latest gyro reading (zero-order
-//                            hold), then the update: every new magnetometer sample updates.
+//   magnetometer-only at t:  propagated from t_prev with the rate of the gyro sample that
+//                            closes the interval (sample i is the rate over (t_{i-1}, t_i]),
+//                            then the update: every new magnetometer sample updates.
 // With ground truth (C_true), errors are split as the BROAD benchmark does: the error
 // rotation C_est C_true^T in nav axes = twist about the vertical (heading error) times the
 // rest (inclination error, the angle of the swing). RMS over [t_from + settle, t_to], rows
