@@ -27,9 +27,11 @@ ReplaySettings replay_defaults(const std::string& format) {
   f.fallback_smoothing_s = 5.0;
   s.gyro_bias.track_rest = true;
   // A hand-held or carried device: the accelerometer carries the body's own acceleration,
-  // averaged out in the nav frame over 1 s, and R is its noise alone.
+  // averaged out in the nav frame over 1 s; R is the noise (0.1 m/s^2) and what the
+  // low-pass leaves of a hand's acceleration (its velocity change over 1 s, a tenth of a
+  // m/s: 0.15 m/s^2), r = 0.2 m/s^2 in all.
   s.gravity_filter.accel_lowpass_s = 1.0;
-  s.gravity_filter.r_m_s2 = 0.1;
+  s.gravity_filter.r_m_s2 = 0.2;
   if (format == "sunsided") {
     f.gyro_model.bias_deg_s = 0.05;
     f.gyro_model.scale_factor = 0.01;

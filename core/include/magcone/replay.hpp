@@ -166,8 +166,9 @@ void describe(V& v, ReplaySettings& s) {
 // is measured over the rest period (noise_from_rest), and the bias again at every later rest
 // (gyro_bias.track_rest). The gravity channel low-passes the accelerometer in the nav frame
 // over 1 s (gravity_filter.accel_lowpass_s: a held or carried device's own acceleration
-// averages out there) and takes R from the accelerometer's noise, 0.1 m/s^2 (BROAD's at rest:
-// 0.07 to 0.11 m/s^2 rms in | |a| - g |). Then, as 1-sigma sizes:
+// averages out there) with r = 0.2 m/s^2: the accelerometer's noise (BROAD's at rest: 0.07
+// to 0.11 m/s^2 rms in | |a| - g |) and what the low-pass leaves of a hand's acceleration.
+// Then, as 1-sigma sizes:
 //   calibrated IMU (broad: myon aktos-t; xio: x-io NGIMU; generic): bias left after the
 //     rest-period removal 0.005 deg/s, scale factor and misalignment calibrated out (0),
 //     soft iron 1 %;
