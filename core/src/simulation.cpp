@@ -203,6 +203,8 @@ void copy_estimate(const Estimator& estimator, Snapshot& s) {
   s.gravity_body_est_m_s2 = estimator.gravity().gravity_body_m_s2();
   s.innovation_uT = mag.innovation_uT();
   s.nis = mag.nis();
+  s.mag_rejected = mag.rejected_last_update();
+  s.hard_iron_changed = mag.hard_iron_change_last_update();
   s.P_trace_uT2 = mag.P().trace();
 }
 

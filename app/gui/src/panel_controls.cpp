@@ -229,6 +229,27 @@ bool filter_model_section(UiState& ui, MagFilterSettings& f, bool live, double r
   changed |= slider(ui, "decl. sigma", f.declination_sigma_deg, 0.0, 20.0, "%.1f deg", now, false,
                     "how well the field's direction at the site is known (local anomaly, indoors): added to the heading "
                     "sigma, not to the fallback test");
+  if (ImGui::TreeNodeEx("Real magnetometers (beyond the paper)", ImGuiTreeNodeFlags_DefaultOpen)) {
+    changed |= checkbox(ui, "innovation gate", f.gate.enabled, now,
+                        "a reading whose NIS exceeds the gate (chi-square, 3 dof) is not used: a magnet passing by does not "
+                        "enter T or dT, the gyro carries the heading. Readings that keep failing for longer than 'change "
+                        "after' mean the hard iron changed: dT's covariance is re-inflated and the new one learnt.");
+    ImGui::BeginDisabled(!f.gate.enabled);
+    changed |= slider(ui, "gate (NIS)", f.gate.nis_gate, 7.8, 100.0, "%.1f", now, true,
+                      "chi-square threshold, 3 dof: 7.8 is 95 %, 11.3 is 99 %, 16.3 is 99.9 %");
+    changed |= slider(ui, "change after", f.gate.change_after_s, 0.1, 30.0, "%.1f s", now, true,
+                      "rejected this long (less twice the time accepted): the hard iron has changed");
+    ImGui::EndDisabled();
+    changed |= slider(ui, "dT prior", f.hard_iron_prior_uT, 0.0, 100.0, "%.1f uT", at_reset, false,
+                      "1-sigma of dT at the start for a calibrated magnetometer (0: the paper's P0 range, nothing known). "
+                      "Acts when the run starts again.");
+    changed |= slider(ui, "fallback smoothing", f.fallback_smoothing_s, 0.0, 30.0, "%.1f s", now, false,
+                      "while the filter cannot vouch for its heading, the fused heading is the reading minus dT, carried by "
+                      "the gyro and low-passed over this (0: the raw reading, the paper's fallback)");
+    changed |= slider(ui, "fallback at", f.heading_fallback_sigma_deg, 0.5, 45.0, "%.1f deg", now, false,
+                      "the fused heading is the filter's while its own 1-sigma is below this");
+    ImGui::TreePop();
+  }
   return changed;
 }
 
@@ -309,6 +330,10 @@ void replay_section(lab::Lab& lab, UiState& ui) {
     ImGui::EndDisabled();
     changed |= checkbox(ui, "|T| = B aid", rs.filter.field_aid.enabled, Apply::kRestart,
                         "the filter also knows the field magnitude B of the place below");
+    changed |= checkbox(ui, "estimate the magnetometer's lag", rs.magnetometer_delay.estimate, Apply::kRestart,
+                        "a reading lags the gyro (the sensor's own filter, the bus): the lag that best fits dm/dt = -w x "
+                        "(m - dT) over the recording, and every reading taken at its stamp minus it. A lag of 12 ms at "
+                        "200 deg/s is a field error of 2 uT, which the filter would take for a hard iron.");
   }
   if (ImGui::CollapsingHeader("Earth field at the recording site", ImGuiTreeNodeFlags_DefaultOpen))
     changed |= earth_section(ui, rs.earth_field, run.settings().earth_field);
@@ -319,6 +344,13 @@ void replay_section(lab::Lab& lab, UiState& ui) {
                        deg(b.bias_rad_s.y()), deg(b.bias_rad_s.z()), b.from_s, b.to_s);
   else
     ImGui::TextWrapped("gyro bias: %s", b.note.empty() ? "none removed" : b.note.c_str());
+  const MagDelayEstimate& d = run.magnetometer_delay();
+  if (d.found)
+    ImGui::TextWrapped("magnetometer lag: %.1f ms, estimated (%zu readings in fast turns)", 1e3 * d.delay_s, d.samples);
+  else if (d.delay_s != 0.0)
+    ImGui::TextWrapped("magnetometer lag: %.1f ms, given", 1e3 * d.delay_s);
+  else if (rs.magnetometer_delay.estimate)
+    ImGui::TextWrapped("magnetometer lag: none (%s)", d.note.c_str());
   if (b.rest_updates > 0)
     ImGui::TextWrapped("tracked at %d rest windows (the last ending %.1f s): (%.3f, %.3f, %.3f) +- %.4f deg/s now",
                        b.rest_updates, b.last_rest_to_s, deg(b.bias_end_rad_s.x()), deg(b.bias_end_rad_s.y()),

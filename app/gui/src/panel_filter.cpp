@@ -143,6 +143,13 @@ void draw_inside_filter(lab::Lab& lab, UiState& ui) {
     ImGui::Text("innovation = [%6.3f %6.3f %6.3f] uT", nu.x(), nu.y(), nu.z());
     const Mat3& S = f.innovation_cov_uT2();
     ImGui::Text("sqrt diag S = [%6.3f %6.3f %6.3f] uT", std::sqrt(S(0, 0)), std::sqrt(S(1, 1)), std::sqrt(S(2, 2)));
+    if (f.settings().gate.enabled) {
+      ImGui::Text("NIS = %.2f, gate %.2f: %s", f.nis(), f.settings().gate.nis_gate,
+                  f.hard_iron_change_last_update() ? "hard-iron change declared, dT re-inflated"
+                  : f.rejected_last_update()       ? "rejected (a field the model cannot explain)"
+                                                   : "used");
+      ImGui::TextDisabled("%zu readings rejected, %zu hard-iron changes so far", f.rejected_updates(), f.hard_iron_changes());
+    }
   }
 }
 

@@ -49,13 +49,19 @@ PlotSpec heading_spec() {
                          {{Series::kHeadingErrRawDeg, colour::kRaw, "raw", 1.0f, false},
                           {Series::kHeadingErrFilterDeg, colour::kFilter, "filter"},
                           {Series::kHeadingErrFusedDeg, colour::kFused, "fused"}},
-                         {around_band(false, Series::kHeadingSigmaDeg, Series::kHeadingSigmaDeg, 3.0f,
+                         {span_band(Series::kMagRejected, colour::kRejected,
+                                    "readings the gate rejected (NIS above the gate: a field the model cannot explain, "
+                                    "the gyro carries the heading)"),
+                          span_band(Series::kHardIronChange, colour::kChange,
+                                    "hard-iron change declared (readings kept failing the gate: dT re-inflated)"),
+                          around_band(false, Series::kHeadingSigmaDeg, Series::kHeadingSigmaDeg, 3.0f,
                                       with_alpha(colour::kFilter, 55), "filter's 3-sigma")});
   p.range_includes_bands = true;
   p.range_limit = 180.0f;
   p.help =
       "Scaled to the filter and fused errors and the filter's 3-sigma band, so an error outside its own band "
-      "shows; the raw (uncompensated) error is clipped at the edges when it is larger.";
+      "shows; the raw (uncompensated) error is clipped at the edges when it is larger. With the innovation gate, "
+      "violet spans mark readings it rejected, yellow ones a hard-iron change it declared.";
   return p;
 }
 

@@ -69,6 +69,15 @@ PlotBand between_band(lab::Series lo, lab::Series hi, ImU32 colour, const char* 
   return b;
 }
 
+PlotBand span_band(lab::Series flag, ImU32 colour, const char* label) {
+  PlotBand b;
+  b.kind = PlotBand::Kind::kSpans;
+  b.centre = flag;
+  b.colour = colour;
+  b.label = label;
+  return b;
+}
+
 PlotBand constant_band(float lo, float hi, ImU32 colour, const char* label) {
   PlotBand b;
   b.kind = PlotBand::Kind::kConstant;
@@ -137,6 +146,9 @@ void draw_plot(const lab::History& h, const PlotSpec& spec, UiState& ui, ImVec2 
       } else if (bd.kind == PlotBand::Kind::kBetween) {
         lo = h.series(bd.centre)[i];
         hi = h.series(bd.half_width)[i];
+      } else if (bd.kind == PlotBand::Kind::kSpans) {
+        if (h.series(bd.centre)[i] > 0.5f) band_cols[b][c].add(0.0f);  // drawn full height below
+        continue;
       }
       if (!std::isfinite(lo) || !std::isfinite(hi)) continue;
       band_cols[b][c].add(lo);
@@ -201,7 +213,9 @@ void draw_plot(const lab::History& h, const PlotSpec& spec, UiState& ui, ImVec2 
   // Bands as column rectangles, reference lines dashed, then lines as min/max polylines.
   for (std::size_t b = 0; b < spec.bands.size() && !empty; ++b)
     for (int c = 0; c < cols; ++c)
-      if (band_cols[b][c].any())
+      if (band_cols[b][c].any() && spec.bands[b].kind == PlotBand::Kind::kSpans)
+        dl->AddRectFilled(ImVec2(a0.x + c, a0.y), ImVec2(a0.x + c + 1.0f, a1.y), spec.bands[b].colour);
+      else if (band_cols[b][c].any())
         dl->AddRectFilled(ImVec2(a0.x + c, y_of(tr(band_cols[b][c].hi))), ImVec2(a0.x + c + 1.0f, y_of(tr(band_cols[b][c].lo))),
                           spec.bands[b].colour);
   for (const PlotRef& r : empty ? std::vector<PlotRef>{} : spec.refs) {
@@ -282,6 +296,8 @@ void draw_plot(const lab::History& h, const PlotSpec& spec, UiState& ui, ImVec2 
           ImGui::TextDisabled("%s: +-%.4g %s", what, bd.scale * h.series(bd.half_width)[i], unit);
         else if (bd.kind == PlotBand::Kind::kBetween)
           ImGui::TextDisabled("%s: %.4g to %.4g", what, h.series(bd.centre)[i], h.series(bd.half_width)[i]);
+        else if (bd.kind == PlotBand::Kind::kSpans)
+          ImGui::TextDisabled("shaded: %s%s", what, h.series(bd.centre)[i] > 0.5f ? " (now)" : "");
         else
           ImGui::TextDisabled("%s: %.4g to %.4g", what, bd.lo, bd.hi);
       }

@@ -23,7 +23,9 @@ struct PlotLine {
 // A shaded band: centre +- scale * half_width (kAround; centre 0 when has_centre is false),
 // between the series lo and hi (kBetween), or between two constants (kConstant).
 struct PlotBand {
-  enum class Kind { kAround, kBetween, kConstant };
+  // kSpans: the whole height where series `centre` is above 0.5 (a flag: e.g. readings the
+  // gate rejected).
+  enum class Kind { kAround, kBetween, kConstant, kSpans };
   Kind kind = Kind::kAround;
   bool has_centre = false;
   lab::Series centre = lab::Series::kCount;      // kAround; kBetween: lo
@@ -38,6 +40,7 @@ PlotBand around_band(bool has_centre, lab::Series centre, lab::Series half_width
                      const char* label);
 PlotBand between_band(lab::Series lo, lab::Series hi, ImU32 colour, const char* label);
 PlotBand constant_band(float lo, float hi, ImU32 colour, const char* label);
+PlotBand span_band(lab::Series flag, ImU32 colour, const char* label);
 
 // A horizontal line at a fixed value (e.g. the chi-square mean).
 struct PlotRef {

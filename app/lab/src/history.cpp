@@ -19,6 +19,7 @@ History::History(double gyro_rate_hz, const HistorySettings& settings)
 
 void History::clear() {
   step_count_ = 0;
+  rejected_since_record_ = change_since_record_ = false;
   t_s_.clear();
   for (auto& s : series_) s.clear();
   nees_.clear();
@@ -57,6 +58,8 @@ double History::WindowMean::mean() const {
 void History::on_step(const Snapshot& s, const ObservabilityResult& obs, bool field_aid_enabled, bool mag_updated) {
   nees_.push(s.t_s, s.nees, window_s_);
   if (mag_updated) nis_.push(s.t_s, s.nis, window_s_);
+  rejected_since_record_ = rejected_since_record_ || (mag_updated && s.mag_rejected);
+  change_since_record_ = change_since_record_ || (mag_updated && s.hard_iron_changed);
   if (step_count_++ % static_cast<std::size_t>(record_every_) != 0) return;
   auto put = [&](Series k, double v) { series_[static_cast<int>(k)].push(static_cast<float>(v)); };
   t_s_.push(static_cast<float>(s.t_s));
@@ -83,6 +86,9 @@ void History::on_step(const Snapshot& s, const ObservabilityResult& obs, bool fi
   const double nan = std::numeric_limits<double>::quiet_NaN();
   put(Series::kNisMeanLo, nis_.size() ? band.lo : nan);
   put(Series::kNisMeanHi, nis_.size() ? band.hi : nan);
+  put(Series::kMagRejected, rejected_since_record_ ? 1.0 : 0.0);
+  put(Series::kHardIronChange, change_since_record_ ? 1.0 : 0.0);
+  rejected_since_record_ = change_since_record_ = false;
 }
 
 }  // namespace magcone::lab

@@ -54,6 +54,8 @@ struct Snapshot {
   Vec3 gravity_body_est_m_s2 = Vec3::Zero();
   Vec3 innovation_uT = Vec3::Zero();
   double nis = 0.0;                  // of the latest magnetometer update
+  bool mag_rejected = false;         // the latest reading failed the gate (filter.gate)
+  bool hard_iron_changed = false;    // ... and the gate declared a hard-iron change with it
   double P_trace_uT2 = 0.0;
   // Errors.
   AttitudeErrors errors;

@@ -37,6 +37,8 @@ enum class Series : int {
   kNis,                      // 3-dof NIS of the latest magnetometer update
   kNisMean,                  // mean over the updates of the last consistency_window_s
   kNisMeanLo, kNisMeanHi,    // 95 % band of that mean for a consistent filter
+  kMagRejected,              // 1: a reading since the last record failed the gate, else 0
+  kHardIronChange,           // 1: the gate declared a hard-iron change since the last record
   kCount
 };
 constexpr int kSeriesCount = static_cast<int>(Series::kCount);
@@ -84,6 +86,7 @@ class History {
   double window_s_;
   WindowMean nees_, nis_;
   std::size_t step_count_ = 0;
+  bool rejected_since_record_ = false, change_since_record_ = false;  // flags between records
   RingBuffer<float> t_s_;
   std::array<RingBuffer<float>, kSeriesCount> series_;
 };

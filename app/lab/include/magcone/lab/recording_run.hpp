@@ -37,6 +37,7 @@ class RecordingRun {
   ConeAnalysis cone(ConeReading reading, int samples = 72) const;
   ReplaySummary summary() const { return replay_->summary(); }
   const GyroBiasReport& gyro_bias() const { return replay_->gyro_bias(); }
+  const MagDelayEstimate& magnetometer_delay() const { return replay_->magnetometer_delay(); }
 
   const Recording& recording() const { return *recording_; }
   const ReplaySettings& settings() const { return replay_->settings(); }  // as resolved
