@@ -94,6 +94,40 @@ TEST(RealData, BroadAttachedMagnetIsRemovedInFlight) {
   EXPECT_LT(s.nis_mean, 4.0);
 }
 
+// The method's home ground, scored as BROAD scores it (whole trial from t = 0, movement ==
+// 1, the replay's defaults for broad with only the site's field): a magnet attached to the
+// board (on from about 40 s, off 30-40 s before the end) and one fixed in the room. The
+// fused heading beats VQF's in the same run by a clear margin (measured 1.1-1.2 deg against
+// 2.2-3.5 on the attached magnets, 2.3 against 3.8 on 28), the lag found is the device's
+// (12 ms on every trial), and the gate declares the attached magnet's changes.
+class BroadMagnet : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(BroadMagnet, FusedHeadingBeatsVqfOverTheWholeTrial) {
+  LOAD_OR_SKIP(rec, std::string("broad/") + GetParam() + ".csv", kBroad);
+  const ReplaySummary s = replay(rec, broad_settings(-1e9, 1e9, 0.0));
+  const BaselineResult& v = baseline(s, "vqf");
+  ASSERT_GT(s.broad_samples_scored, 10000u) << s.broad_note;
+  EXPECT_LT(s.broad_heading_rmse_deg, 0.8 * v.broad_heading_rmse_deg);
+  EXPECT_LT(s.broad_heading_rmse_deg, 3.0);
+  EXPECT_TRUE(s.magnetometer_delay.found) << s.magnetometer_delay.note;
+  EXPECT_NEAR(s.magnetometer_delay.delay_s, 0.0124, 0.002);
+  EXPECT_GT(s.mag_rejected, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Trials, BroadMagnet,
+                         ::testing::Values("33_disturbed_attached_magnet_2cm", "34_disturbed_attached_magnet_3cm",
+                                           "36_disturbed_attached_magnet_5cm", "28_disturbed_stationary_magnet_A"),
+                         [](const ::testing::TestParamInfo<const char*>& param_info) {
+                           return std::string(param_info.param).substr(0, 2);
+                         });
+
+TEST(RealData, BroadAttachedMagnetWindowProtocolStaysUnder4Deg) {
+  // The window protocol of the earlier issues (45-95 s, settle 20): the method itself.
+  LOAD_OR_SKIP(rec, "broad/33_disturbed_attached_magnet_2cm.csv", kBroad);
+  const ReplaySummary s = replay(rec, broad_settings(45.0, 95.0, 20.0));
+  EXPECT_LT(s.heading_rmse_deg, 4.0);
+}
+
 class BroadUndisturbed : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(BroadUndisturbed, NoWorseThanTheCalibratedMagnetometer) {
