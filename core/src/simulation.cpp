@@ -122,10 +122,12 @@ bool Simulation::step() {
   s.sensors = sample;
   copy_estimate(estimator_, s);
   s.errors = attitude_errors(s.euler_est, s.heading_raw_rad, s.gravity_body_est_m_s2, truth.C_nav_body);
+  // The fallback is the raw heading unless filter.fallback_smoothing_s smooths it.
+  const double fallback_rad = estimator_.attitude().heading_fallback_rad;
   s.heading_fused_err_rad =
-      s.fused_uses_filter ? s.errors.heading_rad
-                          : heading_error({estimator_.attitude().heading_fallback_rad, s.euler_est.pitch_rad, s.euler_est.roll_rad},
-                                          truth.C_nav_body);
+      s.fused_uses_filter              ? s.errors.heading_rad
+      : fallback_rad == s.heading_raw_rad ? s.errors.heading_raw_rad
+                                        : heading_error({fallback_rad, s.euler_est.pitch_rad, s.euler_est.roll_rad}, truth.C_nav_body);
   s.hard_iron_err_uT = (s.hard_iron_body_est_uT - s.hard_iron_body_true_uT).norm();
   StateVec x_true;
   x_true << s.field_body_true_uT, s.hard_iron_body_true_uT;
