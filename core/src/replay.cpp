@@ -231,6 +231,16 @@ MagDelayEstimate estimate_magnetometer_delay(const Recording& rec, const Vec3& b
     if (gyro_at(t, hint).norm() < kMinRate_rad_s) continue;
     pts.push_back({t, rec.mag[k].mag_body_uT, (rec.mag[k + 1].mag_body_uT - rec.mag[k - 1].mag_body_uT) / span});
   }
+  // A long recording is thinned to at most kMaxPoints evenly spread derivatives: the search
+  // evaluates the fit up to 2001 times (BROAD trials have about 20 000).
+  constexpr std::size_t kMaxPoints = 50000;
+  if (pts.size() > kMaxPoints) {
+    const std::size_t keep = kMaxPoints;
+    std::vector<Point> thin;
+    thin.reserve(keep);
+    for (std::size_t i = 0; i < keep; ++i) thin.push_back(pts[i * pts.size() / keep]);
+    pts.swap(thin);
+  }
   e.samples = pts.size();
   if (pts.size() < 200) {
     e.note = "too little rotation (fewer than 200 readings above 0.5 rad/s) to estimate the magnetometer delay";
