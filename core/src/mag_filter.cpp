@@ -100,10 +100,15 @@ void MagFilter::update(const Vec3& mag_body_uT) {
     update_interval_s_ = update_interval_s_ > 0.0 ? 0.9 * update_interval_s_ + 0.1 * since_update_s_ : since_update_s_;
   since_update_s_ = 0.0;
   // With H = [E E]:  M = P H^T = P_left + P_right (6x3),  H P H^T = M_top + M_bottom.
-  GainMat M = P_.leftCols<3>() + P_.rightCols<3>();
-  S_ = M.topRows<3>() + M.bottomRows<3>();
-  S_.diagonal().array() += measurement_variance_uT2();
-  Mat3 S_inv = symmetric_inverse3(S_);
+  GainMat M;
+  Mat3 S_inv;
+  auto innovation_covariance = [&] {
+    M = P_.leftCols<3>() + P_.rightCols<3>();
+    S_ = M.topRows<3>() + M.bottomRows<3>();
+    S_.diagonal().array() += measurement_variance_uT2();
+    S_inv = symmetric_inverse3(S_);
+  };
+  innovation_covariance();
   innovation_uT_ = mag_body_uT - (x_.segment<3>(kEarthField) + x_.segment<3>(kHardIron));
   nis_ = innovation_uT_.dot(S_inv * innovation_uT_);
   rejected_last_ = changed_last_ = false;
@@ -127,10 +132,7 @@ void MagFilter::update(const Vec3& mag_body_uT) {
       reject_run_s_ = 0.0;
       changed_last_ = true;
       ++change_count_;
-      M = P_.leftCols<3>() + P_.rightCols<3>();
-      S_ = M.topRows<3>() + M.bottomRows<3>();
-      S_.diagonal().array() += measurement_variance_uT2();
-      S_inv = symmetric_inverse3(S_);
+      innovation_covariance();
     }
   }
   const StateMat P_pre = P_;

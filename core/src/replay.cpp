@@ -274,7 +274,7 @@ MagDelayEstimate estimate_magnetometer_delay(const Recording& rec, const Vec3& b
     if (den > 0.0) delay += 0.5 * step * (y0 - y2) / den;
   }
   e.rms_at_delay_uT_s = residual(delay);
-  e.rms_at_zero_uT_s = residual(0.0);
+  e.rms_at_zero_uT_s = r[static_cast<std::size_t>(half)];
   // Taken only where it stands out of the noise: the fit's gain over no lag, N (rms0^2 -
   // rms^2) / rms^2, is chi-square with 1 dof when there is no lag (about 10 at most over the
   // search's trials); 30 leaves room for neighbouring differences sharing a reading.

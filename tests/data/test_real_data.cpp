@@ -9,6 +9,7 @@
 
 #include "magcone/io/recording_io.hpp"
 #include "magcone/replay.hpp"
+#include "../unit/replay_support.hpp"
 
 namespace magcone {
 namespace {
@@ -40,17 +41,8 @@ ReplaySettings broad_settings(double t_from_s, double t_to_s, double settle_s) {
   return s;
 }
 
-const BaselineResult& baseline(const ReplaySummary& s, const std::string& name) {
-  for (const auto& b : s.baselines)
-    if (b.name == name) return b;
-  throw std::runtime_error("no baseline " + name);
-}
-
-ReplaySummary replay(const Recording& rec, const ReplaySettings& s) {
-  Replay r(rec, s);
-  r.run();
-  return r.summary();
-}
+using test::baseline;
+using test::replay;
 
 // Replays step by step and counts the scored samples where the fused heading is the
 // filter's while the filter's heading error exceeds three times its own sigma plus 1 deg.

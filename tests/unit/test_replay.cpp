@@ -16,6 +16,7 @@
 
 #include "magcone/io/replay_io.hpp"
 #include "magcone/replay.hpp"
+#include "replay_support.hpp"
 #include "magcone/rng.hpp"
 #include "magcone/tuning.hpp"
 #include "test_support.hpp"
@@ -92,17 +93,8 @@ ReplaySettings plain_settings() {
   return s;
 }
 
-ReplaySummary replay(const Recording& rec, const ReplaySettings& s) {
-  Replay r(rec, s);
-  r.run();
-  return r.summary();
-}
-
-const BaselineResult& baseline(const ReplaySummary& s, const std::string& name) {
-  for (const BaselineResult& b : s.baselines)
-    if (b.name == name) return b;
-  throw std::runtime_error("no baseline " + name);
-}
+using test::baseline;
+using test::replay;
 
 Mat3 Rz(double a) { return Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix(); }
 Mat3 R_about(const Vec3& axis, double a) { return Eigen::AngleAxisd(a, axis.normalized()).toRotationMatrix(); }

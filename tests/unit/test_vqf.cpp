@@ -16,6 +16,7 @@
 #include "magcone/io/replay_io.hpp"
 #include "magcone/metrics.hpp"
 #include "magcone/replay.hpp"
+#include "replay_support.hpp"
 #include "magcone/simulation.hpp"
 #include "magcone/vqf.hpp"
 #include "test_support.hpp"
@@ -204,17 +205,8 @@ Recording record(const Scenario& sc) {
   return rec;
 }
 
-const BaselineResult& baseline(const ReplaySummary& s, const std::string& name) {
-  for (const auto& b : s.baselines)
-    if (b.name == name) return b;
-  throw std::runtime_error("no baseline " + name);
-}
-
-ReplaySummary replay(const Recording& rec, const ReplaySettings& s) {
-  Replay r(rec, s);
-  r.run();
-  return r.summary();
-}
+using test::baseline;
+using test::replay;
 
 TEST(VqfBaseline, TumbleKeepsTheHeadingErrorSmall) {
   const Scenario sc = tumble_scenario(30.0);
