@@ -73,13 +73,16 @@ AttitudeEstimate attitude_from_vectors(const Vec3& gravity_body, const Mat3& gra
                                        double fallback_sigma_rad, double declination_sigma_rad) {
   const Tilt t = tilt_from_gravity(gravity_body);
   AttitudeEstimate a;
+  a.tilt = t;
   a.euler.pitch_rad = t.pitch_rad;
   a.euler.roll_rad = t.roll_rad;
   a.euler.yaw_rad = wrap_pi(magnetic_heading(field_body, t) + declination_rad);
   a.heading_raw_rad = wrap_pi(magnetic_heading(raw_mag_body, t) + declination_rad);
   const HeadingSigmas sig = heading_sigmas(field_body, t, field_cov, gravity_body, gravity_cov);
   a.heading_field_sigma_rad = sig.field_rad;
-  a.heading_sigma_rad = declination_sigma_rad > 0.0 ? std::hypot(sig.total_rad, declination_sigma_rad) : sig.total_rad;
+  a.heading_sigma_rad = declination_sigma_rad > 0.0
+                            ? std::sqrt(sig.total_rad * sig.total_rad + declination_sigma_rad * declination_sigma_rad)
+                            : sig.total_rad;
   a.fused_uses_filter = a.heading_field_sigma_rad <= fallback_sigma_rad;
   a.heading_fallback_rad = a.heading_raw_rad;
   a.heading_fused_rad = a.fused_uses_filter ? a.euler.yaw_rad : a.heading_raw_rad;

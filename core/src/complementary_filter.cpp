@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "magcone/cone.hpp"
+#include "magcone/fast_atan2.hpp"
 
 namespace magcone {
 
@@ -15,7 +16,10 @@ double gain_fraction(double k_1_s, double dt_s) { return -std::expm1(-k_1_s * dt
 }  // namespace
 
 ComplementaryFilter::ComplementaryFilter(const ComplementaryFilterSettings& settings, double declination_rad)
-    : settings_(settings), declination_rad_(declination_rad) {
+    : settings_(settings),
+      declination_rad_(declination_rad),
+      cos_declination_(std::cos(declination_rad)),
+      sin_declination_(std::sin(declination_rad)) {
   reset();
 }
 
@@ -48,15 +52,17 @@ Vec3 ComplementaryFilter::correct_tilt(const Vec3& accel_body_m_s2, double dt_se
   const double norm = accel_body_m_s2.norm();
   if (!(norm > 0.0) || std::abs(norm - kStandardGravity_m_s2) > settings_.accel_gate_m_s2) return Vec3::Zero();
   const Vec3 g = -accel_body_m_s2 / norm;
-  const Vec3 g_hat = q_.conjugate() * Vec3::UnitZ();
+  // C^T e_z, C's third row, from the quaternion's entries.
+  const double w = q_.w(), x = q_.x(), y = q_.y(), z = q_.z();
+  const Vec3 g_hat(2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y));
   const Vec3 cross = g.cross(g_hat);
   const double s = cross.norm();
-  const double angle = std::atan2(s, g.dot(g_hat));
+  const double angle = fast_atan2(s, g.dot(g_hat));
   if (angle == 0.0) return Vec3::Zero();
   const Vec3 axis = s > 0.0 ? Vec3(cross / s) : g.unitOrthogonal();  // upside down: any horizontal axis
   // C exp([e x]) turns g_hat = C^T e_z by -angle about g x g_hat, i.e. onto g.
   const Vec3 delta = gain_fraction(settings_.k_acc_1_s, dt_sensor_s) * angle * axis;
-  q_ = (q_ * quaternion_from_rotvec(delta)).normalized();
+  q_ = q_ * quaternion_from_rotvec(delta);  // unit times unit: normalised once a step, in predict
   return delta;
 }
 
@@ -64,12 +70,13 @@ Vec3 ComplementaryFilter::correct_heading(const Vec3& mag_body_uT, double dt_sen
   const Vec3 m_nav = q_ * mag_body_uT;
   const double hx = m_nav.x(), hy = m_nav.y();
   // A field (nearly) along the vertical holds no heading.
-  if (!(std::hypot(hx, hy) > 1e-6 * m_nav.norm())) return Vec3::Zero();
-  const double cD = std::cos(declination_rad_), sD = std::sin(declination_rad_);
-  const double error = std::atan2(hx * sD - hy * cD, hx * cD + hy * sD);  // from h to north, about e_z
+  if (!(hx * hx + hy * hy > 1e-12 * m_nav.squaredNorm())) return Vec3::Zero();
+  const double cD = cos_declination_, sD = sin_declination_;
+  const double error = fast_atan2(hx * sD - hy * cD, hx * cD + hy * sD);  // from h to north, about e_z
   const double angle = gain_fraction(settings_.k_mag_1_s, dt_sensor_s) * error;
   // Left factor: about nav down only, so C^T e_z (the tilt) is untouched.
-  q_ = (Eigen::Quaterniond(std::cos(0.5 * angle), 0.0, 0.0, std::sin(0.5 * angle)) * q_).normalized();
+  q_ = quaternion_from_rotvec(Vec3(0.0, 0.0, angle)) * q_;
+  if (!(settings_.k_bias_1_s > 0.0)) return Vec3::Zero();  // only the bias integrator uses it
   return angle * (q_.conjugate() * Vec3::UnitZ());  // the same rotation in body axes
 }
 

@@ -110,7 +110,7 @@ void Estimator::step(const SensorSample& s, bool evaluate_now) {
                                     rad(mag_.settings().declination_sigma_deg));
   if (fallback_on_) {
     attitude_.heading_fallback_rad =
-        wrap_pi(magnetic_heading(fallback_F_uT_, tilt_sincos_from_gravity(gravity_.gravity_body_m_s2())) + setup_.declination_rad);
+        wrap_pi(magnetic_heading(fallback_F_uT_, attitude_.tilt) + setup_.declination_rad);
     if (!attitude_.fused_uses_filter) attitude_.heading_fused_rad = attitude_.heading_fallback_rad;
   }
 }

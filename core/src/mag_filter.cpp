@@ -157,11 +157,36 @@ void MagFilter::update(const Vec3& mag_body_uT) {
   const int m = static_cast<int>(unresolved_.size());
   Eigen::Matrix<double, state::kSize, Eigen::Dynamic, 0, state::kSize, 3> N(state::kSize, m);
   for (int j = 0; j < m; ++j) N.col(j) = unresolved_[j];
-  K_ -= N * (N.transpose() * K_);
+  StateMat P;
+  if (!settings_.split_by_prior) {
+    K_ -= N * (N.transpose() * K_);
+    const StateMat G = M * S_inv * M.transpose();
+    const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3> NtGN = N.transpose() * G * N;
+    P = P_ - G + N * NtGN * N.transpose();
+  } else {
+    // A change c of the sum along s_j = [v; u] / sqrt 2 goes to T and dT as w : 1 - w,
+    // w = v.P0_TT v / (v.P0_TT v + u.P0_dd u): remove the n_j part of the gain and move
+    // (1 - 2 w) of its s_j part onto n_j (w = 1/2 is the orthogonal projection). The gain
+    // is not the optimal one, so P follows it in Joseph form.
+    const Eigen::Matrix<double, Eigen::Dynamic, 3, 0, 3, 3> NtK = N.transpose() * K_;
+    GainMat K = K_ - N * NtK;
+    for (int j = 0; j < m; ++j) {
+      const StateVec& n = unresolved_[j];
+      StateVec sum = n;
+      sum.segment<3>(kHardIron) = -n.segment<3>(kHardIron);
+      const double pT = n.segment<3>(kEarthField).dot(P0_.block<3, 3>(kEarthField, kEarthField) * n.segment<3>(kEarthField));
+      const double pd = n.segment<3>(kHardIron).dot(P0_.block<3, 3>(kHardIron, kHardIron) * n.segment<3>(kHardIron));
+      const double w = pT + pd > 0.0 ? pT / (pT + pd) : 0.5;
+      K += (2.0 * w - 1.0) * n * (sum.transpose() * K_);
+    }
+    K_ = K;
+    // (E - K H) P (E - K H)^T + K R K^T with H = [E E].
+    Eigen::Matrix<double, state::kSize, state::kSize> IKH = StateMat::Identity();
+    IKH.leftCols<3>() -= K_;
+    IKH.rightCols<3>() -= K_;
+    P = IKH * P_ * IKH.transpose() + measurement_variance_uT2() * (K_ * K_.transpose());
+  }
   x_ += K_ * innovation_uT_;
-  const StateMat G = M * S_inv * M.transpose();
-  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3> NtGN = N.transpose() * G * N;
-  StateMat P = P_ - G + N * NtGN * N.transpose();
   // (2) No information kept about the split n_j = [v; -u] / sqrt 2 beyond what its own
   // sum s_j = [v; u] / sqrt 2 says: c = P_nn - P_ns^2 / P_ss does not fall below its value
   // before this update (refining the sum leaves c alone).
@@ -175,7 +200,11 @@ void MagFilter::update(const Vec3& mag_body_uT) {
     sum.segment<3>(kHardIron) = -n.segment<3>(kHardIron);
     const double c = split_given_sum(P, n, sum);
     // Never beyond the prior's split variance: the restored variance ratchets otherwise.
-    const double lost = std::min(split_given_sum(P_pre, n, sum), n.dot(P0_ * n)) - c;
+    // Under split_by_prior, the prior's split given the sum (2 pT pd / (pT + pd)): a
+    // calibrated dT's variance stays within its prior however long the motion leaves it
+    // unresolved.
+    const double prior = settings_.split_by_prior ? split_given_sum(P0_, n, sum) : n.dot(P0_ * n);
+    const double lost = std::min(split_given_sum(P_pre, n, sum), prior) - c;
     if (lost > 0.0) P += lost * (n * n.transpose());
   }
   P_ = 0.5 * (P + P.transpose());

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "magcone/attitude.hpp"
+#include "magcone/fast_atan2.hpp"
 #include "magcone/tuning.hpp"
 
 namespace magcone {
@@ -45,10 +46,14 @@ ReplaySettings replay_defaults(const std::string& format) {
   if (format == "broad" || format == "xio") {
     // A calibrated device (generic: unknown, its hard iron may be anything): the hard iron
     // left is small (1 uT) until the gate sees it change, and the filter's heading is
-    // trusted unless it is nearly blind (20 deg).
+    // trusted unless it is nearly blind (20 deg). While the motion has not resolved the
+    // split, a change of the sum goes to T as that prior says, not half into dT; and a
+    // split is learnt only from turns of 35 deg or more: carried through a room whose field
+    // varies by a few uT (BROAD's translation trials), smaller turns fake one.
     f.hard_iron_prior_uT = 1.0;
     f.heading_fallback_sigma_deg = 20.0;
-    s.observability.min_spread_deg = 20.0;
+    f.split_by_prior = true;
+    s.observability.min_spread_deg = 35.0;
   }
   return s;
 }
@@ -58,11 +63,11 @@ ReplaySettings replay_defaults(const std::string& format) {
 // vertical, E22 = (C_est^T e_z) . (C_true^T e_z). Only the entries needed are formed.
 double heading_error_part(const Mat3& C_est, const Mat3& C_true) {
   auto e = [&](int r, int c) { return C_est.row(r).dot(C_true.row(c)); };
-  return std::atan2(e(1, 0) - e(0, 1), e(0, 0) + e(1, 1));
+  return fast_atan2(e(1, 0) - e(0, 1), e(0, 0) + e(1, 1));
 }
 
 double inclination_error_part(const Vec3& down_est, const Vec3& down_true) {
-  return std::atan2(down_est.cross(down_true).norm(), down_est.dot(down_true));
+  return fast_atan2(down_est.cross(down_true).norm(), down_est.dot(down_true));
 }
 
 HeadingInclination split_error(const Mat3& C_est, const Mat3& C_true) {
@@ -83,14 +88,32 @@ Mat3 C_from(double cy, double sy, const Tilt& t) {
   return C;
 }
 
-// Attitude from the tilt and a body-frame field, heading = magnetic heading + declination.
-Mat3 C_from_field(const Vec3& T, const Tilt& t, double cos_d, double sin_d) {
-  const double X_h = T.x() * t.cos_pitch + T.y() * t.sin_roll * t.sin_pitch + T.z() * t.cos_roll * t.sin_pitch;
-  const double Y_h = T.y() * t.cos_roll - T.z() * t.sin_roll;
-  const double h = std::hypot(X_h, Y_h);
-  const double cm = h > 0.0 ? X_h / h : 1.0, sm = h > 0.0 ? -Y_h / h : 0.0;  // magnetic heading
-  return C_from(cm * cos_d - sm * sin_d, sm * cos_d + cm * sin_d, t);
-}
+// Heading errors of estimates that share one tilt and differ in their body-frame field.
+// C_est = Rz(psi) C_tilt with psi = magnetic heading + declination, so E = C_est C_true^T
+// = Rz(psi) B with B = C_tilt C_true^T, and E's twist atan2(E10 - E01, E00 + E11) is the
+// angle of (cos psi + i sin psi)(a + i b), a = B00 + B11, b = B10 - B01: B's four entries
+// once per sample, then per estimate its levelled field and one atan2.
+class SharedTiltHeadingError {
+ public:
+  SharedTiltHeadingError(const Tilt& t, const Mat3& C_true, double cos_d, double sin_d) : t_(t), cd_(cos_d), sd_(sin_d) {
+    const Mat3 C_tilt = C_from(1.0, 0.0, t);
+    auto B = [&](int r, int c) { return C_tilt.row(r).dot(C_true.row(c)); };
+    a_ = B(0, 0) + B(1, 1);
+    b_ = B(1, 0) - B(0, 1);
+  }
+  double operator()(const Vec3& T) const {
+    const double X_h = T.x() * t_.cos_pitch + T.y() * t_.sin_roll * t_.sin_pitch + T.z() * t_.cos_roll * t_.sin_pitch;
+    const double Y_h = T.y() * t_.cos_roll - T.z() * t_.sin_roll;
+    const double h = std::sqrt(X_h * X_h + Y_h * Y_h);  // a field in uT: no overflow to guard
+    const double cm = h > 0.0 ? X_h / h : 1.0, sm = h > 0.0 ? -Y_h / h : 0.0;  // magnetic heading
+    const double c = cm * cd_ - sm * sd_, s = sm * cd_ + cm * sd_;
+    return fast_atan2(s * a_ + c * b_, c * a_ - s * b_);
+  }
+
+ private:
+  Tilt t_;
+  double cd_, sd_, a_ = 0.0, b_ = 0.0;
+};
 
 // First record at or after t, and first record after t, in a time-ordered stream.
 template <class Record>
@@ -595,16 +618,15 @@ void Replay::track_bias(std::size_t i) {
 }
 
 void Replay::score(const Mat3& C_true, bool movement) {
-  const Tilt tilt = tilt_sincos_from_gravity(snapshot_.gravity_body_est_m_s2);
+  const Tilt& tilt = estimator_.attitude().tilt;  // of the same gravity estimate
   const double d = rad(settings_.earth_field.declination_deg);
   const double cd = std::cos(d), sd = std::sin(d);
   const Vec3& m = snapshot_.mag_body_uT;
   // Every field-based estimate shares the gravity channel's tilt, hence its inclination.
   const Vec3 down_true = C_true.row(2).transpose();
   const double inclination = inclination_error_part(snapshot_.gravity_body_est_m_s2.normalized(), down_true);
-  auto field_error = [&](const Vec3& field_body) {
-    return HeadingInclination{heading_error_part(C_from_field(field_body, tilt, cd, sd), C_true), inclination};
-  };
+  const SharedTiltHeadingError heading_error_of(tilt, C_true, cd, sd);
+  auto field_error = [&](const Vec3& field_body) { return HeadingInclination{heading_error_of(field_body), inclination}; };
   snapshot_.error = field_error(snapshot_.field_body_est_uT);
   snapshot_.error_raw = field_error(m);
   snapshot_.fused_uses_filter = estimator_.attitude().fused_uses_filter;

@@ -77,7 +77,11 @@ TEST(RealData, BroadAttachedMagnetIsRemovedInFlight) {
   ASSERT_TRUE(sphere.available) << sphere.note;
   EXPECT_LT((s.hard_iron_est_uT - sphere.offset_uT).norm(), 2.0);
   EXPECT_GT(s.hard_iron_est_uT.norm(), 20.0);  // the magnet is really there (about 27 uT)
-  EXPECT_EQ(s.dominant_case, ObservabilityCase::kChangingAxis);
+  // The motion separates T and dT (rank 6), though with the 35 deg a calibrated device's
+  // split needs (observability.min_spread_deg) only for part of the window (0.32 measured;
+  // 0.86 at the 0.5 deg default).
+  EXPECT_EQ(s.observability_rank_max, 6);
+  EXPECT_GT(s.case_share[static_cast<std::size_t>(ObservabilityCase::kChangingAxis)], 0.2);
   // The fused heading trusts the filter only while the filter can vouch for itself.
   ASSERT_GT(f.scored, 5000u);
   EXPECT_LE(static_cast<double>(f.trusted_wrongly), 0.02 * f.scored) << f.trusted_wrongly << " of " << f.scored;
@@ -89,8 +93,8 @@ TEST(RealData, BroadAttachedMagnetIsRemovedInFlight) {
 // The method's home ground, scored as BROAD scores it (whole trial from t = 0, movement ==
 // 1, the replay's defaults for broad with only the site's field): a magnet attached to the
 // board (on from about 40 s, off 30-40 s before the end) and one fixed in the room. The
-// fused heading beats VQF's in the same run by a clear margin (measured 1.1-1.2 deg against
-// 2.2-3.5 on the attached magnets, 2.3 against 3.8 on 28), the lag found is the device's
+// fused heading beats VQF's in the same run by a clear margin (measured 1.3-1.8 deg against
+// 2.2-3.5 on the attached magnets, 1.95 against 3.8 on 28), the lag found is the device's
 // (12 ms on every trial), and the gate declares the attached magnet's changes.
 class BroadMagnet : public ::testing::TestWithParam<const char*> {};
 
@@ -212,6 +216,20 @@ TEST_P(BroadTranslation, NavFrameLowPassKeepsTheTilt) {
   const ReplaySummary lowpass = broad_whole(rec, Tilt::kDefaults);
   EXPECT_LT(lowpass.broad_inclination_rmse_deg, GetParam().at_most_deg);
   EXPECT_LT(lowpass.broad_inclination_rmse_deg, plain.broad_inclination_rmse_deg);
+}
+
+// Carried through a room whose field is not uniform (a few uT over the path), the filter
+// must not take the change of the field for a split of T and dT: while the split is
+// unresolved a change of the sum goes to T as the calibrated prior says
+// (filter.split_by_prior), and a split is learnt only from turns of 35 deg
+// (observability.min_spread_deg). The bar: at most 2 x VQF + 1 deg in the same run
+// (measured 1.83 / 0.97 / 2.98 against VQF's 1.75 / 0.65 / 2.22; the paper's half-and-half
+// split with 20 deg gave 1.80 / 2.32 / 5.94).
+TEST_P(BroadTranslation, HeadingWithinTwiceVqfPlusOneDeg) {
+  LOAD_OR_SKIP(rec, std::string("broad/") + GetParam().name + ".csv", kBroad);
+  const ReplaySummary s = broad_whole(rec, Tilt::kDefaults);
+  const BaselineResult& v = baseline(s, "vqf");
+  EXPECT_LT(s.broad_heading_rmse_deg, 2.0 * v.broad_heading_rmse_deg + 1.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Trials, BroadTranslation,

@@ -51,6 +51,7 @@ struct AttitudeEstimate {
   double heading_fallback_rad = 0.0;  // the fallback: heading_raw_rad, or the estimator's smoothed one
   double heading_fused_rad = 0.0;  // filter heading when trusted, else heading_fallback_rad
   bool fused_uses_filter = false;
+  Tilt tilt;                       // from the gravity estimate: euler's pitch and roll, with their sines and cosines
 };
 
 // field_cov: covariance of field_body (P_TT); gravity_cov: of gravity_body;

@@ -68,6 +68,7 @@ class ComplementaryFilter {
 
   ComplementaryFilterSettings settings_;
   double declination_rad_;
+  double cos_declination_, sin_declination_;  // once: every reading needs them
   Eigen::Quaterniond q_ = Eigen::Quaterniond::Identity();  // C_nav_body
   Vec3 bias_rad_s_ = Vec3::Zero();
   bool initialised_ = false;

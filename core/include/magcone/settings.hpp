@@ -339,6 +339,11 @@ struct MagFilterSettings {
   // Updates change nothing along directions the motion has not resolved (observability.hpp),
   // so gyro noise cannot pose as the information that separates T from dT.
   bool observable_update = true;
+  // How such an update shares a change of the sum T + dT along an unresolved direction:
+  // false, half to each (the orthogonal projection); true, in the ratio of the prior
+  // variances P0_TT : P0_dd, the Bayesian split when nothing but the prior tells them apart
+  // (with a calibrated hard_iron_prior_uT, nearly all of it to T).
+  bool split_by_prior = false;
   // P0_TT = field_bound^2 / 3 E (no Earth field exceeds it), instead of p0_range^2 E.
   bool bounded_prior = true;
   double field_bound_uT = 70.0;
@@ -374,6 +379,7 @@ void describe(V& v, MagFilterSettings& s) {
   v.field("hard_iron_walk_uT_sqrt_s", s.hard_iron_walk_uT_sqrt_s, Meta{"uT/sqrt(s)", 0.0, 1e3, "random walk of dT, so a changed hard iron is relearnt (0: the paper's constant dT)"});
   v.field("field_walk_uT_sqrt_s", s.field_walk_uT_sqrt_s, Meta{"uT/sqrt(s)", 0.0, 1e3, "random walk of T: a field that is not uniform where the vehicle moves (0: uniform)"});
   v.field("observable_update", s.observable_update, Meta{"", 0, 0, "no update along directions the motion has not resolved (after the first reading)"});
+  v.field("split_by_prior", s.split_by_prior, Meta{"", 0, 0, "an update along an unresolved direction shares the change of T + dT by the prior variances P0_TT : P0_dd (false: half each)"});
   v.field("bounded_prior", s.bounded_prior, Meta{"", 0, 0, "P0 of T from field_bound_uT instead of p0_range_uT"});
   v.field("field_bound_uT", s.field_bound_uT, Meta{"uT", 1.0, 1e4, "no Earth field exceeds this: P0_TT = bound^2 / 3 E (bounded_prior)"});
   v.field("r_uT", s.r_uT, Meta{"uT", 1e-4, 1e3, "R = r^2 E: magnetometer noise sigma (tune-r)"});
