@@ -1,6 +1,8 @@
 // Tilt-compensated heading and pitch/roll from gravity (attitude.hpp).
 #include "magcone/attitude.hpp"
 
+#include "magcone/fast_atan2.hpp"
+
 namespace magcone {
 
 Tilt tilt_sincos_from_gravity(const Vec3& G) {
@@ -20,15 +22,15 @@ Tilt tilt_sincos_from_gravity(const Vec3& G) {
 
 Tilt tilt_from_gravity(const Vec3& G) {
   Tilt t = tilt_sincos_from_gravity(G);
-  t.pitch_rad = std::atan2(-G.x(), std::sqrt(G.y() * G.y() + G.z() * G.z()));
-  t.roll_rad = std::atan2(G.y(), G.z());
+  t.pitch_rad = fast_atan2(-G.x(), std::sqrt(G.y() * G.y() + G.z() * G.z()));
+  t.roll_rad = fast_atan2(G.y(), G.z());
   return t;
 }
 
 double magnetic_heading(const Vec3& T, const Tilt& t) {
   const double X_h = T.x() * t.cos_pitch + T.y() * t.sin_roll * t.sin_pitch + T.z() * t.cos_roll * t.sin_pitch;
   const double Y_h = T.y() * t.cos_roll - T.z() * t.sin_roll;
-  return std::atan2(-Y_h, X_h);
+  return fast_atan2(-Y_h, X_h);
 }
 
 namespace {

@@ -3,8 +3,10 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "magcone/conventions.hpp"
+#include "magcone/fast_atan2.hpp"
 #include "magcone/metrics.hpp"
 
 namespace magcone {
@@ -134,6 +136,32 @@ TEST(Metrics, AttitudeErrorsSigns) {
   const Mat3 C_inverted = C_nav_body_from_euler({0.0, 0.0, rad(179.0)});
   EXPECT_NEAR(attitude_errors({0.0, 0.0, rad(-178.0)}, 0.0, C_inverted.transpose() * Vec3::UnitZ(), C_inverted).roll_rad,
               rad(3.0), 1e-12);
+}
+
+// The scoring atan2 against the library's, over every octant, ratios from 1e-12 to 1e12,
+// and the special values (which it hands to the library).
+TEST(Metrics, FastAtan2MatchesTheLibrary) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), e(-12.0, 12.0);
+  double worst = 0.0;
+  for (int i = 0; i < 400000; ++i) {
+    const double y = u(rng) * std::pow(10.0, e(rng)), x = u(rng) * std::pow(10.0, e(rng));
+    worst = std::max(worst, std::abs(fast_atan2(y, x) - std::atan2(y, x)));
+  }
+  EXPECT_LT(worst, 1e-15);
+  for (double t : {0.0, 0.25, 0.66, 0.6600000001, 1.0}) {  // the branch points
+    EXPECT_NEAR(fast_atan2(t, 1.0), std::atan(t), 1e-16 + 2e-16 * t);
+    EXPECT_NEAR(fast_atan2(1.0, t), 0.5 * kPi - std::atan(t), 4e-16);
+  }
+  const double inf = std::numeric_limits<double>::infinity();
+  for (double y : {0.0, -0.0, 1.0, -1.0, inf, -inf})
+    for (double x : {0.0, -0.0, 1.0, -1.0, inf, -inf}) {
+      const double a = fast_atan2(y, x), b = std::atan2(y, x);
+      EXPECT_NEAR(a, b, 4e-16) << y << " " << x;
+      EXPECT_EQ(std::signbit(a), std::signbit(b)) << y << " " << x;
+    }
+  EXPECT_TRUE(std::isnan(fast_atan2(std::nan(""), 1.0)));
+  EXPECT_TRUE(std::isnan(fast_atan2(1.0, std::nan(""))));
 }
 
 }  // namespace
