@@ -5,7 +5,8 @@ if(MAGCONE_BUILD_CLI)
   add_executable(magcone-cli cli/main.cpp)
   target_link_libraries(magcone-cli PRIVATE magcone_io CLI11::CLI11)
   target_compile_definitions(magcone-cli PRIVATE
-    MAGCONE_ASSETS_DIR="${MAGCONE_ASSETS_DIR}" MAGCONE_VERSION="${PROJECT_VERSION}")
+    MAGCONE_ASSETS_DIR="${MAGCONE_ASSETS_DIR}" MAGCONE_VERSION="${PROJECT_VERSION}"
+    MAGCONE_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
   if(EMSCRIPTEN)
     # Under node, with the host's file system (NODERAWFS): the same command line as native.
     target_link_options(magcone-cli PRIVATE -sNODERAWFS=1 -sALLOW_MEMORY_GROWTH=1 -sEXIT_RUNTIME=1)

@@ -23,6 +23,7 @@
 #include <CLI/CLI.hpp>
 
 #include "magcone/io/csv.hpp"
+#include "magcone/io/lesson_io.hpp"
 #include "magcone/io/recording_io.hpp"
 #include "magcone/io/replay_io.hpp"
 #include "magcone/io/scenario_io.hpp"
@@ -79,6 +80,9 @@ const char* kSynopsis = R"(usage:
   magcone-cli wmm --lat DEG --lon DEG [--alt-m M] [--year Y | --date YYYY-MM-DD]
   magcone-cli settings [--markdown]
   magcone-cli presets
+  magcone-cli lessons list [--lang en|uk] [--markdown]
+  magcone-cli lessons check [NAME] [--lang en|uk] [--seed S]
+  magcone-cli lessons schema
   magcone-cli --help | help | COMMAND --help        magcone-cli --version
 )";
 
@@ -784,6 +788,104 @@ std::function<int()> add_presets(CLI::App& app) {
   };
 }
 
+fs::path data_dir() {
+  if (const char* env = std::getenv("MAGCONE_DATA")) return env;
+  return MAGCONE_DEFAULT_DATA_DIR;
+}
+
+std::function<int()> add_lessons(CLI::App& app) {
+  auto* c = app.add_subcommand("lessons", "The guided lessons: list them, or run every step's check headless");
+  struct A {
+    std::vector<std::string> positional;
+    std::string lang = "en", seed;
+    bool markdown = false;
+    CLI::Option* seed_opt;
+  };
+  auto a = std::make_shared<A>();
+  c->add_option("ACTION", a->positional, "list, check [NAME] or schema")->type_name("")->expected(0, 3);
+  c->add_option("--lang", a->lang, "language of the texts: en or uk (default en)")->type_name("en|uk");
+  a->seed_opt = c->add_option("--seed", a->seed, "check: run every simulated step with this seed (to confirm the bounds' margins)")
+                    ->type_name("S");
+  c->add_flag("--markdown", a->markdown, "list: as the README's Markdown table");
+  c->footer("check runs each step's setup (its preset or scenario, set overrides, the action's headless value) and\n"
+            "measures its check; one line per step: verdict, measured value and bound. A replay step whose recording\n"
+            "is not in the data folder (MAGCONE_DATA, default ../shared/data) is skipped, saying where to get it.\n"
+            "\nexit codes: 0 every check holds, 1 a check fails or a lesson is malformed, 2 bad command line");
+  return [a] {
+    if (a->positional.empty()) throw UsageError("lessons: give list, check [NAME] or schema");
+    const std::string action = a->positional[0];
+    if (a->lang != "en" && a->lang != "uk") throw UsageError("--lang: '" + io::excerpt(a->lang) + "' is not en or uk");
+    const Language lang = a->lang == "uk" ? Language::kUk : Language::kEn;
+    if (action != "check" && a->positional.size() > 1)
+      throw UsageError("lessons " + io::excerpt(action) + ": unexpected argument '" + io::excerpt(a->positional[1]) + "'");
+    if (a->positional.size() > 2) throw UsageError("lessons check: expected at most one lesson name");
+    if (action == "schema") {
+      std::cout << io::lesson_schema_markdown();
+      return 0;
+    }
+    const std::vector<Lesson> lessons = io::builtin_lessons();
+    if (action == "list") {
+      if (a->markdown) {
+        std::cout << io::lesson_list_markdown(lessons);
+        return 0;
+      }
+      for (const Lesson& l : lessons)
+        std::printf("%-26s %2zu steps  %s\n", l.name.c_str(), l.steps.size(), l.title.in(lang).c_str());
+      return 0;
+    }
+    if (action != "check") throw UsageError("lessons: unknown action '" + io::excerpt(action) + "' (list, check, schema)");
+    std::vector<const Lesson*> chosen;
+    if (a->positional.size() == 2) {
+      for (const Lesson& l : lessons)
+        if (l.name == a->positional[1]) chosen.push_back(&l);
+      if (chosen.empty()) {
+        std::string names;
+        for (const Lesson& l : lessons) names += " " + l.name;
+        throw UsageError("unknown lesson '" + io::excerpt(a->positional[1]) + "' (lessons:" + names + ")");
+      }
+    } else {
+      for (const Lesson& l : lessons) chosen.push_back(&l);
+    }
+    io::LessonContext ctx;
+    ctx.data_dir = data_dir().string();
+    std::optional<long> seed;
+    if (*a->seed_opt) seed = parse_long("--seed", a->seed, 0);
+    ctx.preset = [seed](const std::string& name) {
+      Scenario s = io::load_scenario(preset_path(name).string());
+      if (seed) s.seed = static_cast<std::uint64_t>(*seed);
+      return s;
+    };
+    int failed = 0, skipped = 0, total = 0;
+    for (const Lesson* l : chosen) {
+      const std::string source = "lessons/" + l->name + ".json";
+      std::printf("%s: %s\n", l->name.c_str(), l->title.in(lang).c_str());
+      for (std::size_t i = 0; i < l->steps.size(); ++i) {
+        const LessonCheck& chk = l->steps[i].check;
+        Lesson copy = *l;
+        if (seed)
+          for (LessonStep& st : copy.steps)
+            if (st.setup.scenario) st.setup.scenario->seed = static_cast<std::uint64_t>(*seed);
+        const CheckResult r = io::check_step(copy, i, ctx, source, lang);
+        ++total;
+        std::string what = std::string(check_kind_choices().name_of(chk.kind)) + "." + chk.stat;
+        if (!chk.compare_set.empty()) what += " (" + chk.compare_as + " to " + chk.compare_set.front() + (chk.compare_set.size() > 1 ? ", ..." : "") + ")";
+        if (!chk.relative_to.empty()) what += " / " + chk.relative_to;
+        const char* verdict = r.skipped ? "SKIP" : r.passed ? "PASS" : "FAIL";
+        failed += !r.skipped && !r.passed;
+        skipped += r.skipped;
+        const std::string unit = r.unit.empty() ? "" : " " + r.unit;
+        if (r.skipped)
+          std::printf("  step %zu/%zu %s %s: %s\n", i + 1, l->steps.size(), verdict, what.c_str(), r.note.c_str());
+        else
+          std::printf("  step %zu/%zu %s %s = %.4g%s, bound %s%s%s\n", i + 1, l->steps.size(), verdict, what.c_str(), r.value,
+                      unit.c_str(), bound_text(chk).c_str(), unit.c_str(), r.note.empty() ? "" : ("  (" + r.note + ")").c_str());
+      }
+    }
+    std::printf("%d checks: %d passed, %d failed, %d skipped\n", total, total - failed - skipped, failed, skipped);
+    return failed == 0 ? 0 : kExitInput;
+  };
+}
+
 // CLI11's help, with a positional shown as [NAME]: each command takes at most one (a
 // second is collected only to be refused with a clear message).
 class Formatter : public CLI::Formatter {
@@ -822,7 +924,7 @@ int main(int argc, char** argv) {
   app.formatter(formatter);
   std::vector<std::pair<std::string, std::function<int()>>> commands;
   for (auto add : {add_run, add_consistency, add_tune_q, add_tune_r, add_replay, add_replay_settings, add_wmm, add_settings,
-                   add_presets}) {
+                   add_presets, add_lessons}) {
     std::function<int()> f = add(app);
     CLI::App* sub = app.get_subcommands({}).back();
     sub->group("Commands");
@@ -845,7 +947,7 @@ int main(int argc, char** argv) {
       for (const auto& c : commands) known = known || c.first == cmd;
       if (!known)
         throw UsageError("unknown command '" + io::excerpt(cmd) +
-                         "' (run, consistency, replay, tune-q, tune-r, wmm, settings, replay-settings, presets, --help)");
+                         "' (run, consistency, replay, tune-q, tune-r, wmm, settings, replay-settings, presets, lessons, --help)");
     }
     try {
       app.parse(argc, argv);
@@ -860,7 +962,7 @@ int main(int argc, char** argv) {
     }
     for (const auto& [name, run] : commands)
       if (app.got_subcommand(name)) return run();
-    throw UsageError("no command given (run, consistency, replay, tune-q, tune-r, wmm, settings, replay-settings, presets, --help)");
+    throw UsageError("no command given (run, consistency, replay, tune-q, tune-r, wmm, settings, replay-settings, presets, lessons, --help)");
   } catch (const UsageError& e) {
     std::fprintf(stderr, "magcone-cli: %s\n(see magcone-cli --help)\n", e.what());
     return kExitUsage;
