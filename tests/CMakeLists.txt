@@ -101,6 +101,13 @@ if(MAGCONE_BUILD_CLI AND MAGCONE_CLI_TESTS)
     MAGCONE_ASSETS_DIR="${MAGCONE_ASSETS_DIR}")
   add_dependencies(magcone-cli-tests magcone-cli)
   gtest_discover_tests(magcone-cli-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
+  # Every lesson's checks, headless, in both languages: the paper's claims as the lessons
+  # state them (the BROAD lesson replays ../shared/data when present, else skips saying so).
+  foreach(lang en uk)
+    add_test(NAME cli.lessons_check_${lang} COMMAND magcone-cli lessons check --lang ${lang})
+    set_tests_properties(cli.lessons_check_${lang} PROPERTIES LABELS cli TIMEOUT 300
+                         ENVIRONMENT "MAGCONE_DATA=${MAGCONE_DATA_DIR}")
+  endforeach()
 endif()
 
 if(MAGCONE_BUILD_BENCH)
