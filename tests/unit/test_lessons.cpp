@@ -6,7 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <functional>
 #include <set>
+#include <sstream>
 
 #include "magcone/io/lesson_io.hpp"
 #include "magcone/io/scenario_io.hpp"
@@ -268,4 +271,25 @@ TEST(Lessons, SchemaTableCoversEveryKeyTheParserReads) {
     EXPECT_NE(md.find(name), std::string::npos) << name;
     for (const std::string& stat : check_stats(kind)) EXPECT_NE(md.find(stat), std::string::npos) << stat;
   }
+}
+
+namespace {
+
+// The README's text between "<!-- NAME:begin -->" and "<!-- NAME:end -->".
+std::string readme_block(const std::string& name) {
+  std::ifstream in(std::string(MAGCONE_SOURCE_DIR) + "/README.md", std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string s = ss.str(), b = "<!-- " + name + ":begin -->\n", e = "<!-- " + name + ":end -->";
+  const std::size_t i = s.find(b), j = s.find(e);
+  if (i == std::string::npos || j == std::string::npos || j < i) return "(no " + name + " markers in README.md)";
+  return s.substr(i + b.size(), j - i - b.size());
+}
+
+}  // namespace
+
+TEST(Lessons, ReadmeListAndSchemaMatchTheCode) {
+  const char* fix = "run scripts/readme-tables (magcone-cli lessons list --markdown, lessons schema)";
+  EXPECT_EQ(readme_block("lesson-list"), io::lesson_list_markdown(io::builtin_lessons())) << fix;
+  EXPECT_EQ(readme_block("lesson-schema-table"), io::lesson_schema_markdown()) << fix;
 }

@@ -514,16 +514,25 @@ const std::vector<LessonSchemaRow>& lesson_schema_rows() {
   return rows;
 }
 
+namespace {
+// A table cell: "|" (as in |T| = B) would end it.
+std::string cell(const std::string& text) {
+  std::string out;
+  for (char c : text) out += c == '|' ? std::string("\\|") : std::string(1, c);
+  return out;
+}
+}  // namespace
+
 std::string lesson_schema_markdown() {
   std::string s = "| key | type | meaning |\n|---|---|---|\n";
-  for (const LessonSchemaRow& r : lesson_schema_rows()) s += "| `" + r.path + "` | " + r.type + " | " + r.doc + " |\n";
+  for (const LessonSchemaRow& r : lesson_schema_rows()) s += "| `" + r.path + "` | " + cell(r.type) + " | " + cell(r.doc) + " |\n";
   return s;
 }
 
 std::string lesson_list_markdown(const std::vector<Lesson>& lessons) {
   std::string s = "| lesson | title | назва | steps |\n|---|---|---|---|\n";
   for (const Lesson& l : lessons)
-    s += "| `" + l.name + "` | " + l.title.en + " | " + l.title.uk + " | " + std::to_string(l.steps.size()) + " |\n";
+    s += "| `" + l.name + "` | " + cell(l.title.en) + " | " + cell(l.title.uk) + " | " + std::to_string(l.steps.size()) + " |\n";
   return s;
 }
 
