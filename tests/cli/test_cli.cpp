@@ -54,7 +54,7 @@ TEST_F(Cli, HelpDocumentsEveryCommandAndOption) {
     const Result r = cli(args);
     ASSERT_EQ(r.status, 0) << describe(r);
     EXPECT_TRUE(r.err.empty()) << r.err;
-    for (const char* word : {"run", "consistency", "tune-q", "tune-r", "settings", "presets", "replay", "wmm", "--csv", "--summary", "--set",
+    for (const char* word : {"run", "consistency", "tune-q", "tune-r", "settings", "presets", "lessons", "replay", "wmm", "--csv", "--summary", "--set",
                              "--preset", "--csv-every", "--quiet", "--markdown", "--columns", "--scale", "--duration",
                              "--option=VALUE", "exit codes"})
       EXPECT_TRUE(contains(r.out, word)) << "help does not mention " << word;
@@ -71,7 +71,8 @@ TEST_F(Cli, HelpDocumentsEveryCommandAndOption) {
            {"wmm", {"--lat", "--lon", "--alt-m", "--year", "--date"}},
            {"settings", {"--markdown"}},
            {"consistency", {"--preset", "--set", "--runs", "--first-seed", "--summary", "NEES"}},
-           {"replay-settings", {"--markdown", "--format"}}}) {
+           {"replay-settings", {"--markdown", "--format"}},
+           {"lessons", {"--lang", "--seed", "--markdown", "exit codes"}}}) {
     for (const char* help : {"--help", "-h"}) {
       const Result r = cli({c.command, help});
       ASSERT_EQ(r.status, 0) << c.command << " " << help << "\n" << describe(r);

@@ -169,6 +169,9 @@ TEST(Lessons, MalformedLessonsNameTheKeyPath) {
        "steps[0].setup.scenario: duration_s"},
       {[](Json& j) { j["steps"][0]["check"]["kind"] = "replay"; j["steps"][0]["check"].erase("from_s"); j["steps"][0]["check"]["stat"] = "heading_rmse_deg"; },
        "steps[0].check.kind: kind replay needs setup.replay"},
+      {[](Json& j) { j["steps"][1]["setup"]["set"] = Json::array({"seed=2"}); }, "steps[1].setup.set: a kept run takes no overrides"},
+      {[](Json& j) { j["steps"][1]["action"] = Json{{"kind", "toggle"}, {"key", "filter.gate.enabled"}, {"value", true}}; },
+       "steps[1].action: a kept run takes no slider or toggle"},
       {[](Json& j) { j["name"] = "Foo Bar"; }, "lessons/foo.json: name: must be lower-case letters"},
       {[](Json& j) { j["steps"] = Json::array(); }, "lessons/foo.json: steps: must hold 1 to 100 items"},
   };
@@ -192,7 +195,9 @@ TEST(Lessons, MalformedLessonsNameTheKeyPath) {
 TEST(Lessons, EveryStepsScenarioResolvesAndABadOneNamesItsPath) {
   for (const Lesson& l : io::builtin_lessons())
     for (std::size_t i = 0; i < l.steps.size(); ++i)
-      if (!l.steps[i].setup.replay) EXPECT_NO_THROW(io::step_scenario(l, i, preset_from_assets, l.name)) << l.name << " step " << i;
+      if (!l.steps[i].setup.replay) {
+        EXPECT_NO_THROW(io::step_scenario(l, i, preset_from_assets, l.name)) << l.name << " step " << i;
+      }
 
   Lesson m = io::parse_lesson(minimal_lesson().dump(), "lessons/foo.json");
   const Scenario s = io::step_scenario(m, 1, preset_from_assets, "lessons/foo.json");

@@ -72,7 +72,7 @@ struct LessonQuestion {
 };
 
 // Where a step's run comes from. keep: the previous step's run (headless: its scenario run
-// again, plus this step's set and action, whose seeds make it the same run). replay: a
+// again, the same seed making it the same run; a kept step takes no set, slider or toggle). replay: a
 // recording under the data folder (../shared/data or MAGCONE_DATA), with ReplaySettings
 // overrides in set; skipped, with its note, when the file is absent.
 struct LessonSetup {
@@ -151,8 +151,11 @@ CheckResult judge(const LessonCheck& check, double value, const std::string& uni
 std::string bound_text(const LessonCheck& check);
 std::string check_unit(const LessonCheck& check);
 
-// Measures a check's metric on a simulated run, one step at a time. Kinds tune_q and
-// replay do not follow the run (tune_q_value, replay_value).
+// Measures a check's metric on a simulated run, one step at a time; the verdict is
+// judge(check, tracker.value(), check_unit(check)). Kinds tune_q and replay do not follow
+// the run (tune_q_value, replay_value); a comparison's second run is measure_simulated on
+// the scenario with compare_set applied. A front end that keeps one run across steps
+// (setup.keep) observes it from t = 0 with the tracker of every step that keeps it.
 class CheckTracker {
  public:
   explicit CheckTracker(const LessonCheck& check);

@@ -291,6 +291,11 @@ Lesson parse_lesson(const std::string& text, const std::string& source) {
       if (step.setup.keep && i == 0) s.at("setup").at("keep").fail("the first step has no run to keep");
       if (step.setup.keep && lesson.steps.back().setup.replay) s.at("setup").at("keep").fail("a replay is not kept");
       if (s.has("action")) step.action = read_action(s.at("action"));
+      // A kept run goes on in the lab; a setting changed now would, headless, change it from
+      // t = 0, and the two would disagree.
+      if (step.setup.keep && !step.setup.set.empty()) s.at("setup").at("set").fail("a kept run takes no overrides");
+      if (step.setup.keep && (step.action.kind == ActionKind::kSlider || step.action.kind == ActionKind::kToggle))
+        s.at("action").fail("a kept run takes no slider or toggle (start a fresh run with the setting)");
       if (s.has("question")) step.question = read_question(s.at("question"));
       step.check = read_check(s.at("check"));
       const bool replay = step.setup.replay.has_value();
@@ -477,7 +482,7 @@ const std::vector<LessonSchemaRow>& lesson_schema_rows() {
       {"steps[].text.en, .uk", "text", "what the step says: the setting or widget to look at, what to do"},
       {"steps[].setup.preset", "text", "a preset's name (magcone-cli presets); or"},
       {"steps[].setup.scenario", "object", "an inline scenario (README \"Scenarios\"); or"},
-      {"steps[].setup.keep", "true", "keep the previous step's run (headless: the same scenario, seed included, run again); or"},
+      {"steps[].setup.keep", "true", "keep the previous step's run (headless: the same scenario, seed included, run again; it takes no set, slider or toggle); or"},
       {"steps[].setup.replay.file", "text", "a recording under the data folder (../shared/data, MAGCONE_DATA)"},
       {"steps[].setup.replay.format", "broad, sunsided, xio, generic", "its format (default broad)"},
       {"steps[].setup.replay.missing.en, .uk", "text", "where to get the recording: shown, and the check skipped, when it is absent"},
