@@ -804,7 +804,7 @@ std::function<int()> add_lessons(CLI::App& app) {
   auto a = std::make_shared<A>();
   c->add_option("ACTION", a->positional, "list, check [NAME] or schema")->type_name("")->expected(0, 3);
   c->add_option("--lang", a->lang, "language of the texts: en or uk (default en)")->type_name("en|uk");
-  a->seed_opt = c->add_option("--seed", a->seed, "check: run every simulated step with this seed (to confirm the bounds' margins)")
+  a->seed_opt = c->add_option("--seed", a->seed, "check: run every simulated step (and tune-q's Monte Carlo) with this seed, to confirm the bounds' margins")
                     ->type_name("S");
   c->add_flag("--markdown", a->markdown, "list: as the README's Markdown table");
   c->footer("check runs each step's setup (its preset or scenario, set overrides, the action's headless value) and\n"
@@ -852,7 +852,7 @@ std::function<int()> add_lessons(CLI::App& app) {
     if (*a->seed_opt) seed = parse_long("--seed", a->seed, 0);
     ctx.preset = [seed](const std::string& name) {
       Scenario s = io::load_scenario(preset_path(name).string());
-      if (seed) s.seed = static_cast<std::uint64_t>(*seed);
+      if (seed) s.seed = s.tuning.seed = static_cast<std::uint64_t>(*seed);
       return s;
     };
     int failed = 0, skipped = 0, total = 0;
@@ -864,7 +864,7 @@ std::function<int()> add_lessons(CLI::App& app) {
         Lesson copy = *l;
         if (seed)
           for (LessonStep& st : copy.steps)
-            if (st.setup.scenario) st.setup.scenario->seed = static_cast<std::uint64_t>(*seed);
+            if (st.setup.scenario) st.setup.scenario->seed = st.setup.scenario->tuning.seed = static_cast<std::uint64_t>(*seed);
         const CheckResult r = io::check_step(copy, i, ctx, source, lang);
         ++total;
         std::string what = std::string(check_kind_choices().name_of(chk.kind)) + "." + chk.stat;
