@@ -46,8 +46,11 @@ TEST_F(CliLessons, EveryCheckHoldsInBothLanguages) {
   EXPECT_GE(a.size(), 24u) << en.out;
   ASSERT_EQ(a.size(), b.size());
   // The same checks and values; only a skipped replay's note is translated.
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (!contains(a[i], "SKIP")) EXPECT_EQ(a[i], b[i]);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (!contains(a[i], "SKIP")) {
+      EXPECT_EQ(a[i], b[i]);
+    }
+  }
   EXPECT_TRUE(contains(en.out, "checks: ")) << en.out;
   EXPECT_TRUE(contains(uk.out, "Стала Q робить фільтр надто впевненим")) << uk.out;
 }
