@@ -51,6 +51,11 @@ if(EMSCRIPTEN)
     set_tests_properties(web.${t} PROPERTIES LABELS web TIMEOUT 180 RESOURCE_LOCK chromium SKIP_RETURN_CODE 77
                          ENVIRONMENT "NODE_PATH=${MAGCONE_NPM_DIR};MAGCONE_DATA=${MAGCONE_DATA_DIR}")
   endforeach()
+  # A first visit as scripts/serve serves it (gzip): at most 1,000,000 bytes transferred.
+  add_test(NAME web.first_visit
+           COMMAND node ${PROJECT_SOURCE_DIR}/web/tests/first_visit.mjs ${CMAKE_BINARY_DIR}/web 1000000)
+  set_tests_properties(web.first_visit PROPERTIES LABELS web TIMEOUT 180 RESOURCE_LOCK chromium
+                       ENVIRONMENT "NODE_PATH=${MAGCONE_NPM_DIR}")
   return()
 endif()
 
@@ -77,6 +82,12 @@ add_test(NAME web.link_oracle
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/link_oracle.py $<TARGET_FILE:magcone-link-decode>
                  ${MAGCONE_ASSETS_DIR}/scenarios)
 set_tests_properties(web.link_oracle PROPERTIES LABELS unit)
+
+# The page's server (web/tools/serve.py): gzip when accepted, the file as is otherwise,
+# the right types, 404 outside its folder; and the font subset's glyph list.
+add_test(NAME scripts.serve COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_serve.py
+                                    ${PROJECT_SOURCE_DIR}/web/tools)
+set_tests_properties(scripts.serve PROPERTIES LABELS scripts TIMEOUT 60)
 
 # scripts/deb-src-entry (scripts/deps) on made-up apt configurations.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)

@@ -1,11 +1,37 @@
 # The page: app/main.cpp and the same panels, Lab and core as the native app, compiled to
 # WebAssembly with the browser glue (src/web_glue.cpp) and the page (shell.html). Output in
-# the build folder's web/: index.html, magcone.js, magcone.wasm, magcone.data (the font).
+# the build folder's web/: index.html, magcone.js, magcone.wasm, magcone.data (the font subset).
 set(MAGCONE_FONT /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf)
 if(NOT EXISTS ${MAGCONE_FONT})
   message(FATAL_ERROR "${MAGCONE_FONT} is missing: run scripts/deps (fonts-dejavu-core)")
 endif()
 set(MAGCONE_WEB_OUT ${CMAKE_BINARY_DIR}/web)
+
+# The page ships only the glyphs the lab can show (tools/font_glyphs.py: ASCII, Latin-1,
+# Cyrillic and every character of the app's, the core's, the presets' and the lessons'
+# texts), without hinting (stb_truetype does not use it) and with the copyright and licence
+# names kept: 32 KB instead of DejaVu's 760 KB.
+find_program(MAGCONE_PYFTSUBSET pyftsubset)
+if(NOT MAGCONE_PYFTSUBSET)
+  message(FATAL_ERROR "pyftsubset is missing: run scripts/deps (Debian package fonttools)")
+endif()
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(MAGCONE_GLYPH_SOURCES ${PROJECT_SOURCE_DIR}/app ${PROJECT_SOURCE_DIR}/core ${PROJECT_SOURCE_DIR}/assets/lessons
+    ${PROJECT_SOURCE_DIR}/assets/scenarios)
+file(GLOB_RECURSE MAGCONE_GLYPH_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/app/*.cpp ${PROJECT_SOURCE_DIR}/app/*.hpp
+     ${PROJECT_SOURCE_DIR}/core/*.cpp ${PROJECT_SOURCE_DIR}/core/*.hpp ${PROJECT_SOURCE_DIR}/assets/lessons/*.json
+     ${PROJECT_SOURCE_DIR}/assets/scenarios/*.json)
+set(MAGCONE_WEB_FONT ${CMAKE_BINARY_DIR}/web_font/DejaVuSans.ttf)
+add_custom_command(
+  OUTPUT ${MAGCONE_WEB_FONT}
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/font_glyphs.py ${CMAKE_BINARY_DIR}/web_font/glyphs.txt
+          ${MAGCONE_GLYPH_SOURCES}
+  COMMAND ${MAGCONE_PYFTSUBSET} ${MAGCONE_FONT} --unicodes-file=${CMAKE_BINARY_DIR}/web_font/glyphs.txt
+          --output-file=${MAGCONE_WEB_FONT} --no-hinting --layout-features= --name-IDs=0,1,2,3,4,5,6,13,14
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/font_glyphs.py ${MAGCONE_GLYPH_FILES} ${MAGCONE_FONT}
+  COMMENT "Font subset for the page (the glyphs the lab shows)"
+  VERBATIM)
+add_custom_target(magcone-web-font DEPENDS ${MAGCONE_WEB_FONT})
 
 add_executable(magcone-web ${PROJECT_SOURCE_DIR}/app/main.cpp ${PROJECT_SOURCE_DIR}/app/platform/platform_glfw.cpp
                ${PROJECT_SOURCE_DIR}/app/platform/png.cpp src/web_glue.cpp)
@@ -20,8 +46,10 @@ target_link_options(magcone-web PRIVATE
   -sUSE_GLFW=3 -sMIN_WEBGL_VERSION=2 -sMAX_WEBGL_VERSION=2 -sALLOW_MEMORY_GROWTH=1
   -sEXPORTED_FUNCTIONS=_main,_malloc,_free,_magcone_load_scenario,_magcone_open_link,_magcone_load_recording,_magcone_notice,_magcone_scenario_json,_magcone_state_json
   -sEXPORTED_RUNTIME_METHODS=ccall,UTF8ToString,lengthBytesUTF8,stringToUTF8,FS
-  # The font the native app reads, preloaded at the same path into the page's file system.
-  --preload-file ${MAGCONE_FONT}@${MAGCONE_FONT})
+  # The font subset, preloaded at the path the native app reads its font from.
+  --preload-file ${MAGCONE_WEB_FONT}@${MAGCONE_FONT})
+add_dependencies(magcone-web magcone-web-font)
+set_property(TARGET magcone-web APPEND PROPERTY LINK_DEPENDS ${MAGCONE_WEB_FONT})
 
 # The page around the canvas, copied beside the module.
 configure_file(shell.html ${MAGCONE_WEB_OUT}/index.html COPYONLY)
