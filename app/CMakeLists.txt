@@ -23,7 +23,7 @@ add_custom_command(
   DEPENDS ${MAGCONE_PRESET_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/lab/cmake/embed_presets.cmake
   COMMENT "Embedding the preset scenarios"
   VERBATIM)
-add_library(magcone_lab lab/src/lab.cpp lab/src/history.cpp lab/src/chi_square.cpp lab/src/filter_model.cpp lab/src/recording_run.cpp ${MAGCONE_PRESETS_CPP})
+add_library(magcone_lab lab/src/lab.cpp lab/src/history.cpp lab/src/chi_square.cpp lab/src/filter_model.cpp lab/src/recording_run.cpp lab/src/lesson_mode.cpp ${MAGCONE_PRESETS_CPP})
 target_include_directories(magcone_lab PUBLIC lab/include)
 target_link_libraries(magcone_lab PUBLIC magcone_io)
 
@@ -50,5 +50,6 @@ elseif(MAGCONE_BUILD_APP)
   add_executable(magcone main.cpp platform/platform_glfw.cpp platform/png.cpp)
   target_include_directories(magcone PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} /usr/include/imgui/backends)
   target_link_libraries(magcone PRIVATE magcone_gui glfw OpenGL::GL)
-  target_compile_definitions(magcone PRIVATE MAGCONE_VERSION="${PROJECT_VERSION}")
+  target_compile_definitions(magcone PRIVATE MAGCONE_VERSION="${PROJECT_VERSION}"
+                             MAGCONE_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 endif()

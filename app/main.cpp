@@ -24,6 +24,7 @@
 #include "magcone/io/scenario_io.hpp"
 #include "magcone/io/text.hpp"
 #include "magcone/lab/lab.hpp"
+#include "magcone/lab/lesson_mode.hpp"
 #include "magcone/lab/presets.hpp"
 #include "platform/platform.hpp"
 #include "platform/png.hpp"
@@ -51,6 +52,10 @@ struct Options {
   std::string cone = "compensated";
   float ui_scale = 1.0f;
   float window_s = 30.0f;
+  std::string lesson;
+  int lesson_step = 1;
+  std::string lang = "en";
+  std::string progress;
 };
 
 struct UsageError : std::runtime_error {
@@ -81,6 +86,12 @@ options:
   --frames N          headless: frames to render (each 1/60 s of wall time x speed)
   --screenshot FILE   headless: write the last frame as PNG
   --stats             headless: print "frame time: mean X ms, max Y ms" (CPU time)
+  --lesson NAME       open a guided lesson (magcone-cli lessons list) in the Lessons tab
+  --step K            its step, from 1 (default 1); headless: the step's action done, the
+                      right answer chosen and the run taken to the end of its check's span
+  --lang en|uk        language of the lesson texts (default en)
+  --progress FILE     lesson progress file (default $XDG_CONFIG_HOME/magcone/progress.json,
+                      or ~/.config/magcone/progress.json; headless runs save only to FILE)
   --list-presets      print the built-in presets
   --help, --version
 Every option taking a value also takes the form --option=VALUE; numbers are decimal.
@@ -126,7 +137,13 @@ Options parse(int argc, char** argv) {
     else if (a == "--speed") o.speed = number(a, value(), 0.1, 50);
     else if (a == "--paused") o.paused = true;
     else if (a == "--window") o.window_s = static_cast<float>(number(a, value(), 1, 120));
-    else if (a == "--ui-scale") o.ui_scale = static_cast<float>(number(a, value(), 0.6, 2.5));
+    else if (a == "--lesson") o.lesson = value();
+    else if (a == "--step") o.lesson_step = static_cast<int>(number(a, value(), 1, 999));
+    else if (a == "--progress") o.progress = value();
+    else if (a == "--lang") {
+      o.lang = value();
+      if (o.lang != "en" && o.lang != "uk") throw UsageError("--lang: expected en or uk, got '" + o.lang + "'");
+    } else if (a == "--ui-scale") o.ui_scale = static_cast<float>(number(a, value(), 0.6, 2.5));
     else if (a == "--tab") {
       o.tab = value();
       if (o.tab != "lesson" && o.tab != "observability" && o.tab != "filter")
@@ -151,6 +168,7 @@ Options parse(int argc, char** argv) {
   if (!o.preset.empty() && !o.scenario_file.empty()) throw UsageError("--preset and --scenario exclude each other");
   if (!o.headless && (!o.screenshot.empty() || o.stats)) throw UsageError("--screenshot and --stats need --headless");
   if (o.recording.empty() && o.recording_format != "auto") throw UsageError("--format needs --recording");
+  if (o.lesson.empty() && o.lesson_step != 1) throw UsageError("--step needs --lesson");
   return o;
 }
 
@@ -219,8 +237,13 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::unique_ptr<lab::Lab> lab_ptr;
+  lab::LabSettings lab_settings;
+  if (const char* data = std::getenv("MAGCONE_DATA")) lab_settings.data_dir = data;
+#ifdef MAGCONE_DEFAULT_DATA_DIR
+  if (lab_settings.data_dir.empty()) lab_settings.data_dir = MAGCONE_DEFAULT_DATA_DIR;
+#endif
   try {
-    lab_ptr = std::make_unique<lab::Lab>(initial_scenario(opt));
+    lab_ptr = std::make_unique<lab::Lab>(initial_scenario(opt), lab_settings);
   } catch (const std::exception& e) {
     std::cerr << "magcone: " << e.what() << "\n";
     return 1;
@@ -231,6 +254,34 @@ int main(int argc, char** argv) {
   if (!opt.recording.empty() && !lab.load_recording(opt.recording, opt.recording_format)) {
     std::cerr << "magcone: " << lab.message() << "\n";
     return 1;
+  }
+  // Lesson progress: natively a file; headless runs (tests, docs) leave the user's alone.
+#ifdef __EMSCRIPTEN__
+  const std::string progress_path;  // the page keeps it in localStorage (web_glue.cpp)
+#else
+  const std::string progress_path = !opt.progress.empty() ? opt.progress : opt.headless ? "" : lab::default_progress_path();
+#endif
+  if (!progress_path.empty()) {
+    std::string why;
+    lab.set_progress(lab::load_progress_file(progress_path, &why));
+    if (!why.empty()) std::cerr << "magcone: " << why << " (starting with no progress)\n";
+  }
+  const Language lesson_language = opt.lang == "uk" ? Language::kUk : Language::kEn;
+  lab.set_lesson_language(lesson_language);
+  if (!opt.lesson.empty()) {
+    if (!lab.open_lesson(opt.lesson, static_cast<std::size_t>(opt.lesson_step - 1), opt.headless)) {
+      std::cerr << "magcone: " << lab.message() << "\n";
+      return 1;
+    }
+    if (opt.headless) {
+      // What a student sees after the run: the right answer chosen, the check's span covered.
+      if (const LessonStep* st = lab.current_step(); st && st->question)
+        for (std::size_t i = 0; i < st->question->choices.size(); ++i)
+          if (st->question->choices[i].correct) lab.choose_answer(static_cast<int>(i));
+      const lab::StepVerdict v = lab.step_verdict();
+      lab.run_until(std::max(v.span_end_s, lab.time_s() + 0.02));
+      opt.paused = true;
+    }
   }
   lab.set_speed(opt.speed);
   if (opt.advance_s > 0.0) lab.run_until(lab.begin_s() + opt.advance_s);
@@ -258,6 +309,11 @@ int main(int argc, char** argv) {
                  : opt.tab == "filter"      ? gui::RightTab::kInsideFilter
                                             : gui::RightTab::kLesson;
   ui.tab_request = true;
+  ui.lesson_language = lesson_language;
+  if (!opt.lesson.empty()) {
+    ui.right_tab = gui::RightTab::kLessons;
+    ui.lesson_list = false;
+  }
   ui.cone_reading = opt.cone == "raw" ? ConeReading::kRaw : ConeReading::kCompensated;
   ui.plot_window_s = opt.window_s;
 #ifdef __EMSCRIPTEN__
@@ -288,6 +344,13 @@ int main(int argc, char** argv) {
     const double dt = opt.headless ? 1.0 / 60.0 : std::chrono::duration<double>(w0 - last).count();
     last = w0;
     lab.advance(dt);
+    if (lab.take_progress_changed() && !progress_path.empty()) {
+      std::string why;
+      if (!lab::save_progress_file(lab.progress(), progress_path, &why)) {
+        ui.notice = why;
+        ui.notice_is_error = true;
+      }
+    }
     plat.begin_frame();
     gui::draw_app(lab, ui);
     const bool last_frame = opt.headless && frame + 1 >= opt.frames;

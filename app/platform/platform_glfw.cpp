@@ -155,8 +155,10 @@ void Platform::set_ui_scale(float scale) {
   font_scale_ = scale;
   ImGuiIO& io = ImGui::GetIO();
   io.Fonts->Clear();
-  static const ImWchar ranges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x2010, 0x2027, 0x2190, 0x21FF,
-                                   0x2200, 0x22FF, 0};
+  // Latin-1, Greek, Cyrillic (the lessons' Ukrainian texts; DejaVu Sans carries it), dashes
+  // and quotes, arrows, mathematical operators, and the lessons' check marks.
+  static const ImWchar ranges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x0400, 0x052F, 0x2010, 0x2027, 0x2190, 0x21FF,
+                                   0x2200, 0x22FF, 0x2713, 0x2717, 0};
   ImFont* font = nullptr;
   if (have_ui_font()) {
     ImFontConfig cfg;

@@ -164,7 +164,7 @@ void handle_shortcuts(lab::Lab& lab, UiState& ui) {
   if (pressed_char('C'))
     ui.cone_reading = ui.cone_reading == ConeReading::kRaw ? ConeReading::kCompensated : ConeReading::kRaw;
   if (pressed(ImGuiKey_Tab)) {
-    ui.right_tab = static_cast<RightTab>((static_cast<int>(ui.right_tab) + 1) % 3);
+    ui.right_tab = static_cast<RightTab>((static_cast<int>(ui.right_tab) + 1) % kRightTabCount);
     ui.tab_request = true;
   }
   if (pressed_char(key::kF1)) ui.show_help = !ui.show_help;
@@ -175,6 +175,7 @@ void handle_shortcuts(lab::Lab& lab, UiState& ui) {
 
 void draw_app(lab::Lab& lab, UiState& ui) {
   handle_shortcuts(lab, ui);
+  update_lesson_highlight(lab, ui);
   const ImGuiIO& io = ImGui::GetIO();
   const float W = io.DisplaySize.x, H = io.DisplaySize.y, s = ui.scale();
   const float status_h = ImGui::GetFrameHeight() + 2.0f * ImGui::GetStyle().WindowPadding.y;
@@ -197,15 +198,17 @@ void draw_app(lab::Lab& lab, UiState& ui) {
   place(left + mid_w, 0, right, top_h);
   ImGui::Begin("Side", nullptr, kPanel | ImGuiWindowFlags_NoTitleBar);
   if (ImGui::BeginTabBar("side")) {
-    const RightTab tabs[3] = {RightTab::kLesson, RightTab::kObservability, RightTab::kInsideFilter};
-    const char* names[3] = {"Lesson", "Observability", "Inside the filter"};
-    for (int i = 0; i < 3; ++i) {
+    const RightTab tabs[kRightTabCount] = {RightTab::kLesson, RightTab::kObservability, RightTab::kInsideFilter,
+                                           RightTab::kLessons};
+    const char* names[kRightTabCount] = {"Lesson", "Observability", "Inside the filter", "Lessons"};
+    for (int i = 0; i < kRightTabCount; ++i) {
       const ImGuiTabItemFlags flags = ui.right_tab == tabs[i] && ui.tab_request ? ImGuiTabItemFlags_SetSelected : 0;
       if (ImGui::BeginTabItem(names[i], nullptr, flags)) {
         if (!ui.tab_request) ui.right_tab = tabs[i];
         if (tabs[i] == RightTab::kLesson) draw_lesson(lab, ui);
         if (tabs[i] == RightTab::kObservability) draw_observability(lab, ui);
         if (tabs[i] == RightTab::kInsideFilter) draw_inside_filter(lab, ui);
+        if (tabs[i] == RightTab::kLessons) draw_lessons(lab, ui);
         ImGui::EndTabItem();
       }
       if (ui.item_rects) {
@@ -236,6 +239,7 @@ void draw_app(lab::Lab& lab, UiState& ui) {
     ImGui::TextUnformatted(kShortcuts);
     ImGui::End();
   }
+  ui.highlight_reveal = false;  // the highlighted widget's section was opened this frame
 }
 
 }  // namespace magcone::gui

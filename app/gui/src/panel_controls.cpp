@@ -468,6 +468,7 @@ void draw_controls(lab::Lab& lab, UiState& ui) {
     ImGui::EndChild();
     return;
   }
+  open_if_highlighted(ui, "Run");
   if (ImGui::CollapsingHeader("Run", ImGuiTreeNodeFlags_DefaultOpen)) {
     changed |= slider(ui, "duration", s.duration_s, 5.0, 300.0, "%.0f s", Apply::kRestart);
     int seed = static_cast<int>(s.seed % 100000);
@@ -476,6 +477,7 @@ void draw_controls(lab::Lab& lab, UiState& ui) {
       changed = true;
     }
   }
+  open_if_highlighted(ui, "Hard and soft iron");
   if (ImGui::CollapsingHeader("Hard and soft iron", ImGuiTreeNodeFlags_DefaultOpen)) {
     changed |= vec3_sliders(ui, "hard iron", s.magnetometer.hard_iron_uT, -100.0, 100.0, "%.1f uT", Apply::kLive,
                             "the vehicle's own constant field dT in body axes (FRD)");
@@ -500,7 +502,9 @@ void draw_controls(lab::Lab& lab, UiState& ui) {
       ImGui::TreePop();
     }
   }
+  open_if_highlighted(ui, "Motion");
   if (ImGui::CollapsingHeader("Motion", ImGuiTreeNodeFlags_DefaultOpen)) changed |= motion_section(ui, s.motion);
+  open_if_highlighted(ui, "Sensor noise");
   if (ImGui::CollapsingHeader("Sensor noise")) {
     changed |= slider(ui, "mag noise", s.magnetometer.noise_uT, 0.0, 5.0, "%.2f uT", Apply::kLive,
                       "magnetometer white noise sigma per axis");
@@ -522,9 +526,11 @@ void draw_controls(lab::Lab& lab, UiState& ui) {
                       "gyro sample rate = filter step rate");
     changed |= slider(ui, "mag rate", s.magnetometer.rate_hz, 1.0, s.gyro.rate_hz, "%.0f Hz", Apply::kRestart, true);
   }
+  open_if_highlighted(ui, "Earth field");
   const bool earth_open = ImGui::CollapsingHeader("Earth field");
   record_item(ui, "Earth field");
   if (earth_open) changed |= earth_section(ui, s.earth_field, lab.running().earth_field);
+  open_if_highlighted(ui, "Filter");
   if (ImGui::CollapsingHeader("Filter", ImGuiTreeNodeFlags_DefaultOpen)) {
     MagFilterSettings& f = s.filter;
     int prop = f.propagation == Propagation::kExact ? 0 : 1;

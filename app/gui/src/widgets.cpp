@@ -2,14 +2,36 @@
 #include "widgets.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 namespace magcone::gui {
 
 void record_item(UiState& ui, const char* label) {
+  // Every labelled widget passes here, so the lesson highlight needs no call of its own.
+  if (!ui.highlight.empty() && ui.highlight == label) highlight_last_item(ui);
   if (!ui.item_rects) return;
   const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
   (*ui.item_rects)[label] = ItemRect{a.x, a.y, b.x, b.y};
+}
+
+void highlight_last_item(UiState& ui) {
+  const float pad = 2.0f * ui.scale();
+  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+  // A pulse (about 1 Hz) draws the eye without hiding the widget's value.
+  const float pulse = 0.5f + 0.5f * std::sin(6.2832f * static_cast<float>(ImGui::GetTime()));
+  ImGui::GetWindowDrawList()->AddRect(ImVec2(a.x - pad, a.y - pad), ImVec2(b.x + pad, b.y + pad),
+                                      with_alpha(colour::kHighlight, 150 + static_cast<int>(105 * pulse)), 3.0f, 0,
+                                      2.0f * ui.scale());
+  if (ui.highlight_reveal) {
+    ImGui::SetScrollHereY(0.5f);
+    ui.highlight_reveal = false;
+  }
+  if (ui.item_rects) (*ui.item_rects)["highlight"] = ItemRect{a.x, a.y, b.x, b.y};
+}
+
+void open_if_highlighted(const UiState& ui, const char* section) {
+  if (ui.highlight_reveal && ui.highlight_section == section) ImGui::SetNextItemOpen(true);
 }
 
 void apply_tag(Apply a) {

@@ -40,13 +40,19 @@ constexpr ImU32 kCone = IM_COL32(80, 200, 230, 255);
 constexpr ImU32 kLive = IM_COL32(90, 200, 120, 255);
 constexpr ImU32 kRestart = IM_COL32(240, 150, 60, 255);
 constexpr ImU32 kWarn = IM_COL32(255, 110, 90, 255);
+constexpr ImU32 kHighlight = IM_COL32(255, 215, 0, 255);   // the widget a lesson step talks about
 }  // namespace colour
 
 inline ImU32 with_alpha(ImU32 c, int a) { return (c & 0x00FFFFFFu) | (static_cast<ImU32>(a) << 24); }
 inline ImVec4 to_vec4(ImU32 c) { return ImGui::ColorConvertU32ToFloat4(c); }
 
-// Records the last item's rectangle under `label` when the UI state asks for it.
+// Records the last item's rectangle under `label` when the UI state asks for it, and frames
+// it when it is the lesson's highlighted widget.
 void record_item(UiState& ui, const char* label);
+// A pulsing frame around the last item (recorded as "highlight"), scrolled into view once.
+void highlight_last_item(UiState& ui);
+// Before a CollapsingHeader / TreeNode: opens it when it holds the highlighted widget.
+void open_if_highlighted(const UiState& ui, const char* section);
 
 // A small coloured mark after a widget: a green dot (live), an orange triangle (restart) or
 // an orange ring (at the next Reset).

@@ -5,7 +5,13 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "magcone/io/lesson_io.hpp"
 #include "magcone/io/recording_io.hpp"
+#include "magcone/io/replay_io.hpp"
 #include "magcone/io/scenario_io.hpp"
 #include "magcone/lab/presets.hpp"
 
@@ -35,7 +41,8 @@ Lab::Lab(const Scenario& scenario, const LabSettings& settings)
     : settings_(settings),
       edited_(scenario),
       sim_(std::make_unique<Simulation>(scenario)),
-      history_(sim_->scenario().gyro.rate_hz, settings.history) {
+      history_(sim_->scenario().gyro.rate_hz, settings.history),
+      lessons_(io::builtin_lessons()) {
   edited_ = sim_->scenario();
   do_step();  // t = 0: the first sample, so every view has something to show
 }
@@ -101,6 +108,7 @@ bool Lab::start(const Scenario& scenario, const std::string& source) {
   carry_steps_ = 0.0;
   playing_ = false;
   ++run_id_;
+  reset_trackers();
   do_step();
   return true;
 }
@@ -216,6 +224,7 @@ bool Lab::start_recording(Recording rec, const std::string& source, const Replay
   carry_steps_ = 0.0;
   playing_ = was_playing;
   ++run_id_;
+  reset_trackers();
   const Recording& r = recording_->recording();
   const std::size_t slash = source.find_last_of('/');
   const std::string name = slash == std::string::npos || slash + 1 == source.size() ? source : source.substr(slash + 1);
@@ -231,6 +240,7 @@ void Lab::close_recording() {
   history_ = History(sim_->scenario().gyro.rate_hz, settings_.history);
   ++run_id_;
   sim_->reset();
+  reset_trackers();
   do_step();
   set_message("back to the simulation", false);
 }
@@ -272,7 +282,9 @@ void Lab::do_step() {
   } else if (sim_->step()) {
     history_.on_step(sim_->snapshot(), sim_->observability(), running().filter.field_aid.enabled,
                      sim_->snapshot().sensors.has_mag);
+    for (CheckTracker& t : trackers_) t.observe(*sim_);
   }
+  if (lesson_) update_verdict();
 }
 
 std::size_t Lab::advance(double wall_dt_s) {
@@ -309,11 +321,265 @@ void Lab::restart() {
   history_.clear();
   carry_steps_ = 0.0;
   ++run_id_;
+  reset_trackers();
   if (recording_)
     history_.on_step(recording_->snapshot(), recording_->observability(), field_aid_enabled(),
                      recording_->snapshot().sensors.has_mag);
   else
     do_step();
+}
+
+// --- Lessons ---------------------------------------------------------------------------
+
+const Lesson* Lab::find_lesson(const std::string& name) const {
+  for (const Lesson& l : lessons_)
+    if (l.name == name) return &l;
+  return nullptr;
+}
+
+const LessonStep* Lab::current_step() const { return lesson_ ? &lesson_->steps[step_] : nullptr; }
+
+std::size_t Lab::chain_base(std::size_t step) const {
+  while (step > 0 && lesson_->steps[step].setup.keep) --step;
+  return step;
+}
+
+void Lab::reset_trackers() {
+  trackers_.clear();
+  verdict_.reset();
+  if (!lesson_) return;
+  for (std::size_t i = chain_begin_; i < lesson_->steps.size() && (i == chain_begin_ || lesson_->steps[i].setup.keep); ++i)
+    trackers_.emplace_back(lesson_->steps[i].check);
+}
+
+bool Lab::open_lesson(const std::string& name, std::size_t step, bool apply_action) {
+  const Lesson* l = find_lesson(name);
+  if (!l) {
+    set_message("unknown lesson '" + name + "'", true);
+    return false;
+  }
+  if (step >= l->steps.size()) {
+    set_message("lesson " + name + " has " + std::to_string(l->steps.size()) + " steps, not " + std::to_string(step + 1), true);
+    return false;
+  }
+  // Back and Next inside one kept run (a step and the kept steps after it) keep the run.
+  const bool same_run = lesson_ == l && chain_base(step) == chain_begin_ && !trackers_.empty();
+  lesson_ = l;
+  step_ = step;
+  answer_ = -1;
+  step_note_.clear();
+  const std::string source = "lessons/" + name + ".json";
+  if (same_run) {
+    // Moving inside a kept run: its trackers watched it from t = 0; only the step changes.
+    verdict_.reset();
+    update_verdict();
+    return true;
+  }
+  chain_begin_ = chain_base(step);
+  const LessonStep& base = l->steps[chain_begin_];
+  if (base.setup.replay) {
+    const LessonSetup::Replay& r = *base.setup.replay;
+    const std::filesystem::path path = std::filesystem::path(settings_.data_dir) / r.file;
+    std::error_code ec;
+    if (settings_.data_dir.empty() || !std::filesystem::is_regular_file(path, ec)) {
+      step_note_ = path.string() + " is not here. " + r.missing.in(language_);
+      reset_trackers();
+      set_message("lesson " + name + ": the recording is not at hand", false);
+      return true;
+    }
+    try {
+      ReplaySettings rs = replay_defaults(r.format);
+      for (const std::string& a : base.setup.set) rs = io::apply_override(rs, a);
+      Recording rec = io::load_recording(path.string(), io::parse_recording_format(r.format));
+      if (!start_recording(std::move(rec), path.string(), rs)) return false;
+    } catch (const std::exception& e) {
+      set_message(source + ": " + e.what(), true);
+      return false;
+    }
+    playing_ = false;
+  } else {
+    // The student does the step's slider or toggle: the setup without it, unless asked.
+    Lesson without = *l;
+    if (!apply_action)
+      for (LessonStep& s : without.steps)
+        if (s.action.kind == ActionKind::kSlider || s.action.kind == ActionKind::kToggle) s.action.kind = ActionKind::kNone;
+    Scenario sc;
+    try {
+      sc = io::step_scenario(without, chain_begin_, preset_scenario, source);
+    } catch (const std::exception& e) {
+      set_message(e.what(), true);
+      return false;
+    }
+    if (!start(sc, source)) return false;
+    preset_name_ = base.setup.preset;
+  }
+  set_message("lesson " + name + ", step " + std::to_string(step + 1), false);
+  return true;
+}
+
+void Lab::close_lesson() {
+  lesson_ = nullptr;
+  trackers_.clear();
+  verdict_.reset();
+  answer_ = -1;
+}
+
+bool Lab::next_step() {
+  if (!lesson_ || step_ + 1 >= lesson_->steps.size()) return false;
+  return open_lesson(lesson_->name, step_ + 1);
+}
+
+bool Lab::previous_step() {
+  if (!lesson_ || step_ == 0) return false;
+  return open_lesson(lesson_->name, step_ - 1);
+}
+
+void Lab::restart_step() {
+  if (!lesson_) return;
+  if (lesson_->steps[step_].setup.keep) {
+    restart();
+    answer_ = -1;
+    return;
+  }
+  const std::string name = lesson_->name;
+  const std::size_t step = step_;
+  trackers_.clear();  // a fresh setup, not a move inside the kept run
+  open_lesson(name, step);
+}
+
+bool Lab::answer_locked() const {
+  if (recording_) return recording_->time_s() > recording_->begin_s() || playing_;
+  return sim_->samples() > 1 || playing_;
+}
+
+bool Lab::choose_answer(int choice) {
+  const LessonStep* s = current_step();
+  if (!s || !s->question || answer_locked()) return false;
+  if (choice < 0 || choice >= static_cast<int>(s->question->choices.size())) return false;
+  answer_ = choice;
+  return true;
+}
+
+namespace {
+// The value at a setting's key path ("motion.segments[0].rate_deg_s") in the scenario's JSON.
+const nlohmann::json* at_key(const nlohmann::json& root, const std::string& key) {
+  const nlohmann::json* j = &root;
+  std::size_t i = 0;
+  while (i < key.size() && j) {
+    const std::size_t end = key.find_first_of(".[", i);
+    const std::string name = key.substr(i, end == std::string::npos ? std::string::npos : end - i);
+    if (!name.empty()) j = j->is_object() && j->contains(name) ? &(*j)[name] : nullptr;
+    if (end == std::string::npos) break;
+    if (key[end] == '[') {
+      const std::size_t close = key.find(']', end);
+      if (close == std::string::npos) return nullptr;
+      const std::size_t idx = static_cast<std::size_t>(std::stoul(key.substr(end + 1, close - end - 1)));
+      j = j && j->is_array() && idx < j->size() ? &(*j)[idx] : nullptr;
+      i = close + 1;
+      if (i < key.size() && key[i] == '.') ++i;
+    } else {
+      i = end + 1;
+    }
+  }
+  return j;
+}
+}  // namespace
+
+bool Lab::action_done() const {
+  const LessonStep* s = current_step();
+  if (!s) return false;
+  const LessonAction& a = s->action;
+  switch (a.kind) {
+    case ActionKind::kNone:
+      return true;
+    case ActionKind::kPlay:
+      return playing_ || answer_locked();
+    case ActionKind::kWaitUntil:
+      return time_s() >= a.until_s;
+    case ActionKind::kSlider:
+    case ActionKind::kToggle: {
+      const nlohmann::json root = nlohmann::json::parse(io::scenario_to_string(running()), nullptr, false);
+      const nlohmann::json* v = at_key(root, a.key);
+      if (!v) return false;
+      if (a.kind == ActionKind::kSlider) return v->is_number() && v->get<double>() >= a.range_lo && v->get<double>() <= a.range_hi;
+      return *v == nlohmann::json::parse(a.value_json, nullptr, false);
+    }
+  }
+  return false;
+}
+
+double Lab::span_end_s() const {
+  const LessonCheck& c = lesson_->steps[step_].check;
+  if (recording_) return end_s();
+  const double end = running().duration_s;
+  if (c.kind == CheckKind::kCone) return std::min(c.at_s, end);
+  if (c.kind == CheckKind::kTuneQ) return std::min(c.from_s, end);
+  return std::min(c.to_s, end);
+}
+
+void Lab::update_verdict() {
+  if (verdict_ || !lesson_) return;
+  const LessonStep& s = lesson_->steps[step_];
+  const LessonCheck& c = s.check;
+  if (!step_note_.empty()) {
+    CheckResult r;
+    r.skipped = true;
+    r.unit = check_unit(c);
+    r.note = "skipped: " + step_note_;
+    verdict_ = r;
+    return;
+  }
+  const bool moved = recording_ ? recording_->time_s() > recording_->begin_s() : sim_->samples() > 1;
+  if (!moved) return;
+  const bool covered = recording_ ? recording_->done() : (done() || sim_->time_s() + 0.5 * sim_->dt_s() >= span_end_s());
+  if (!covered) return;
+  std::string note;
+  double v = std::numeric_limits<double>::quiet_NaN();
+  if (recording_) {
+    v = replay_value(c, recording_->summary(), note);
+  } else if (c.kind == CheckKind::kTuneQ) {
+    v = tune_q_value(running());
+  } else {
+    const std::size_t k = step_ - chain_begin_;
+    if (k >= trackers_.size()) return;
+    v = trackers_[k].value();
+    note = trackers_[k].note();
+    if (!c.compare_set.empty()) {
+      Scenario other = running();
+      try {
+        for (const std::string& a : c.compare_set) other = io::apply_override(other, a);
+      } catch (const std::exception& e) {
+        note = e.what();
+      }
+      std::string other_note;
+      const double w = measure_simulated(c, other, other_note);
+      if (!other_note.empty()) note += (note.empty() ? "" : "; ") + std::string("compared run: ") + other_note;
+      v = c.compare_as == "ratio" ? v / w : v - w;
+    }
+  }
+  CheckResult r = judge(c, v, check_unit(c));
+  r.note = note;
+  verdict_ = r;
+  if (r.passed && progress_.passed[lesson_->name].insert(step_).second) progress_changed_ = true;
+}
+
+StepVerdict Lab::step_verdict() const {
+  StepVerdict v;
+  if (!lesson_) return v;
+  v.span_end_s = step_note_.empty() ? span_end_s() : 0.0;
+  const std::size_t k = step_ - chain_begin_;
+  if (!recording_ && k < trackers_.size()) v.value_so_far = trackers_[k].value();
+  if (verdict_) {
+    v.ready = true;
+    v.result = *verdict_;
+  }
+  return v;
+}
+
+bool Lab::take_progress_changed() {
+  const bool c = progress_changed_;
+  progress_changed_ = false;
+  return c;
 }
 
 void Lab::set_message(std::string text, bool error) {

@@ -17,6 +17,13 @@ void draw_plots(const lab::Lab& lab, UiState& ui);    // time plots from the his
 void draw_observability(const lab::Lab& lab, UiState& ui);
 void draw_inside_filter(lab::Lab& lab, UiState& ui);  // Phi, K, P heat map
 void draw_lesson(const lab::Lab& lab, UiState& ui);
+// Guided lessons: the list with progress, or the open step (text, action, prediction,
+// verdict, Back / Restart step / Next). Opening a step selects it in the Lab.
+void draw_lessons(lab::Lab& lab, UiState& ui);
+// Which widget the Lab's open lesson step talks about (UiState::highlight); before the panels.
+void update_lesson_highlight(const lab::Lab& lab, UiState& ui);
+// The recorded label of the widget that edits a setting's key path ("" when none does).
+std::string widget_for_setting(const std::string& key, const Scenario& s, std::string* section = nullptr);
 void draw_status_bar(const lab::Lab& lab, const UiState& ui);
 void handle_shortcuts(lab::Lab& lab, UiState& ui);
 

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "magcone/lesson.hpp"
 #include "magcone/simulation.hpp"
 
 namespace magcone::gui {
@@ -17,7 +18,8 @@ struct Camera {
   float distance = 4.2f;         // scene units (the Earth field arrow is 1.4 long)
 };
 
-enum class RightTab { kLesson, kObservability, kInsideFilter };
+enum class RightTab { kLesson, kObservability, kInsideFilter, kLessons };
+constexpr int kRightTabCount = 4;
 
 // Screen rectangle of a widget, recorded by label when a test asks for it.
 struct ItemRect {
@@ -74,6 +76,15 @@ struct UiState {
   FileRequests file_requests;
   std::string notice;              // a line from the platform (e.g. file dropped, link copied)
   bool notice_is_error = false;
+  // Lesson mode: the language of the lesson texts, and the widget the open step talks about
+  // (its recorded label; "" none) with the settings section that holds it, opened (and
+  // scrolled to) once when the step changes (highlight_step remembers which step that was).
+  Language lesson_language = Language::kEn;
+  bool lesson_list = true;         // the Lessons tab shows the list (else the open step)
+  std::string highlight;
+  std::string highlight_section;
+  std::string highlight_step;
+  bool highlight_reveal = false;
   // Test seam: when non-null, labelled widgets record their rectangles here.
   std::map<std::string, ItemRect>* item_rects = nullptr;
   std::map<std::string, PlotRange>* plot_ranges = nullptr;

@@ -13,11 +13,17 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <memory>
 #include <string>
 
+#include <optional>
+#include <vector>
+
 #include "magcone/lab/history.hpp"
+#include "magcone/lab/lesson_mode.hpp"
 #include "magcone/lab/recording_run.hpp"
+#include "magcone/lesson.hpp"
 #include "magcone/settings.hpp"
 #include "magcone/simulation.hpp"
 
@@ -31,6 +37,17 @@ struct LabSettings {
   double max_speed = 50.0;
   std::size_t max_steps_per_advance = 20000;
   HistorySettings history;
+  std::string data_dir;         // where a lesson's replay step finds its recording ("": none)
+};
+
+// Where the student stands in a step's check: measuring (the span not covered yet, value so
+// far), or the verdict once the run covers the check's span (its end; the cone's reading;
+// a replay's end).
+struct StepVerdict {
+  bool ready = false;
+  double value_so_far = std::numeric_limits<double>::quiet_NaN();
+  double span_end_s = 0.0;   // the simulated time the verdict waits for
+  CheckResult result;        // when ready
 };
 
 // replay_defaults(format) (the filter's model of that device: gyro errors, soft iron,
@@ -110,6 +127,38 @@ class Lab {
   void run_until(double t_s);
   void restart();  // t = 0 with the running scenario (live changes included)
 
+  // --- Lessons (lesson.hpp) ----------------------------------------------------------------
+  // Opening a step sets the lab up as loading a preset does (step_scenario, or the step's
+  // recording); a kept step keeps the run, which the trackers of every step sharing it
+  // have watched from t = 0 (one CheckTracker per step of the chain, fed by do_step).
+  // apply_action: the step's slider or toggle at its headless value (the screenshot and
+  // the tests); the student otherwise does it. step counts from 0.
+  const std::vector<Lesson>& lessons() const { return lessons_; }
+  const Lesson* find_lesson(const std::string& name) const;
+  bool open_lesson(const std::string& name, std::size_t step, bool apply_action = false);
+  void close_lesson();
+  bool lesson_active() const { return lesson_ != nullptr; }
+  const Lesson* lesson() const { return lesson_; }
+  std::size_t lesson_step() const { return step_; }
+  const LessonStep* current_step() const;
+  bool next_step();
+  bool previous_step();
+  void restart_step();  // the step's setup again (a kept step: its run from t = 0), answer cleared
+  // The prediction: a choice index (-1: none), locked once the run moves past its first sample.
+  int answer() const { return answer_; }
+  bool answer_locked() const;
+  bool choose_answer(int choice);
+  // The step's action: pressed Play, the slider inside its range, the toggle at its value,
+  // the run past the time. Steps with no action are done.
+  bool action_done() const;
+  StepVerdict step_verdict() const;
+  Language lesson_language() const { return language_; }
+  void set_lesson_language(Language l) { language_ = l; }
+  const LessonProgress& progress() const { return progress_; }
+  void set_progress(const LessonProgress& p) { progress_ = p; }
+  // True once after the progress changed (a step passed): the front end saves it then.
+  bool take_progress_changed();
+
   const Simulation& sim() const { return *sim_; }
   const History& history() const { return history_; }
   const LabSettings& settings() const { return settings_; }
@@ -124,6 +173,10 @@ class Lab {
   bool start_recording(Recording recording, const std::string& source, const ReplaySettings& settings);
   void do_step();
   void set_message(std::string text, bool error);
+  void reset_trackers();
+  void update_verdict();
+  std::size_t chain_base(std::size_t step) const;
+  double span_end_s() const;
 
   LabSettings settings_;
   Scenario edited_;
@@ -138,6 +191,17 @@ class Lab {
   std::string message_;
   bool message_is_error_ = false;
   unsigned run_id_ = 0;
+
+  std::vector<Lesson> lessons_;
+  const Lesson* lesson_ = nullptr;
+  std::size_t step_ = 0, chain_begin_ = 0;
+  std::vector<CheckTracker> trackers_;  // steps chain_begin_ ... of the kept run
+  std::optional<CheckResult> verdict_;
+  std::string step_note_;               // a replay step that cannot run here: why
+  int answer_ = -1;
+  Language language_ = Language::kEn;
+  LessonProgress progress_;
+  bool progress_changed_ = false;
 };
 
 }  // namespace magcone::lab
