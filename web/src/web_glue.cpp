@@ -1,5 +1,5 @@
 // Browser glue (web_glue.hpp). The page script (web/shell.html) owns the DOM and encodes the
-// scenario into the URL hash; the hash is decoded here (io::decode_link, link.hpp, the same
+// scenario (or a lesson link, magconeSetLessonHash) into the URL hash; the hash is decoded here (io::decode_link, link.hpp, the same
 // code the native tests and fuzzing run). The page provides magconeSetHash(json),
 // magconeDownload(name, json), magconeOpenPicker(), magconeCopyLink(json),
 // magconeOpenRecordingPicker(), magconeShowMessage(text) and magconeFirstFrame(). This file calls those and exports the
@@ -18,6 +18,7 @@
 
 #include "magcone/conventions.hpp"
 #include "magcone/io/link.hpp"
+#include "magcone/lab/lesson_mode.hpp"
 
 namespace magcone::web {
 
@@ -31,6 +32,7 @@ struct Attached {
   std::map<std::string, gui::PlotRange> plot_ranges;
   long frames = 0;
   std::string hash_json;     // the scenario the URL hash carries
+  std::string hash_lesson;   // or the lesson link it carries ("lesson=NAME&step=K")
   std::string state;         // storage of the last magcone_state_json() result
 };
 Attached g;
@@ -66,6 +68,24 @@ bool load_from_page(const std::string& json, const std::string& source) {
 // Opens the scenario a link carries (the URL hash), or shows why it cannot; true when one
 // was loaded. A hash with no link in it does nothing.
 bool open_link(const std::string& hash) {
+  // A lesson link (#lesson=NAME&step=K) opens that step in the Lessons tab.
+  if (const auto lesson = lab::parse_lesson_hash(hash)) {
+    if (!lesson->error.empty()) {
+      show_error(lesson->error);
+      return false;
+    }
+    g.lab->close_lesson();
+    if (!g.lab->open_lesson(lesson->lesson, lesson->step - 1)) {
+      show_error(g.lab->message());
+      return false;
+    }
+    g.ui->right_tab = gui::RightTab::kLessons;
+    g.ui->tab_request = true;
+    g.ui->lesson_list = false;
+    g.ui->notice.clear();
+    g.ui->notice_is_error = false;
+    return true;
+  }
   const io::LinkContent link = io::decode_link(hash);
   if (!link.error.empty()) {
     show_error(link.error);
@@ -85,6 +105,13 @@ void attach(lab::Lab& lab, gui::UiState& ui, platform::Platform& plat) {
   ui.browser_files = true;
   ui.item_rects = &g.rects;
   ui.plot_ranges = &g.plot_ranges;
+  // Lesson progress from the page's localStorage (absent or unreadable: none yet).
+  const std::string stored = take_js_string(EM_ASM_INT({
+    let v = null;
+    try { v = localStorage.getItem("magcone.progress"); } catch (e) { v = null; }
+    return v ? Module.magconeNewString(v) : 0;
+  }));
+  if (!stored.empty()) lab.set_progress(lab::progress_from_json(stored));
   open_link(take_js_string(EM_ASM_INT({ return Module.magconeNewString(location.hash); })));
   // A link that did not load stays in the address bar until the scenario changes.
   g.hash_json = lab.scenario_json();
@@ -113,6 +140,21 @@ void after_frame() {
   }
   if (r.open_picker) EM_ASM({ Module.magconeOpenPicker(); });
   if (r.open_recording) EM_ASM({ Module.magconeOpenRecordingPicker(); });
+  if (g.lab->take_progress_changed()) {
+    const std::string json = lab::progress_to_json(g.lab->progress());
+    EM_ASM({ try { localStorage.setItem("magcone.progress", UTF8ToString($0)); } catch (e) {} }, json.c_str());
+  }
+  // While a lesson is open the hash is its link (Copy link gives the step, not the scenario).
+  if (g.lab->lesson_active()) {
+    const std::string hash = lab::lesson_hash(g.lab->lesson()->name, g.lab->lesson_step() + 1);
+    if (hash != g.hash_lesson || r.copy_link) {
+      g.hash_lesson = hash;
+      EM_ASM({ Module.magconeSetLessonHash(UTF8ToString($0), $1); }, hash.c_str(), r.copy_link ? 1 : 0);
+    }
+    r = gui::FileRequests{};
+    return;
+  }
+  g.hash_lesson.clear();
   // The hash follows the running scenario (checked a few times a second: serialising it
   // costs more than a frame should spend every time).
   if (r.copy_link || g.frames % 15 == 0) {
@@ -216,6 +258,18 @@ EMSCRIPTEN_KEEPALIVE const char* magcone_state_json() {
   j["message"] = g.ui->notice.empty() ? lab.message() : g.ui->notice;
   j["message_is_error"] = g.ui->notice.empty() ? lab.message_is_error() : g.ui->notice_is_error;
   j["dpi_scale"] = g.ui->dpi_scale;
+  if (const magcone::Lesson* l = lab.lesson()) {
+    const magcone::lab::StepVerdict v = lab.step_verdict();
+    json verdict = {{"ready", v.ready}, {"span_end_s", v.span_end_s}};
+    if (v.ready)
+      verdict.update({{"passed", v.result.passed}, {"skipped", v.result.skipped}, {"value", v.result.value},
+                      {"unit", v.result.unit}, {"note", v.result.note}});
+    j["lesson"] = {{"name", l->name}, {"step", lab.lesson_step() + 1}, {"steps", l->steps.size()},
+                   {"answer", lab.answer()}, {"answer_locked", lab.answer_locked()}, {"action_done", lab.action_done()},
+                   {"highlight", g.ui->highlight}, {"verdict", verdict}};
+  }
+  j["lessons_tab"] = g.ui->right_tab == magcone::gui::RightTab::kLessons;
+  j["progress"] = json::parse(magcone::lab::progress_to_json(lab.progress()))["passed"];
   json items = json::object();
   for (const auto& [label, r] : g.rects) items[label] = {r.x0, r.y0, r.x1, r.y1};
   j["items"] = items;

@@ -372,6 +372,49 @@ const tests = {
     console.log(`recording: BROAD 33 replayed (${s.recording.gyro_samples} gyro samples); notes.csv refused: "${banner}"`);
   },
 
+  // A lesson link opens the step in the Lessons tab, paused; the prediction is answered by a
+  // click on its radio button, Play and the speed slider run the step to its check, the
+  // verdict appears with the answer locked, and the passed step survives a reload.
+  async lesson(browser, url) {
+    const { page, errors } = await open(browser, url, { hash: "#lesson=rest-rank-3&step=1" });
+    await firstFrame(page);
+    let s = await until(page, (x) => x.lesson && x.lesson.name === "rest-rank-3" && x.items["choice 2"], "the lesson step");
+    check(s.lesson.step === 1 && s.lessons_tab, `step 1 in the Lessons tab: ${JSON.stringify(s.lesson)}`);
+    check(!s.playing && s.lesson.answer === -1 && !s.lesson.answer_locked, "paused, no answer yet, not locked");
+    check(!s.lesson.verdict.ready, "no verdict before the run");
+    check(s.lesson.highlight === "play" && s.items["highlight"], `the Play button is highlighted (${s.lesson.highlight})`);
+    const press = async (label, fx = 0.5) => {
+      const r = await cssRect(page, label);
+      await page.mouse.move(r.x0 + fx * (r.x1 - r.x0), r.cy);
+      await frames(page);
+      await page.mouse.down();
+      await frames(page);
+      await page.mouse.up();
+      await frames(page);
+    };
+    await press("choice 2");
+    s = await until(page, (x) => x.lesson.answer === 1, "the answer chosen by a click", 5000);
+    await press("speed", 0.98);
+    s = await until(page, (x) => x.speed > 20, "the speed slider at its right end", 5000);
+    await press("play");
+    s = await until(page, (x) => x.lesson.verdict.ready, "the check's verdict", 90000);
+    check(s.lesson.verdict.passed && s.lesson.verdict.value === 3, `check passed at rank 3: ${JSON.stringify(s.lesson.verdict)}`);
+    check(s.lesson.answer_locked && s.t_s >= 60 - 0.02, `the answer is locked after the run (t ${s.t_s})`);
+    await press("choice 1");
+    s = await state(page);
+    check(s.lesson.answer === 1, "a click on another choice after the run changes nothing");
+    check(JSON.stringify(s.progress["rest-rank-3"]) === "[1]", `progress: step 1 passed (${JSON.stringify(s.progress)})`);
+    const hash = await page.evaluate(() => location.hash);
+    check(hash === "#lesson=rest-rank-3&step=1", `the address keeps the lesson link: ${hash}`);
+    await page.locator("#canvas").screenshot({ path: path.join(artifactDir, "magcone-web-lesson.png") });
+    await page.reload();
+    await firstFrame(page);
+    s = await until(page, (x) => x.progress && x.progress["rest-rank-3"], "the progress after a reload", 20000);
+    check(JSON.stringify(s.progress["rest-rank-3"]) === "[1]", `step 1 still passed after a reload: ${JSON.stringify(s.progress)}`);
+    check(errors.length === 0, "no console errors: " + errors.join(" | "));
+    console.log(`lesson: rest-rank-3 step 1 answered, run to t ${s.t_s.toFixed(1)} s, check passed; progress kept over a reload`);
+  },
+
   // Without WebGL 2 the page says so instead of failing silently.
   async no_webgl(browser, url) {
     const { page } = await open(browser, url, { init: () => {
