@@ -92,6 +92,20 @@ void draw_step(lab::Lab& lab, UiState& ui, const Words& w) {
   ImGui::SameLine();
   ImGui::TextDisabled(w.step_of, k + 1, l.steps.size());
   ImGui::TextWrapped("%s", l.title.in(lang).c_str());
+  // The step buttons above the texts: a long verdict scrolls, they stay in reach.
+  if (k == 0) ImGui::BeginDisabled();
+  if (ImGui::Button(w.back)) lab.previous_step();
+  record_item(ui, "lesson back");
+  if (k == 0) ImGui::EndDisabled();
+  ImGui::SameLine();
+  if (ImGui::Button(w.restart)) lab.restart_step();
+  record_item(ui, "lesson restart");
+  ImGui::SameLine();
+  const bool last = k + 1 >= l.steps.size();
+  if (last) ImGui::BeginDisabled();
+  if (ImGui::Button(w.next)) lab.next_step();
+  record_item(ui, "lesson next");
+  if (last) ImGui::EndDisabled();
   ImGui::Separator();
   ImGui::TextWrapped("%s", step.text.in(lang).c_str());
 
@@ -156,20 +170,6 @@ void draw_step(lab::Lab& lab, UiState& ui, const Words& w) {
     }
   }
 
-  ImGui::Spacing();
-  if (k == 0) ImGui::BeginDisabled();
-  if (ImGui::Button(w.back)) lab.previous_step();
-  record_item(ui, "lesson back");
-  if (k == 0) ImGui::EndDisabled();
-  ImGui::SameLine();
-  if (ImGui::Button(w.restart)) lab.restart_step();
-  record_item(ui, "lesson restart");
-  ImGui::SameLine();
-  const bool last = k + 1 >= l.steps.size();
-  if (last) ImGui::BeginDisabled();
-  if (ImGui::Button(w.next)) lab.next_step();
-  record_item(ui, "lesson next");
-  if (last) ImGui::EndDisabled();
 }
 
 }  // namespace

@@ -363,7 +363,8 @@ bool Lab::open_lesson(const std::string& name, std::size_t step, bool apply_acti
     return false;
   }
   // Back and Next inside one kept run (a step and the kept steps after it) keep the run.
-  const bool same_run = lesson_ == l && chain_base(step) == chain_begin_ && !trackers_.empty();
+  const bool same_run =
+      lesson_ == l && step != step_ && !apply_action && chain_base(step) == chain_begin_ && !trackers_.empty();
   lesson_ = l;
   step_ = step;
   answer_ = -1;
