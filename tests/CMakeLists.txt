@@ -172,6 +172,9 @@ if(TARGET magcone)
   gui_render(raw_cone --preset spin-x --frames 20 --advance 10 --paused --cone raw --set magnetometer.hard_iron_uT=[40,-30,20])
   gui_render(scenario_file --scenario ${MAGCONE_ASSETS_DIR}/scenarios/tumble.json --frames 20 --advance 30 --speed 5)
   gui_render(ui_scale --preset spin-x --frames 10 --advance 10 --paused --ui-scale 1.4)
+  # A lesson step headless (the Lessons tab after its check's span), in both languages.
+  gui_render(lesson_en --lesson rest-rank-3 --step 1 --frames 3)
+  gui_render(lesson_uk --lesson level-turn --step 2 --lang uk --frames 3)
   # A real recording in the same panels (BROAD trial 33, a magnet attached), when the shared
   # data are there.
   set(broad33 ${MAGCONE_DATA_DIR}/broad/33_disturbed_attached_magnet_2cm.csv)
@@ -197,6 +200,10 @@ if(TARGET magcone)
   gui_expect(missing_recording 1 "nonexistent.csv" --headless --frames 1 --recording /nonexistent/nonexistent.csv --screenshot ${shot})
   gui_expect(bad_recording_format 1 "unknown recording format" --headless --frames 1
              --recording ${CMAKE_CURRENT_BINARY_DIR}/malformed.json --format tarot --screenshot ${shot})
+  gui_expect(unknown_lesson 1 "unknown lesson 'nope'" --headless --frames 1 --lesson nope --screenshot ${shot})
+  gui_expect(lesson_step_range 1 "has 3 steps" --headless --frames 1 --lesson rest-rank-3 --step 9 --screenshot ${shot})
+  gui_expect(step_without_lesson 2 "--step needs --lesson" --headless --frames 1 --step 2 --screenshot ${shot})
+  gui_expect(bad_lang 2 "--lang: expected en or uk" --headless --frames 1 --lang fr --screenshot ${shot})
   gui_expect(format_without_recording 2 "--format needs --recording" --headless --frames 1 --format broad --screenshot ${shot})
   # --option=VALUE like --option VALUE; decimal numbers only; a flag takes no value.
   gui_expect(equals_form 1 "unknown preset 'nope'" --headless --frames=1 --preset=nope --screenshot=${shot})
