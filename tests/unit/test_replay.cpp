@@ -656,8 +656,11 @@ TEST(ReplayBroadMetric, CountsOnlyMovementRowsAndIgnoresSettle) {
   }
   EXPECT_NEAR(r.summary().broad_heading_rmse_deg, deg(h.rms()), 1e-9);
   EXPECT_NEAR(r.summary().broad_inclination_rmse_deg, deg(inc.rms()), 1e-9);
-  for (const BaselineResult& b : sum.baselines)
-    if (b.available) EXPECT_TRUE(std::isfinite(b.broad_heading_rmse_deg)) << b.name;
+  for (const BaselineResult& b : sum.baselines) {
+    if (b.available) {
+      EXPECT_TRUE(std::isfinite(b.broad_heading_rmse_deg)) << b.name;
+    }
+  }
 }
 
 TEST(ReplayBroadMetric, AbsentWithANoteWithoutAMovementColumn) {
