@@ -243,6 +243,10 @@ bool filter_model_section(UiState& ui, MagFilterSettings& f, bool live, double r
     changed |= slider(ui, "dT prior", f.hard_iron_prior_uT, 0.0, 100.0, "%.1f uT", at_reset, false,
                       "1-sigma of dT at the start for a calibrated magnetometer (0: the paper's P0 range, nothing known). "
                       "Acts when the run starts again.");
+    changed |= checkbox(ui, "split by the prior", f.split_by_prior, now,
+                        "while the motion has not resolved a direction, a change of T + dT along it goes to T and dT in "
+                        "the ratio of their prior variances (with a small dT prior, nearly all to T), not half to each as "
+                        "the paper's observable update does");
     changed |= slider(ui, "fallback smoothing", f.fallback_smoothing_s, 0.0, 30.0, "%.1f s", now, false,
                       "while the filter cannot vouch for its heading, the fused heading is the reading minus dT, carried by "
                       "the gyro and low-passed over this (0: the raw reading, the paper's fallback)");
@@ -334,6 +338,11 @@ void replay_section(lab::Lab& lab, UiState& ui) {
                         "a reading lags the gyro (the sensor's own filter, the bus): the lag that best fits dm/dt = -w x "
                         "(m - dT) over the recording, and every reading taken at its stamp minus it. A lag of 12 ms at "
                         "200 deg/s is a field error of 2 uT, which the filter would take for a hard iron.");
+    changed |= slider(ui, "turn for a split", rs.observability.min_spread_deg, 0.0, 90.0, "%.1f deg", Apply::kRestart,
+                      false,
+                      "a direction counts as turned (T and dT separable along it) only past this turn within the "
+                      "observability window: a hand carrying the device through a room whose field varies by a few uT "
+                      "fakes a split from smaller turns (35 deg for calibrated devices)");
   }
   if (ImGui::CollapsingHeader("Earth field at the recording site", ImGuiTreeNodeFlags_DefaultOpen))
     changed |= earth_section(ui, rs.earth_field, run.settings().earth_field);
