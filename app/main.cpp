@@ -344,7 +344,8 @@ int main(int argc, char** argv) {
     const double dt = opt.headless ? 1.0 / 60.0 : std::chrono::duration<double>(w0 - last).count();
     last = w0;
     lab.advance(dt);
-    if (lab.take_progress_changed() && !progress_path.empty()) {
+    // Natively only: the page takes the flag in web::after_frame and writes localStorage.
+    if (!progress_path.empty() && lab.take_progress_changed()) {
       std::string why;
       if (!lab::save_progress_file(lab.progress(), progress_path, &why)) {
         ui.notice = why;
