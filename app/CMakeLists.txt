@@ -23,7 +23,7 @@ add_custom_command(
   DEPENDS ${MAGCONE_PRESET_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/lab/cmake/embed_presets.cmake
   COMMENT "Embedding the preset scenarios"
   VERBATIM)
-add_library(magcone_lab lab/src/lab.cpp lab/src/history.cpp lab/src/chi_square.cpp lab/src/filter_model.cpp lab/src/recording_run.cpp lab/src/lesson_mode.cpp ${MAGCONE_PRESETS_CPP})
+add_library(magcone_lab lab/src/lab.cpp lab/src/history.cpp lab/src/chi_square.cpp lab/src/filter_model.cpp lab/src/recording_run.cpp lab/src/lesson_mode.cpp lab/src/tuner.cpp ${MAGCONE_PRESETS_CPP})
 target_include_directories(magcone_lab PUBLIC lab/include)
 target_link_libraries(magcone_lab PUBLIC magcone_io)
 

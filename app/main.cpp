@@ -49,6 +49,7 @@ struct Options {
   double speed = 1.0;
   bool paused = false;
   std::string tab = "lesson";
+  std::string tune;
   std::string cone = "compensated";
   float ui_scale = 1.0f;
   float window_s = 30.0f;
@@ -77,7 +78,9 @@ options:
   --speed X           playback speed, 0.1 to 50 (default 1)
   --paused            start paused (by default the run plays from the first frame)
   --advance S         run S simulated seconds before the first frame
-  --tab NAME          side panel: lesson, observability or filter
+  --tab NAME          side panel: lesson, observability, filter or tuning
+  --tune q|r|both     start the Tuning tab's run(s) on the scenario (and show the tab); they
+                      go on a slice per frame (headless: give --frames enough for them)
   --cone READING      cone from the raw or the compensated reading
   --window S          time window of the plots, 1 to 120 s (default 30)
   --ui-scale F        UI zoom, 0.6 to 2.5 (Ctrl + and Ctrl - in the app)
@@ -146,8 +149,12 @@ Options parse(int argc, char** argv) {
     } else if (a == "--ui-scale") o.ui_scale = static_cast<float>(number(a, value(), 0.6, 2.5));
     else if (a == "--tab") {
       o.tab = value();
-      if (o.tab != "lesson" && o.tab != "observability" && o.tab != "filter")
-        throw UsageError("--tab: expected lesson, observability or filter, got '" + o.tab + "'");
+      if (o.tab != "lesson" && o.tab != "observability" && o.tab != "filter" && o.tab != "tuning")
+        throw UsageError("--tab: expected lesson, observability, filter or tuning, got '" + o.tab + "'");
+    } else if (a == "--tune") {
+      o.tune = value();
+      if (o.tune != "q" && o.tune != "r" && o.tune != "both")
+        throw UsageError("--tune: expected q, r or both, got '" + o.tune + "'");
     } else if (a == "--cone") {
       o.cone = value();
       if (o.cone != "raw" && o.cone != "compensated")
@@ -307,7 +314,13 @@ int main(int argc, char** argv) {
   plat.set_ui_scale(ui.scale());
   ui.right_tab = opt.tab == "observability" ? gui::RightTab::kObservability
                  : opt.tab == "filter"      ? gui::RightTab::kInsideFilter
+                 : opt.tab == "tuning"      ? gui::RightTab::kTuning
                                             : gui::RightTab::kLesson;
+  if (!opt.tune.empty()) {
+    ui.right_tab = gui::RightTab::kTuning;
+    if (opt.tune != "r") lab.start_tuning(lab::TuneKind::kQ);
+    if (opt.tune != "q") lab.start_tuning(lab::TuneKind::kR);
+  }
   ui.tab_request = true;
   ui.lesson_language = lesson_language;
   if (!opt.lesson.empty()) {

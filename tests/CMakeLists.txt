@@ -106,7 +106,8 @@ gtest_discover_tests(magcone-data-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS d
 file(GLOB MAGCONE_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 if(MAGCONE_BUILD_CLI AND MAGCONE_CLI_TESTS)
   add_executable(magcone-cli-tests ${MAGCONE_CLI_TESTS})
-  target_link_libraries(magcone-cli-tests PRIVATE magcone_io GTest::gtest GTest::gtest_main)
+  # magcone_lab: the lab's tuning against the binary's (test_cli_tuning.cpp).
+  target_link_libraries(magcone-cli-tests PRIVATE magcone_io magcone_lab GTest::gtest GTest::gtest_main)
   target_compile_definitions(magcone-cli-tests PRIVATE
     MAGCONE_CLI_PATH="$<TARGET_FILE:magcone-cli>"
     MAGCONE_ASSETS_DIR="${MAGCONE_ASSETS_DIR}")
@@ -149,7 +150,7 @@ if(TARGET magcone_lab)
   gtest_discover_tests(magcone-lab-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)
 endif()
 if(TARGET magcone_gui)
-  add_executable(magcone-gui-input-tests app/test_gui_input.cpp app/test_lessons_gui.cpp)
+  add_executable(magcone-gui-input-tests app/test_gui_input.cpp app/test_lessons_gui.cpp app/test_tuning_gui.cpp)
   target_link_libraries(magcone-gui-input-tests PRIVATE magcone_gui GTest::gtest GTest::gtest_main)
   gtest_discover_tests(magcone-gui-input-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)
 endif()

@@ -1,6 +1,7 @@
 // Tuning: R by the three-sigma rule on static records, Q by the paper's Fig. 3 Monte Carlo.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -162,5 +163,70 @@ TEST(Tuning, FirstOrderAndExactDifferForFastTrajectories) {
   EXPECT_NEAR(slow_first / slow_exact, 1.0, 0.01);
 }
 
+// The Monte Carlo in slices (the lab's way) draws the same numbers in the same order: the
+// result equals the one-call run bit for bit, whatever the slice size, also with a bias
+// random walk and scale-factor errors (which consume the generator between trajectories).
+TEST(Tuning, QTuneRunInSlicesEqualsTheOneCallMonteCarlo) {
+  QTuningSettings s;
+  s.trajectories = 7;
+  s.duration_s = 3.0;
+  s.seed = 21;
+  GyroSettings g;
+  g.rate_hz = 100.0;
+  g.noise_deg_s = 0.1;
+  g.bias_deg_s = Vec3(0.2, -0.1, 0.05);
+  g.bias_walk_deg_s_sqrt_s = 0.01;
+  g.scale_factor_error = Vec3(0.01, -0.005, 0.002);
+  EarthFieldSettings f;
+  const QTuneResult whole = tune_q_monte_carlo(s, g, f, Propagation::kFirstOrder);
+  for (std::size_t slice : std::vector<std::size_t>{1, 7, 299, 300, 301, 5000}) {
+    QTuneRun run(s, g, f, Propagation::kFirstOrder);
+    EXPECT_THROW(run.result(), std::logic_error);
+    std::size_t frames = 0;
+    while (!run.done()) {
+      const std::size_t before = run.steps_done();
+      const std::size_t n = run.step(slice);
+      EXPECT_EQ(n, std::min(slice, run.steps_total() - before));  // the budget, counted
+      ++frames;
+    }
+    EXPECT_EQ(frames, (run.steps_total() + slice - 1) / slice) << slice;
+    EXPECT_EQ(run.step(slice), 0u);
+    const QTuneResult r = run.result();
+    EXPECT_EQ(r.q_uT2, whole.q_uT2) << slice;
+    EXPECT_EQ(r.spread_uT2, whole.spread_uT2) << slice;
+    EXPECT_EQ(r.per_trajectory_uT2, whole.per_trajectory_uT2) << slice;
+    EXPECT_EQ((r.mean_error_uT - whole.mean_error_uT).norm(), 0.0) << slice;
+    EXPECT_EQ(r.steps, whole.steps);
+  }
+  // Partial results: over the trajectories finished so far.
+  QTuneRun part(s, g, f, Propagation::kFirstOrder);
+  part.step(2 * 300 + 10);
+  EXPECT_EQ(part.trajectories_done(), 2);
+  const QTuneResult two = part.result();
+  ASSERT_EQ(two.per_trajectory_uT2.size(), 2u);
+  EXPECT_EQ(two.per_trajectory_uT2[1], whole.per_trajectory_uT2[1]);
+  EXPECT_EQ(two.steps, 600u);
+}
+
+TEST(Tuning, QTuneRunRecordsAStridedSampleOfTheErrors) {
+  QTuningSettings s;
+  s.trajectories = 4;
+  s.duration_s = 2.5;  // 250 steps each, 1000 in all
+  GyroSettings g;
+  EarthFieldSettings f;
+  QTuneRun run(s, g, f, Propagation::kExact, 300);  // stride ceil(1000 / 300) = 4
+  run.step(run.steps_total());
+  const auto& e = run.recorded_errors();
+  EXPECT_EQ(e.size(), 250u);
+  // Their mean square is the q they sample.
+  double sum_sq = 0.0;
+  for (const Vec3& v : e) sum_sq += v.squaredNorm() / 3.0;
+  EXPECT_NEAR(sum_sq / e.size(), run.result().q_uT2, 0.25 * run.result().q_uT2);
+  QTuneRun none(s, g, f, Propagation::kExact);
+  none.step(none.steps_total());
+  EXPECT_TRUE(none.recorded_errors().empty());
+}
+
 }  // namespace
 }  // namespace magcone
+

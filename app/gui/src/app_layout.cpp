@@ -174,6 +174,8 @@ void handle_shortcuts(lab::Lab& lab, UiState& ui) {
 }
 
 void draw_app(lab::Lab& lab, UiState& ui) {
+  // A running tune-q / tune-r does one slice of its work per frame, whichever tab is shown.
+  lab.tune_slice();
   handle_shortcuts(lab, ui);
   update_lesson_highlight(lab, ui);
   const ImGuiIO& io = ImGui::GetIO();
@@ -199,8 +201,8 @@ void draw_app(lab::Lab& lab, UiState& ui) {
   ImGui::Begin("Side", nullptr, kPanel | ImGuiWindowFlags_NoTitleBar);
   if (ImGui::BeginTabBar("side")) {
     const RightTab tabs[kRightTabCount] = {RightTab::kLesson, RightTab::kObservability, RightTab::kInsideFilter,
-                                           RightTab::kLessons};
-    const char* names[kRightTabCount] = {"Lesson", "Observability", "Inside the filter", "Lessons"};
+                                           RightTab::kLessons, RightTab::kTuning};
+    const char* names[kRightTabCount] = {"Lesson", "Observability", "Inside the filter", "Lessons", "Tuning"};
     for (int i = 0; i < kRightTabCount; ++i) {
       const ImGuiTabItemFlags flags = ui.right_tab == tabs[i] && ui.tab_request ? ImGuiTabItemFlags_SetSelected : 0;
       if (ImGui::BeginTabItem(names[i], nullptr, flags)) {
@@ -209,6 +211,7 @@ void draw_app(lab::Lab& lab, UiState& ui) {
         if (tabs[i] == RightTab::kObservability) draw_observability(lab, ui);
         if (tabs[i] == RightTab::kInsideFilter) draw_inside_filter(lab, ui);
         if (tabs[i] == RightTab::kLessons) draw_lessons(lab, ui);
+        if (tabs[i] == RightTab::kTuning) draw_tuning(lab, ui);
         ImGui::EndTabItem();
       }
       if (ui.item_rects) {

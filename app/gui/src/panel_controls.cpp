@@ -543,6 +543,13 @@ void draw_controls(lab::Lab& lab, UiState& ui) {
     changed |= filter_model_section(ui, f, true);
     changed |= slider(ui, "R (sigma)", f.r_uT, 0.01, 10.0, "%.3f uT", Apply::kLive, true,
                       "R = sigma^2 E: the magnetometer noise the filter assumes");
+    if (ImGui::SmallButton("Tune Q and R...")) {
+      ui.right_tab = RightTab::kTuning;
+      ui.tab_request = true;
+    }
+    record_item(ui, "tune button");
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("The paper's procedures: q by the Fig. 3 Monte Carlo, R by the three-sigma rule (the Tuning tab)");
     changed |= slider(ui, "P0 range", f.p0_range_uT, 1.0, 2000.0, "%.0f uT", Apply::kRestart, true,
                       "P0 = range^2 E with x0 = 0");
     changed |= checkbox(ui, "|T| = B aid", f.field_aid.enabled, Apply::kLive,

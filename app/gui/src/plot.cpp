@@ -308,4 +308,80 @@ void draw_plot(const lab::History& h, const PlotSpec& spec, UiState& ui, ImVec2 
   ImGui::PopID();
 }
 
+void draw_histogram(const lab::Histogram& h, const HistogramSpec& spec, UiState& ui, ImVec2 size) {
+  ImGui::PushID(spec.title);
+  const float s = ui.scale();
+  const ImVec2 p0 = ImGui::GetCursorScreenPos();
+  ImGui::InvisibleButton("histogram", size);
+  record_item(ui, spec.title);
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const ImVec2 p1(p0.x + size.x, p0.y + size.y);
+  dl->AddRectFilled(p0, p1, IM_COL32(20, 22, 28, 255));
+  dl->AddRect(p0, p1, IM_COL32(80, 80, 90, 255));
+  const float line_h = ImGui::GetTextLineHeight();
+  dl->AddText(ImVec2(p0.x + 4 * s, p0.y + 2 * s), IM_COL32(220, 220, 220, 255), spec.title);
+  // Plot area: a title line above, a tick-label line below.
+  const float x0 = p0.x + 4 * s, x1 = p1.x - 4 * s;
+  const float y0 = p0.y + line_h + 6 * s, y1 = p1.y - line_h - 4 * s;
+  const std::size_t n = h.density.size();
+  if (n == 0 || h.samples == 0 || !(h.hi > h.lo) || y1 <= y0) {
+    dl->AddText(ImVec2(x0, 0.5f * (y0 + y1)), ImGui::GetColorU32(ImGuiCol_TextDisabled), "no samples yet");
+    ImGui::PopID();
+    return;
+  }
+  const double span = h.hi - h.lo;
+  const double gauss_peak = spec.gauss_sigma > 0.0 ? 1.0 / (spec.gauss_sigma * std::sqrt(2.0 * 3.14159265358979)) : 0.0;
+  const double top = 1.08 * std::max({h.peak(), gauss_peak, 1e-300});
+  auto X = [&](double v) { return x0 + static_cast<float>((v - h.lo) / span) * (x1 - x0); };
+  auto Y = [&](double d) { return y1 - static_cast<float>(std::min(d / top, 1.0)) * (y1 - y0); };
+  const double width = span / n;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (h.density[k] <= 0.0) continue;
+    const double a = h.lo + k * width;
+    dl->AddRectFilled(ImVec2(X(a) + 0.5f, Y(h.density[k])), ImVec2(X(a + width) - 0.5f, y1), IM_COL32(110, 140, 190, 200));
+  }
+  if (spec.gauss_sigma > 0.0) {
+    std::vector<ImVec2> pts;
+    const int m = 160;
+    for (int i = 0; i <= m; ++i) {
+      const double v = h.lo + span * i / m;
+      const double z = v / spec.gauss_sigma;
+      pts.emplace_back(X(v), Y(gauss_peak * std::exp(-0.5 * z * z)));
+    }
+    dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), spec.gauss_colour, ImDrawFlags_None, 2.0f * s);
+  }
+  for (double v : spec.lines)
+    if (v >= h.lo && v <= h.hi) dl->AddLine(ImVec2(X(v), y0), ImVec2(X(v), y1), spec.line_colour, 1.5f * s);
+  dl->AddLine(ImVec2(X(0.0), y1), ImVec2(X(0.0), y1 + 3 * s), IM_COL32(160, 160, 160, 255));
+  // Tick labels: both ends and zero, in the unit.
+  char buf[48];
+  const ImU32 tick = ImGui::GetColorU32(ImGuiCol_TextDisabled);
+  std::snprintf(buf, sizeof buf, "%.3g", h.lo);
+  dl->AddText(ImVec2(x0, y1 + 2 * s), tick, buf);
+  std::snprintf(buf, sizeof buf, "0 %s", spec.unit);
+  dl->AddText(ImVec2(X(0.0) - 0.5f * ImGui::CalcTextSize(buf).x, y1 + 2 * s), tick, buf);
+  std::snprintf(buf, sizeof buf, "%.3g", h.hi);
+  dl->AddText(ImVec2(x1 - ImGui::CalcTextSize(buf).x, y1 + 2 * s), tick, buf);
+  // Legend, top right: what the curve and the lines are.
+  float ly = p0.y + 2 * s;
+  auto legend = [&](ImU32 c, const char* text) {
+    if (!text || !*text) return;
+    const float w = ImGui::CalcTextSize(text).x;
+    const float lx = x1 - w;
+    dl->AddLine(ImVec2(lx - 16 * s, ly + 0.5f * line_h), ImVec2(lx - 4 * s, ly + 0.5f * line_h), c, 2.0f * s);
+    dl->AddText(ImVec2(lx, ly), IM_COL32(220, 220, 220, 255), text);
+    ly += line_h;
+  };
+  if (spec.gauss_sigma > 0.0) legend(spec.gauss_colour, spec.gauss_label);
+  if (!spec.lines.empty()) legend(spec.line_colour, spec.line_label);
+  if (ImGui::IsItemHovered()) {
+    const double v = h.lo + (ImGui::GetIO().MousePos.x - x0) / (x1 - x0) * span;
+    const double k = std::floor((v - h.lo) / width);
+    if (k >= 0 && k < static_cast<double>(n))
+      ImGui::SetTooltip("%.3g %s: density %.3g / %s\n%zu samples%s", v, spec.unit, h.density[static_cast<std::size_t>(k)],
+                        spec.unit, h.samples, h.outside ? " (some outside the range shown)" : "");
+  }
+  ImGui::PopID();
+}
+
 }  // namespace magcone::gui

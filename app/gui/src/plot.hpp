@@ -9,6 +9,7 @@
 
 #include "magcone/gui/ui_state.hpp"
 #include "magcone/lab/history.hpp"
+#include "magcone/lab/tuner.hpp"
 
 namespace magcone::gui {
 
@@ -67,5 +68,21 @@ struct PlotSpec {
 };
 
 void draw_plot(const lab::History& h, const PlotSpec& spec, UiState& ui, ImVec2 size, float t_now_s);
+
+// A histogram of densities (lab::Histogram) with, optionally, the zero-mean Gaussian of
+// standard deviation gauss_sigma drawn over it (the density the tuned value stands for) and
+// vertical lines (e.g. the three-sigma rule's +-3 sigma). The y range takes both in.
+struct HistogramSpec {
+  const char* title = "";
+  const char* unit = "";
+  double gauss_sigma = 0.0;  // 0: no curve
+  ImU32 gauss_colour = 0;
+  const char* gauss_label = "";
+  std::vector<double> lines;
+  ImU32 line_colour = 0;
+  const char* line_label = "";
+};
+
+void draw_histogram(const lab::Histogram& h, const HistogramSpec& spec, UiState& ui, ImVec2 size);
 
 }  // namespace magcone::gui

@@ -2,6 +2,7 @@
 #include "magcone/lab/lab.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <stdexcept>
 
@@ -42,6 +43,7 @@ Lab::Lab(const Scenario& scenario, const LabSettings& settings)
       edited_(scenario),
       sim_(std::make_unique<Simulation>(scenario)),
       history_(sim_->scenario().gyro.rate_hz, settings.history),
+      tuner_(settings.tuner),
       lessons_(io::builtin_lessons()) {
   edited_ = sim_->scenario();
   do_step();  // t = 0: the first sample, so every view has something to show
@@ -53,6 +55,35 @@ ChangeKind Lab::classify() const {
   const std::string want = io::scenario_to_string(edited_);
   if (want == io::scenario_to_string(running())) return ChangeKind::kNone;
   return want == io::scenario_to_string(live) ? ChangeKind::kLive : ChangeKind::kRestart;
+}
+
+bool Lab::apply_tuned(TuneKind kind, bool use_constant_model) {
+  char text[160];
+  if (kind == TuneKind::kQ) {
+    const std::optional<QTuneResult> q = tuner_.q_result();
+    if (!q || tuner_.state(kind) != TuneState::kDone) {
+      set_message("no tuned q to apply: run the Monte Carlo to its end first", true);
+      return false;
+    }
+    edited_.filter.q_uT2 = q->q_uT2;
+    if (use_constant_model) edited_.filter.process_model = ProcessModel::kConstant;
+    std::snprintf(text, sizeof text, "q = %.3g uT^2 from the Fig. 3 Monte Carlo", q->q_uT2);
+  } else {
+    const std::optional<RTuneResult> r = tuner_.r_result();
+    if (!r || tuner_.state(kind) != TuneState::kDone) {
+      set_message("no tuned R to apply: run the static record to its end first", true);
+      return false;
+    }
+    edited_.filter.r_uT = r->r_uT;
+    std::snprintf(text, sizeof text, "R sigma = %.3g uT from the three-sigma rule", r->r_uT);
+  }
+  if (!validate(edited_).empty()) {
+    edited_changed();  // names what does not validate
+    return false;
+  }
+  edited_changed();
+  set_message(std::string("applied ") + text, false);
+  return true;
 }
 
 ChangeKind Lab::edited_changed() {

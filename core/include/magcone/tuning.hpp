@@ -17,9 +17,11 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "magcone/conventions.hpp"
+#include "magcone/rng.hpp"
 #include "magcone/settings.hpp"
 
 namespace magcone {
@@ -60,6 +62,50 @@ struct QTuneResult {
   Vec3 mean_error_uT = Vec3::Zero();
   std::vector<double> per_trajectory_uT2;
   std::size_t steps = 0;
+};
+
+class QTuneRun {
+ public:
+  // Throws std::invalid_argument for a run shorter than one gyro step or no trajectories.
+  // max_recorded_errors > 0 keeps that many one-step errors e_i at most, every stride-th of
+  // the run (stride = ceil(total steps / max)), for a histogram in bounded memory.
+  QTuneRun(const QTuningSettings& settings, const GyroSettings& gyro, const EarthFieldSettings& field,
+           Propagation propagation, std::size_t max_recorded_errors = 0);
+  // Runs at most max_steps gyro steps (across trajectories); returns the steps taken.
+  std::size_t step(std::size_t max_steps);
+  bool done() const { return trajectory_ >= settings_.trajectories; }
+  std::size_t steps_done() const { return steps_done_; }
+  std::size_t steps_total() const { return static_cast<std::size_t>(steps_) * settings_.trajectories; }
+  int trajectories_done() const { return trajectory_; }
+  // Over the trajectories finished so far; throws std::logic_error before the first one.
+  QTuneResult result() const;
+  const std::vector<Vec3>& recorded_errors() const { return recorded_; }
+
+ private:
+  struct Law {
+    double a0, amp, w, ph;
+  };
+  void begin_trajectory();
+  Mat3 attitude_at(double t) const;
+
+  QTuningSettings settings_;
+  GyroSettings gyro_;
+  Propagation propagation_;
+  double dt_ = 0.0;
+  int steps_ = 0;
+  Vec3 T_nav_ = Vec3::Zero();
+  Rng rng_;
+  std::size_t stride_ = 0;
+  std::vector<Vec3> recorded_;
+  // The trajectory under way: its laws, gyro bias, attitude and truth at step i_.
+  int trajectory_ = 0, i_ = 0;
+  Law law_[3]{};
+  Vec3 bias_ = Vec3::Zero(), T_ = Vec3::Zero();
+  Mat3 C_ = Mat3::Identity();
+  double sum_sq_ = 0.0;
+  std::size_t steps_done_ = 0;
+  Vec3 error_sum_ = Vec3::Zero();
+  std::vector<double> per_trajectory_uT2_;
 };
 
 QTuneResult tune_q_monte_carlo(const QTuningSettings& settings, const GyroSettings& gyro,

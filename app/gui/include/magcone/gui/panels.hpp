@@ -17,6 +17,9 @@ void draw_plots(const lab::Lab& lab, UiState& ui);    // time plots from the his
 void draw_observability(const lab::Lab& lab, UiState& ui);
 void draw_inside_filter(lab::Lab& lab, UiState& ui);  // Phi, K, P heat map
 void draw_lesson(const lab::Lab& lab, UiState& ui);
+// Q by the Fig. 3 Monte Carlo and R by the three-sigma rule on the running scenario, their
+// histograms, Run / Cancel / Apply (the work itself runs in draw_app, a slice per frame).
+void draw_tuning(lab::Lab& lab, UiState& ui);
 // Guided lessons: the list with progress, or the open step (text, action, prediction,
 // verdict, Back / Restart step / Next). Opening a step selects it in the Lab.
 void draw_lessons(lab::Lab& lab, UiState& ui);

@@ -18,8 +18,8 @@ struct Camera {
   float distance = 4.2f;         // scene units (the Earth field arrow is 1.4 long)
 };
 
-enum class RightTab { kLesson, kObservability, kInsideFilter, kLessons };
-constexpr int kRightTabCount = 4;
+enum class RightTab { kLesson, kObservability, kInsideFilter, kLessons, kTuning };
+constexpr int kRightTabCount = 5;
 
 // Screen rectangle of a widget, recorded by label when a test asks for it.
 struct ItemRect {

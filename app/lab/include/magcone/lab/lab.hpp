@@ -23,6 +23,7 @@
 #include "magcone/lab/history.hpp"
 #include "magcone/lab/lesson_mode.hpp"
 #include "magcone/lab/recording_run.hpp"
+#include "magcone/lab/tuner.hpp"
 #include "magcone/lesson.hpp"
 #include "magcone/settings.hpp"
 #include "magcone/simulation.hpp"
@@ -38,6 +39,7 @@ struct LabSettings {
   std::size_t max_steps_per_advance = 20000;
   HistorySettings history;
   std::string data_dir;         // where a lesson's replay step finds its recording ("": none)
+  TunerSettings tuner;
 };
 
 // Where the student stands in a step's check: measuring (the span not covered yet, value so
@@ -159,6 +161,18 @@ class Lab {
   // True once after the progress changed (a step passed): the front end saves it then.
   bool take_progress_changed();
 
+  // --- Tuning (tuner.hpp) ----------------------------------------------------------------
+  // The runs work on the running scenario, a slice per tune_slice() (the app calls it once a
+  // frame, playing or paused). apply_tuned sets the edited scenario's filter.q_uT2 (or
+  // filter.r_uT) to the result and applies it as a slider edit does; use_constant_model
+  // also selects Q = q E, the only process model that uses q. Returns false (message()
+  // says why) without a finished result, or when the edit does not validate.
+  Tuner& tuner() { return tuner_; }
+  const Tuner& tuner() const { return tuner_; }
+  void start_tuning(TuneKind kind) { tuner_.start(kind, running()); }
+  std::size_t tune_slice() { return tuner_.slice(); }
+  bool apply_tuned(TuneKind kind, bool use_constant_model = false);
+
   const Simulation& sim() const { return *sim_; }
   const History& history() const { return history_; }
   const LabSettings& settings() const { return settings_; }
@@ -191,6 +205,8 @@ class Lab {
   std::string message_;
   bool message_is_error_ = false;
   unsigned run_id_ = 0;
+
+  Tuner tuner_;
 
   std::vector<Lesson> lessons_;
   const Lesson* lesson_ = nullptr;
