@@ -44,17 +44,20 @@ void q_section(lab::Lab& lab, UiState& ui) {
   const Scenario& s = lab.running();
   const QTuningSettings& q = s.tuning;
   const EarthFieldSettings field = resolve_earth_field(s.earth_field);
-  ImGui::TextWrapped(
+  ImGui::TextDisabled("%d trajectories x %.0f s, gyro noise %.3g deg/s", q.trajectories, q.duration_s, s.gyro.noise_deg_s);
+  char about[512];
+  std::snprintf(about, sizeof about,
       "%d random trajectories of %.0f s (Euler angles as sines, amplitudes up to %.0f / %.0f / %.0f deg, frequencies up "
       "to %.2f Hz) read by the scenario's gyro (%.0f Hz, noise %.3g deg/s), |T| = %.1f uT: T is predicted one gyro step "
       "and q is the mean square of the prediction errors (magcone-cli tune-q).",
       q.trajectories, q.duration_s, q.max_amplitude_deg[0], q.max_amplitude_deg[1], q.max_amplitude_deg[2],
       q.max_frequency_hz, s.gyro.rate_hz, s.gyro.noise_deg_s, field.magnitude_uT);
+  help_marker(about);
   run_controls(lab, ui, TuneKind::kQ, "Run Monte Carlo", "gyro steps");
   const lab::Tuner& t = lab.tuner();
   const std::optional<QTuneResult> r = t.q_result();
   if (r) {
-    ImGui::Text("q = %.3g uT^2 (spread %.2g, %zu of %d trajectories)", r->q_uT2, r->spread_uT2, r->per_trajectory_uT2.size(),
+    ImGui::TextWrapped("q = %.3g uT^2 (spread %.2g, %zu of %d trajectories)", r->q_uT2, r->spread_uT2, r->per_trajectory_uT2.size(),
                 q.trajectories);
     record_item(ui, "q result");
   } else if (t.state(TuneKind::kQ) != TuneState::kIdle) {
@@ -67,7 +70,7 @@ void q_section(lab::Lab& lab, UiState& ui) {
   spec.gauss_sigma = r ? std::sqrt(r->q_uT2) : 0.0;
   spec.gauss_colour = colour::kReading;
   spec.gauss_label = "N(0, q)";
-  draw_histogram(t.histogram(TuneKind::kQ), spec, ui, ImVec2(ImGui::GetContentRegionAvail().x, 150.0f * ui.scale()));
+  draw_histogram(t.histogram(TuneKind::kQ), spec, ui, ImVec2(ImGui::GetContentRegionAvail().x, 120.0f * ui.scale()));
 
   const bool constant = lab.edited().filter.process_model == ProcessModel::kConstant;
   const bool ready = t.state(TuneKind::kQ) == TuneState::kDone && !lab.replaying();
@@ -91,15 +94,18 @@ void q_section(lab::Lab& lab, UiState& ui) {
 
 void r_section(lab::Lab& lab, UiState& ui) {
   const Scenario& s = lab.running();
-  ImGui::TextWrapped(
+  ImGui::TextDisabled("static record of %.0f s, magnetometer noise %.3g uT", s.duration_s, s.magnetometer.noise_uT);
+  char about[512];
+  std::snprintf(about, sizeof about,
       "A static record of %.0f s from the scenario's magnetometer (%.0f Hz, noise %.3g uT), the motion replaced by rest: "
       "sigma per axis = max |m - mean| / 3, and R's sigma is the largest of the three (magcone-cli tune-r).",
       s.duration_s, s.magnetometer.rate_hz, s.magnetometer.noise_uT);
+  help_marker(about);
   run_controls(lab, ui, TuneKind::kR, "Record static stretch", "samples");
   const lab::Tuner& t = lab.tuner();
   const std::optional<RTuneResult> r = t.r_result();
   if (r) {
-    ImGui::Text("R sigma = %.3g uT (axes %.3g %.3g %.3g; sample std %.3g)", r->r_uT, r->sigma_three_sigma_uT.x(),
+    ImGui::TextWrapped("R sigma = %.3g uT (axes %.3g %.3g %.3g; sample std %.3g)", r->r_uT, r->sigma_three_sigma_uT.x(),
                 r->sigma_three_sigma_uT.y(), r->sigma_three_sigma_uT.z(), r->sample_std_uT.maxCoeff());
     record_item(ui, "r result");
   }
@@ -113,7 +119,7 @@ void r_section(lab::Lab& lab, UiState& ui) {
   if (r) spec.lines = {-3.0 * r->r_uT, 3.0 * r->r_uT};
   spec.line_colour = colour::kWarn;
   spec.line_label = "+-3 sigma";
-  draw_histogram(t.histogram(TuneKind::kR), spec, ui, ImVec2(ImGui::GetContentRegionAvail().x, 150.0f * ui.scale()));
+  draw_histogram(t.histogram(TuneKind::kR), spec, ui, ImVec2(ImGui::GetContentRegionAvail().x, 120.0f * ui.scale()));
   ImGui::BeginDisabled(t.state(TuneKind::kR) != TuneState::kDone || lab.replaying());
   if (ImGui::Button("Apply R")) lab.apply_tuned(TuneKind::kR);
   record_item(ui, "apply r");
@@ -123,9 +129,7 @@ void r_section(lab::Lab& lab, UiState& ui) {
 }  // namespace
 
 void draw_tuning(lab::Lab& lab, UiState& ui) {
-  ImGui::TextWrapped("The paper's tuning of Q and R, on the scenario \"%s\". The work runs a slice per frame: the lab "
-                     "stays live meanwhile.",
-                     lab.running().name.c_str());
+  ImGui::TextWrapped("The paper's Q and R for \"%s\" (a slice per frame: the lab stays live).", lab.running().name.c_str());
   if (lab.replaying())
     wrapped_coloured(colour::kRestart,
                      "A recording is loaded: the runs use the simulation's scenario, and Apply is off (the replay's "
