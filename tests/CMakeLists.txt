@@ -44,7 +44,7 @@ if(EMSCRIPTEN)
 
   # The page in headless chromium (web/tests/browser_test.mjs), screenshots in artifacts/.
   set(MAGCONE_NPM_DIR "${PROJECT_SOURCE_DIR}/build/_deps/npm/node_modules" CACHE PATH "npm packages (scripts/deps)")
-  foreach(t load resize slider link bad_link files recording no_webgl lesson)
+  foreach(t load resize slider link bad_link files recording no_webgl lesson lang)
     add_test(NAME web.${t}
              COMMAND node ${PROJECT_SOURCE_DIR}/web/tests/browser_test.mjs ${CMAKE_BINARY_DIR}/web
                      ${CMAKE_BINARY_DIR}/artifacts ${t})

@@ -161,6 +161,14 @@ TEST(LessonLink, HashParsing) {
   EXPECT_FALSE(lab::parse_lesson_hash("#lesson=x&step=2a")->error.empty());
   EXPECT_FALSE(lab::parse_lesson_hash("#lesson=<script>")->error.empty());
   EXPECT_EQ(lab::lesson_hash("rest-rank-3", 2), "lesson=rest-rank-3&step=2");
+  EXPECT_EQ(lab::lesson_hash("rest-rank-3", 2, magcone::Language::kUk), "lesson=rest-rank-3&step=2&lang=uk");
+  EXPECT_EQ(lab::parse_hash_language("#lesson=rest-rank-3&step=2&lang=uk"), magcone::Language::kUk);
+  EXPECT_EQ(lab::parse_hash_language("#lang=en"), magcone::Language::kEn);
+  EXPECT_EQ(lab::parse_hash_language("lang=uk&lesson=field-aid"), magcone::Language::kUk);
+  EXPECT_FALSE(lab::parse_hash_language("#lesson=field-aid&step=1").has_value());
+  EXPECT_FALSE(lab::parse_hash_language("#lang=de").has_value()) << "not a language of the lessons";
+  EXPECT_FALSE(lab::parse_hash_language("#z=AbCdlang=uk").has_value());
+  EXPECT_EQ(lab::parse_lesson_hash("#lesson=field-aid&step=2&lang=uk")->step, 2u) << "lang= leaves the step alone";
   const auto back = lab::parse_lesson_hash(lab::lesson_hash("level-turn", 3));
   EXPECT_EQ(back->lesson, "level-turn");
   EXPECT_EQ(back->step, 3u);

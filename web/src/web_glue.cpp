@@ -68,6 +68,12 @@ bool load_from_page(const std::string& json, const std::string& source) {
 // Opens the scenario a link carries (the URL hash), or shows why it cannot; true when one
 // was loaded. A hash with no link in it does nothing.
 bool open_link(const std::string& hash) {
+  // "lang=uk" (alone or in a lesson link) switches the lesson texts.
+  const std::optional<Language> language = lab::parse_hash_language(hash);
+  if (language) {
+    g.ui->lesson_language = *language;  // the Lessons tab's choice, which it hands the Lab
+    g.lab->set_lesson_language(*language);
+  }
   // A lesson link (#lesson=NAME&step=K) opens that step in the Lessons tab.
   if (const auto lesson = lab::parse_lesson_hash(hash)) {
     if (!lesson->error.empty()) {
@@ -86,6 +92,7 @@ bool open_link(const std::string& hash) {
     g.ui->notice_is_error = false;
     return true;
   }
+  if (language && (hash == "#lang=uk" || hash == "#lang=en" || hash == "lang=uk" || hash == "lang=en")) return false;
   const io::LinkContent link = io::decode_link(hash);
   if (!link.error.empty()) {
     show_error(link.error);
@@ -112,6 +119,14 @@ void attach(lab::Lab& lab, gui::UiState& ui, platform::Platform& plat) {
     return v ? Module.magconeNewString(v) : 0;
   }));
   if (!stored.empty()) lab.set_progress(lab::progress_from_json(stored));
+  // The lesson texts in the browser's language when it is Ukrainian (a link's lang= wins).
+  const std::string browser_language = take_js_string(EM_ASM_INT({
+    return Module.magconeNewString(String(navigator.language || ""));
+  }));
+  if (browser_language.rfind("uk", 0) == 0) {
+    ui.lesson_language = Language::kUk;
+    lab.set_lesson_language(Language::kUk);
+  }
   open_link(take_js_string(EM_ASM_INT({ return Module.magconeNewString(location.hash); })));
   // A link that did not load stays in the address bar until the scenario changes.
   g.hash_json = lab.scenario_json();
@@ -146,7 +161,7 @@ void after_frame() {
   }
   // While a lesson is open the hash is its link (Copy link gives the step, not the scenario).
   if (g.lab->lesson_active()) {
-    const std::string hash = lab::lesson_hash(g.lab->lesson()->name, g.lab->lesson_step() + 1);
+    const std::string hash = lab::lesson_hash(g.lab->lesson()->name, g.lab->lesson_step() + 1, g.lab->lesson_language());
     if (hash != g.hash_lesson || r.copy_link) {
       g.hash_lesson = hash;
       EM_ASM({ Module.magconeSetLessonHash(UTF8ToString($0), $1); }, hash.c_str(), r.copy_link ? 1 : 0);
@@ -264,11 +279,13 @@ EMSCRIPTEN_KEEPALIVE const char* magcone_state_json() {
     if (v.ready)
       verdict.update({{"passed", v.result.passed}, {"skipped", v.result.skipped}, {"value", v.result.value},
                       {"unit", v.result.unit}, {"note", v.result.note}});
-    j["lesson"] = {{"name", l->name}, {"step", lab.lesson_step() + 1}, {"steps", l->steps.size()},
+    j["lesson"] = {{"name", l->name}, {"title", l->title.in(lab.lesson_language())},
+                   {"step", lab.lesson_step() + 1}, {"steps", l->steps.size()},
                    {"answer", lab.answer()}, {"answer_locked", lab.answer_locked()}, {"action_done", lab.action_done()},
                    {"highlight", g.ui->highlight}, {"verdict", verdict}};
   }
   j["lessons_tab"] = g.ui->right_tab == magcone::gui::RightTab::kLessons;
+  j["lesson_language"] = lab.lesson_language() == magcone::Language::kUk ? "uk" : "en";
   j["progress"] = json::parse(magcone::lab::progress_to_json(lab.progress()))["passed"];
   json items = json::object();
   for (const auto& [label, r] : g.rects) items[label] = {r.x0, r.y0, r.x1, r.y1};

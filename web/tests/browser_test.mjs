@@ -4,7 +4,7 @@
 // web/src/web_glue.cpp) and on the pixels of the canvas.
 //
 // usage: node browser_test.mjs WEB_DIR ARTIFACT_DIR TEST
-//   TEST: load | resize | slider | link | bad_link | files | recording | no_webgl | all
+//   TEST: load | resize | slider | link | bad_link | files | recording | no_webgl | lesson | lang | all
 // The recording test needs the shared recordings (MAGCONE_DATA, default ../shared/data beside
 // the repository) and exits 77 (skipped) without them.
 // NODE_PATH must hold playwright-core (scripts/deps installs it into build/_deps/npm).
@@ -370,6 +370,35 @@ const tests = {
     check(back.preset === DEFAULT_PRESET || back.scenario_name === DEFAULT_PRESET, "the simulation is back");
     check(errors.length === 0, "no console errors: " + errors.join(" | "));
     console.log(`recording: BROAD 33 replayed (${s.recording.gyro_samples} gyro samples); notes.csv refused: "${banner}"`);
+  },
+
+  // The lesson texts in Ukrainian: from a link's lang=uk (kept in the address), and by
+  // default in a browser whose language is Ukrainian; the titles the tab shows are Cyrillic.
+  async lang(browser, url) {
+    const { page, errors } = await open(browser, url, { hash: "#lesson=rest-rank-3&step=1&lang=uk" });
+    await firstFrame(page);
+    let s = await until(page, (x) => x.lesson && x.lesson.name === "rest-rank-3", "the lesson step");
+    check(s.lesson_language === "uk", `the lesson texts are Ukrainian (${s.lesson_language})`);
+    check(/[\u0400-\u04FF]/.test(s.lesson.title), `the tab's title is Cyrillic: "${s.lesson.title}"`);
+    await sleep(300);
+    const hash = await page.evaluate(() => location.hash);
+    check(hash === "#lesson=rest-rank-3&step=1&lang=uk", `the address keeps the language: ${hash}`);
+    await page.locator("#canvas").screenshot({ path: path.join(artifactDir, "magcone-web-lesson-uk.png") });
+    const context = await browser.newContext({ viewport: { width: 1280, height: 720 }, locale: "uk-UA" });
+    openContexts.push(context);
+    const uk = await context.newPage();
+    await uk.goto(url + "#lesson=level-turn&step=1");
+    await firstFrame(uk);
+    s = await until(uk, (x) => x.lesson && x.lesson.name === "level-turn", "the lesson step in a Ukrainian browser");
+    check(s.lesson_language === "uk" && /[\u0400-\u04FF]/.test(s.lesson.title),
+          `a Ukrainian browser gets the Ukrainian texts: ${s.lesson_language}, "${s.lesson.title}"`);
+    const ukTitle = s.lesson.title;
+    const en = await open(browser, url, { hash: "#lesson=level-turn&step=1" });
+    await firstFrame(en.page);
+    s = await until(en.page, (x) => x.lesson && x.lesson.name === "level-turn", "the lesson step in English");
+    check(s.lesson_language === "en" && !/[\u0400-\u04FF]/.test(s.lesson.title), `otherwise English: "${s.lesson.title}"`);
+    check(errors.length === 0 && en.errors.length === 0, "no console errors: " + errors.concat(en.errors).join(" | "));
+    console.log(`lang: #lang=uk and a uk-UA browser show "${ukTitle}" (English: "${s.lesson.title}"); the address keeps lang=uk`);
   },
 
   // A lesson link opens the step in the Lessons tab, paused; the prediction is answered by a

@@ -119,8 +119,21 @@ std::optional<LessonLink> parse_lesson_hash(std::string_view hash) {
   return link;
 }
 
-std::string lesson_hash(const std::string& lesson, std::size_t step_from_1) {
-  return "lesson=" + lesson + "&step=" + std::to_string(step_from_1);
+std::string lesson_hash(const std::string& lesson, std::size_t step_from_1, Language language) {
+  return "lesson=" + lesson + "&step=" + std::to_string(step_from_1) + (language == Language::kUk ? "&lang=uk" : "");
+}
+
+std::optional<Language> parse_hash_language(std::string_view hash) {
+  if (!hash.empty() && hash.front() == '#') hash.remove_prefix(1);
+  std::optional<Language> found;
+  while (!hash.empty()) {
+    const std::size_t amp = hash.find('&');
+    const std::string_view part = hash.substr(0, amp);
+    hash = amp == std::string_view::npos ? std::string_view{} : hash.substr(amp + 1);
+    if (part == "lang=uk") found = Language::kUk;
+    else if (part == "lang=en") found = Language::kEn;
+  }
+  return found;
 }
 
 }  // namespace magcone::lab

@@ -10,6 +10,8 @@
 #include <string>
 #include <string_view>
 
+#include "magcone/lesson.hpp"
+
 namespace magcone::lab {
 
 struct LessonProgress {
@@ -39,6 +41,10 @@ struct LessonLink {
   std::string error;
 };
 std::optional<LessonLink> parse_lesson_hash(std::string_view hash);
-std::string lesson_hash(const std::string& lesson, std::size_t step_from_1);  // without '#'
+// "lesson=NAME&step=K", with "&lang=uk" when the texts are Ukrainian (without '#').
+std::string lesson_hash(const std::string& lesson, std::size_t step_from_1, Language language = Language::kEn);
+// The language a link asks for ("lang=en" or "lang=uk" among its parameters, alone or
+// beside a lesson); nullopt when it names none or another.
+std::optional<Language> parse_hash_language(std::string_view hash);
 
 }  // namespace magcone::lab
