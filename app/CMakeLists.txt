@@ -14,15 +14,8 @@ if(MAGCONE_BUILD_CLI)
 endif()
 
 # The app-state layer (no GL, no ImGui): Lab, History, the embedded presets.
-set(MAGCONE_PRESETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/presets.cpp)
-file(GLOB MAGCONE_PRESET_FILES CONFIGURE_DEPENDS ${MAGCONE_ASSETS_DIR}/scenarios/*.json)
-add_custom_command(
-  OUTPUT ${MAGCONE_PRESETS_CPP}
-  COMMAND ${CMAKE_COMMAND} -DOUT=${MAGCONE_PRESETS_CPP} "-DORDER=${MAGCONE_PRESET_ORDER}"
-          -DDIR=${MAGCONE_ASSETS_DIR}/scenarios -P ${CMAKE_CURRENT_SOURCE_DIR}/lab/cmake/embed_presets.cmake
-  DEPENDS ${MAGCONE_PRESET_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/lab/cmake/embed_presets.cmake
-  COMMENT "Embedding the preset scenarios"
-  VERBATIM)
+magcone_embed_json(MAGCONE_PRESETS_CPP preset ${MAGCONE_ASSETS_DIR}/scenarios MAGCONE_PRESET_ORDER magcone/lab/presets.hpp
+                   magcone::lab EmbeddedPreset embedded_presets)
 add_library(magcone_lab lab/src/lab.cpp lab/src/history.cpp lab/src/chi_square.cpp lab/src/filter_model.cpp lab/src/recording_run.cpp lab/src/lesson_mode.cpp lab/src/tuner.cpp ${MAGCONE_PRESETS_CPP})
 target_include_directories(magcone_lab PUBLIC lab/include)
 target_link_libraries(magcone_lab PUBLIC magcone_io)

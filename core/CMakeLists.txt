@@ -23,14 +23,7 @@ add_library(magcone_io io/src/scenario_io.cpp io/src/csv.cpp io/src/recording_io
             io/src/text.cpp io/src/wmm_query.cpp io/src/link.cpp io/src/lesson_io.cpp)
 target_include_directories(magcone_io PUBLIC io/include)
 # The lessons (assets/lessons), built in like the lab's presets: no file system needed.
-set(MAGCONE_LESSONS_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/lessons.cpp)
-file(GLOB MAGCONE_LESSON_FILES CONFIGURE_DEPENDS ${MAGCONE_ASSETS_DIR}/lessons/*.json)
-add_custom_command(
-  OUTPUT ${MAGCONE_LESSONS_CPP}
-  COMMAND ${CMAKE_COMMAND} -DOUT=${MAGCONE_LESSONS_CPP} "-DORDER=${MAGCONE_LESSON_ORDER}"
-          -DDIR=${MAGCONE_ASSETS_DIR}/lessons -P ${CMAKE_CURRENT_SOURCE_DIR}/io/cmake/embed_lessons.cmake
-  DEPENDS ${MAGCONE_LESSON_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/io/cmake/embed_lessons.cmake
-  COMMENT "Embedding the lessons"
-  VERBATIM)
+magcone_embed_json(MAGCONE_LESSONS_CPP lesson ${MAGCONE_ASSETS_DIR}/lessons MAGCONE_LESSON_ORDER magcone/io/lesson_io.hpp
+                   magcone::io EmbeddedLesson embedded_lessons)
 target_sources(magcone_io PRIVATE ${MAGCONE_LESSONS_CPP})
 target_link_libraries(magcone_io PUBLIC magcone_core nlohmann_json::nlohmann_json)

@@ -58,18 +58,19 @@ class Handler(http.server.BaseHTTPRequestHandler):
             return None
         return full
 
-    def body(self, full, compress):
+    @classmethod
+    def body(cls, full, compress):
         st = os.stat(full)
         key = (full, st.st_mtime_ns, st.st_size, compress)
-        with self.lock:
-            if key in self.cache:
-                return self.cache[key]
+        with cls.lock:
+            if key in cls.cache:
+                return cls.cache[key]
         with open(full, "rb") as f:
             data = f.read()
         if compress:
             data = gzip.compress(data, compresslevel=9, mtime=0)
-        with self.lock:
-            self.cache[key] = data
+        with cls.lock:
+            cls.cache[key] = data
         return data
 
     def send(self, head_only):
@@ -117,7 +118,7 @@ def make_server(root, bind, port, quiet):
     for f in sorted(os.listdir(root)):
         full = os.path.realpath(os.path.join(root, f))
         if os.path.isfile(full) and os.path.splitext(f)[1] in COMPRESS:
-            handler.body(handler, full, True)
+            handler.body(full, True)
     server = Server((bind, port), handler)
     server.quiet = quiet
     return server

@@ -88,19 +88,29 @@ std::string default_progress_path() {
   return "";
 }
 
-std::optional<LessonLink> parse_lesson_hash(std::string_view hash) {
+namespace {
+
+// Calls f(key, value) for every "key=value" of a hash "#a=1&b=2" (the '#' optional).
+template <class F>
+void for_each_hash_parameter(std::string_view hash, F f) {
   if (!hash.empty() && hash.front() == '#') hash.remove_prefix(1);
-  std::optional<std::string> lesson, step;
   while (!hash.empty()) {
     const std::size_t amp = hash.find('&');
     const std::string_view part = hash.substr(0, amp);
     hash = amp == std::string_view::npos ? std::string_view{} : hash.substr(amp + 1);
     const std::size_t eq = part.find('=');
-    if (eq == std::string_view::npos) continue;
-    const std::string_view key = part.substr(0, eq), value = part.substr(eq + 1);
+    if (eq != std::string_view::npos) f(part.substr(0, eq), part.substr(eq + 1));
+  }
+}
+
+}  // namespace
+
+std::optional<LessonLink> parse_lesson_hash(std::string_view hash) {
+  std::optional<std::string> lesson, step;
+  for_each_hash_parameter(hash, [&](std::string_view key, std::string_view value) {
     if (key == "lesson") lesson = std::string(value);
     else if (key == "step") step = std::string(value);
-  }
+  });
   if (!lesson) return std::nullopt;
   LessonLink link;
   link.lesson = *lesson;
@@ -124,15 +134,11 @@ std::string lesson_hash(const std::string& lesson, std::size_t step_from_1, Lang
 }
 
 std::optional<Language> parse_hash_language(std::string_view hash) {
-  if (!hash.empty() && hash.front() == '#') hash.remove_prefix(1);
   std::optional<Language> found;
-  while (!hash.empty()) {
-    const std::size_t amp = hash.find('&');
-    const std::string_view part = hash.substr(0, amp);
-    hash = amp == std::string_view::npos ? std::string_view{} : hash.substr(amp + 1);
-    if (part == "lang=uk") found = Language::kUk;
-    else if (part == "lang=en") found = Language::kEn;
-  }
+  for_each_hash_parameter(hash, [&](std::string_view key, std::string_view value) {
+    if (key == "lang" && value == "uk") found = Language::kUk;
+    else if (key == "lang" && value == "en") found = Language::kEn;
+  });
   return found;
 }
 
