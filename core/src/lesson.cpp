@@ -50,7 +50,8 @@ std::vector<std::string> check_stats(CheckKind kind) {
     case CheckKind::kConsistency: return {"nees_mean", "nis_mean", "outside_3sigma_share", "fused_filter_share"};
     case CheckKind::kTuneQ: return {"ratio_to_white_noise"};
     case CheckKind::kTuneR: return {"r_over_noise"};
-    case CheckKind::kReplay: return {"heading_rmse_deg", "broad_heading_rmse_deg", "heading_rmse_filter_deg"};
+    case CheckKind::kReplay:
+      return {"heading_rmse_deg", "broad_heading_rmse_deg", "heading_rmse_filter_deg", "broad_inclination_rmse_deg"};
   }
   return {};
 }
@@ -221,10 +222,12 @@ double measure_simulated(const LessonCheck& check, const Scenario& scenario, std
 
 double replay_value(const LessonCheck& check, const ReplaySummary& s, std::string& note) {
   const std::string st = check.stat.empty() ? check_stats(CheckKind::kReplay).front() : check.stat;
-  const double own = st == "heading_rmse_deg"          ? s.heading_rmse_deg
-                     : st == "heading_rmse_filter_deg" ? s.heading_rmse_filter_deg
-                                                       : s.broad_heading_rmse_deg;
-  if (st == "broad_heading_rmse_deg" && !s.broad_note.empty()) note = s.broad_note;
+  const bool broad = st == "broad_heading_rmse_deg" || st == "broad_inclination_rmse_deg";
+  const double own = st == "heading_rmse_deg"             ? s.heading_rmse_deg
+                     : st == "heading_rmse_filter_deg"    ? s.heading_rmse_filter_deg
+                     : st == "broad_inclination_rmse_deg" ? s.broad_inclination_rmse_deg
+                                                          : s.broad_heading_rmse_deg;
+  if (broad && !s.broad_note.empty()) note = s.broad_note;  // NaN (no movement column) or what was scored
   if (check.relative_to.empty()) return own;
   for (const BaselineResult& b : s.baselines) {
     if (b.name != check.relative_to) continue;
@@ -232,7 +235,9 @@ double replay_value(const LessonCheck& check, const ReplaySummary& s, std::strin
       note = "baseline " + b.name + " not available: " + b.note;
       return kNaN;
     }
-    const double theirs = st == "broad_heading_rmse_deg" ? b.broad_heading_rmse_deg : b.heading_rmse_deg;
+    const double theirs = st == "broad_heading_rmse_deg"       ? b.broad_heading_rmse_deg
+                          : st == "broad_inclination_rmse_deg" ? b.broad_inclination_rmse_deg
+                                                               : b.heading_rmse_deg;
     return theirs > 0.0 ? own / theirs : kNaN;
   }
   note = "no baseline named " + check.relative_to;

@@ -4,8 +4,10 @@
 // was with a message naming the file; closing the replay returns to the simulation.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -13,6 +15,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "magcone/io/lesson_io.hpp"
 #include "magcone/lab/filter_model.hpp"
 #include "magcone/lab/lab.hpp"
 #include "magcone/lab/presets.hpp"
@@ -203,6 +206,32 @@ TEST(LabRecording, FormatGuessFollowsPathAndHeader) {
   EXPECT_EQ(lab::guess_recording_format((d / "b.csv").string()), "broad");
   EXPECT_EQ(lab::guess_recording_format((d / "g.csv").string()), "generic");
   EXPECT_EQ(lab::guess_recording_format((d / "none.csv").string()), "");
+}
+
+// A lesson step that compares two replays (beyond-the-paper, step 2: the magnetometer's
+// lag on BROAD trial 30): the lab's verdict, once the replay has run to its end, is the
+// headless check's value, and it passes.
+TEST(LabRecording, ALessonsReplayComparisonGivesTheHeadlessVerdict) {
+  magcone::lab::LabSettings settings;
+  settings.data_dir = MAGCONE_DEFAULT_DATA_DIR;
+  if (const char* env = std::getenv("MAGCONE_DATA")) settings.data_dir = env;
+  if (!fs::exists(fs::path(settings.data_dir) / "broad/30_disturbed_stationary_magnet_C.csv"))
+    GTEST_SKIP() << "BROAD trial 30 is not in " << settings.data_dir;
+  Lab lab(settings);
+  ASSERT_TRUE(lab.open_lesson("beyond-the-paper", 1));
+  EXPECT_FALSE(lab.step_verdict().ready);
+  lab.run_until(1e9);
+  const magcone::lab::StepVerdict v = lab.step_verdict();
+  ASSERT_TRUE(v.ready);
+  EXPECT_TRUE(v.result.passed) << v.result.value << " " << v.result.note;
+
+  const std::vector<Lesson> lessons = io::builtin_lessons();
+  const auto it = std::find_if(lessons.begin(), lessons.end(), [](const Lesson& l) { return l.name == "beyond-the-paper"; });
+  ASSERT_NE(it, lessons.end());
+  io::LessonContext ctx;
+  ctx.data_dir = settings.data_dir;
+  const CheckResult headless = io::check_step(*it, 1, ctx, "lessons/beyond-the-paper.json");
+  EXPECT_NEAR(v.result.value, headless.value, 1e-9);
 }
 
 }  // namespace

@@ -1,13 +1,16 @@
 // The method on real recordings nobody here made (../shared/data, or $MAGCONE_DATA), with
 // the targets of the recordings issue. Each test skips, saying why, when its files are
 // absent; the data are read in place, never copied into the project.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
 #include <gtest/gtest.h>
 
+#include "magcone/io/lesson_io.hpp"
 #include "magcone/io/recording_io.hpp"
+#include "magcone/io/replay_io.hpp"
 #include "magcone/replay.hpp"
 #include "../unit/replay_support.hpp"
 
@@ -370,6 +373,43 @@ TEST(RealData, XioRecordingReplays) {
   EXPECT_TRUE(s.gyro_bias.found);
   EXPECT_NE(s.dominant_case, ObservabilityCase::kChangingAxis);  // motion mostly about the vertical
   EXPECT_TRUE(s.hard_iron_est_uT.allFinite());
+}
+
+// A lesson step that compares a replay with the same replay with one addition off
+// (check.compare on a replay): the value is the ratio of the two runs' BROAD figures, each
+// run as the CLI would, and the lag's step of beyond-the-paper holds on trial 30.
+TEST(RealData, ReplayCheckComparesWithTheAdditionSwitchedOff) {
+  LOAD_OR_SKIP(rec, "broad/30_disturbed_stationary_magnet_C.csv", kBroad);
+  ReplaySettings s = broad_settings(-1e9, 1e9, 0.0);
+  LessonCheck check;
+  check.kind = CheckKind::kReplay;
+  check.stat = "broad_heading_rmse_deg";
+  check.compare_set = {"magnetometer_delay.estimate=false"};
+  check.max = 0.4;
+  const ReplaySummary with = replay(rec, s);
+  ReplaySettings off = s;
+  off.magnetometer_delay.estimate = false;
+  const ReplaySummary without = replay(rec, off);
+  std::string note;
+  const double v = io::replay_check_value(check, with, rec, s, note);
+  EXPECT_NEAR(v, with.broad_heading_rmse_deg / without.broad_heading_rmse_deg, 1e-12);
+  EXPECT_LT(v, 0.4) << "the lag is the largest single gain on this trial";
+  check.compare_as = "difference";
+  EXPECT_NEAR(io::replay_check_value(check, with, rec, s, note), with.broad_heading_rmse_deg - without.broad_heading_rmse_deg,
+              1e-12);
+  check.compare_set = {"magnetometer_delay.bogus=1"};
+  EXPECT_THROW(io::replay_check_value(check, with, rec, s, note), io::SettingsError);
+
+  io::LessonContext ctx;
+  ctx.data_dir = data_dir();
+  const std::vector<Lesson> lessons = io::builtin_lessons();
+  const auto it = std::find_if(lessons.begin(), lessons.end(), [](const Lesson& l) { return l.name == "beyond-the-paper"; });
+  ASSERT_NE(it, lessons.end());
+  for (std::size_t i = 0; i < it->steps.size(); ++i) {
+    const CheckResult r = io::check_step(*it, i, ctx, "lessons/beyond-the-paper.json");
+    if (r.skipped) continue;
+    EXPECT_TRUE(r.passed) << "step " << i + 1 << ": " << r.value << " " << r.unit << " " << r.note;
+  }
 }
 
 }  // namespace

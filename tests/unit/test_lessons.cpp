@@ -170,6 +170,12 @@ TEST(Lessons, MalformedLessonsNameTheKeyPath) {
       {[](Json& j) { j["steps"][0]["check"]["kind"] = "replay"; j["steps"][0]["check"].erase("from_s"); j["steps"][0]["check"]["stat"] = "heading_rmse_deg"; },
        "steps[0].check.kind: kind replay needs setup.replay"},
       {[](Json& j) { j["steps"][1]["setup"]["set"] = Json::array({"seed=2"}); }, "steps[1].setup.set: a kept run takes no overrides"},
+      {[](Json& j) {
+         j["steps"][0]["setup"] = Json{{"replay", {{"file", "broad/x.csv"}, {"missing", {{"en", "get it"}, {"uk", "візьміть"}}}}}};
+         j["steps"][0]["check"] = Json{{"kind", "replay"}, {"relative_to", "vqf"},
+                                       {"compare", {{"set", {"filter.gate.enabled=false"}}}}, {"max", 1}};
+       },
+       "steps[0].check.compare: a replay check divides by a baseline (relative_to) or by a second run (compare), not both"},
       {[](Json& j) { j["steps"][1]["action"] = Json{{"kind", "toggle"}, {"key", "filter.gate.enabled"}, {"value", true}}; },
        "steps[1].action: a kept run takes no slider or toggle"},
       {[](Json& j) { j["name"] = "Foo Bar"; }, "lessons/foo.json: name: must be lower-case letters"},

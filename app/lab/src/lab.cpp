@@ -568,7 +568,11 @@ void Lab::update_verdict() {
   std::string note;
   double v = std::numeric_limits<double>::quiet_NaN();
   if (recording_) {
-    v = replay_value(c, recording_->summary(), note);
+    try {
+      v = io::replay_check_value(c, recording_->summary(), recording_->recording(), replay_settings_, note);
+    } catch (const std::exception& e) {
+      note = e.what();
+    }
   } else if (c.kind == CheckKind::kTuneQ) {
     v = tune_q_value(running());
   } else {

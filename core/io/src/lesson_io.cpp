@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <set>
 
 #include "magcone/io/recording_io.hpp"
@@ -227,7 +228,7 @@ LessonCheck read_check(const Node& n) {
     case CheckKind::kConsistency: uses = {"from_s", "to_s", "compare"}; break;
     case CheckKind::kTuneQ: uses = {"compare"}; break;
     case CheckKind::kTuneR: uses = {"from_s", "to_s", "compare"}; break;
-    case CheckKind::kReplay: uses = {"relative_to"}; break;
+    case CheckKind::kReplay: uses = {"relative_to", "compare"}; break;
   }
   for (const char* k : {"from_s", "to_s", "at_s", "aided", "reach", "heading", "axis", "reading", "relative_to", "compare"})
     if (n.has(k) && !uses.count(k)) n.at(k).fail("not used by check kind " + kind);
@@ -254,6 +255,7 @@ LessonCheck read_check(const Node& n) {
     c.compare_set = read_assignments(cmp.at("set"));
     if (c.compare_set.empty()) cmp.at("set").fail("must hold at least one KEY=VALUE");
     if (cmp.has("as")) c.compare_as = cmp.at("as").word({"ratio", "difference"});
+    if (!c.relative_to.empty()) cmp.fail("a replay check divides by a baseline (relative_to) or by a second run (compare), not both");
   }
   if (n.has("min")) c.min = n.at("min").number();
   if (n.has("max")) c.max = n.at("max").number();
@@ -437,13 +439,32 @@ CheckResult check_replay(const LessonStep& s, const LessonContext& ctx, const st
   Replay replay(rec, settings);
   replay.run();
   std::string note;
-  const double v = replay_value(s.check, replay.summary(), note);
+  double v = std::numeric_limits<double>::quiet_NaN();
+  try {
+    v = replay_check_value(s.check, replay.summary(), rec, settings, note);
+  } catch (const SettingsError& e) {
+    throw SettingsError(at + "check.compare.set: " + e.what());
+  }
   CheckResult result = judge(s.check, v, check_unit(s.check));
   result.note = note;
   return result;
 }
 
 }  // namespace
+
+double replay_check_value(const LessonCheck& check, const ReplaySummary& summary, const Recording& recording,
+                          const ReplaySettings& settings, std::string& note) {
+  double v = replay_value(check, summary, note);
+  if (check.compare_set.empty() || std::isnan(v)) return v;
+  ReplaySettings other = settings;
+  for (const std::string& a : check.compare_set) other = apply_override(other, a);
+  Replay second(recording, other);
+  second.run();
+  std::string other_note;
+  const double w = replay_value(check, second.summary(), other_note);
+  if (other_note != note) note = joined(note, other_note.empty() ? "" : "compared run: " + other_note);
+  return check.compare_as == "ratio" ? v / w : v - w;
+}
 
 CheckResult check_step(const Lesson& lesson, std::size_t step, const LessonContext& ctx, const std::string& source,
                        Language language) {
@@ -503,7 +524,7 @@ const std::vector<LessonSchemaRow>& lesson_schema_rows() {
                                          "consistency: nees_mean, nis_mean, outside_3sigma_share, fused_filter_share; tune_q: "
                                          "ratio_to_white_noise (Fig. 3 q over (2/3) B^2 (sigma_w dt)^2); tune_r: r_over_noise (three-sigma "
                                          "r over magnetometer.noise_uT); replay: heading_rmse_deg, broad_heading_rmse_deg, "
-                                         "heading_rmse_filter_deg. Default: the first"},
+                                         "heading_rmse_filter_deg, broad_inclination_rmse_deg. Default: the first"},
       {"steps[].check.from_s, .to_s", "s", "the span the statistic is taken over (default the whole run)"},
       {"steps[].check.at_s", "s", "cone: the reading at the first sample at or after this time"},
       {"steps[].check.aided", "bool", "rank: the rank with the |T| = B aid"},

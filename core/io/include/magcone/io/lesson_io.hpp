@@ -14,6 +14,7 @@
 
 #include "magcone/io/json_settings.hpp"
 #include "magcone/lesson.hpp"
+#include "magcone/replay.hpp"
 
 namespace magcone::io {
 
@@ -41,6 +42,13 @@ struct LessonContext {
 // The scenario step `step` runs (not for replay steps): SettingsError with the lesson's
 // source and the key path of whatever does not apply ("steps[1].setup.set[0]: ...").
 Scenario step_scenario(const Lesson& lesson, std::size_t step, const PresetResolver& preset, const std::string& source);
+
+// A replay step's metric from the finished replay's summary (replay_value), divided by (or
+// minus) the same metric on a second replay of `recording` with settings and then
+// check.compare_set applied, when the check compares: what switching one addition off does.
+// NaN with note when the metric is not there; SettingsError for an override that does not apply.
+double replay_check_value(const LessonCheck& check, const ReplaySummary& summary, const Recording& recording,
+                          const ReplaySettings& settings, std::string& note);
 
 // Runs the step headless and measures its check.
 CheckResult check_step(const Lesson& lesson, std::size_t step, const LessonContext& context, const std::string& source,
