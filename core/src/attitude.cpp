@@ -70,12 +70,47 @@ double heading_sigma(const Vec3& T, const Tilt& t, const Mat3& cov, const Vec3& 
   return heading_sigmas(T, t, cov, G, G_cov).total_rad;
 }
 
+Mat3 C_level_from(const Tilt& t) {
+  Mat3 C;
+  C << t.cos_pitch, t.sin_pitch * t.sin_roll, t.sin_pitch * t.cos_roll,
+       0.0, t.cos_roll, -t.sin_roll,
+       -t.sin_pitch, t.cos_pitch * t.sin_roll, t.cos_pitch * t.cos_roll;
+  return C;
+}
+
+void report_tilt(AttitudeEstimate& a, const Vec3& down_body) {
+  const double n = down_body.norm();
+  if (!(n > 0.0)) return;
+  const Mat3 C_level = C_level_from(a.tilt);
+  const Vec3 v = C_level * (down_body / n);
+  // k = v x e_z = (v_y, -v_x, 0); for v near -e_z (upside down against G) no least rotation
+  // is defined: keep the levelling tilt.
+  const double c = 1.0 + v.z();
+  if (!(c > 1e-9)) return;
+  // E + [k]x + [k]x^2 / c written out ([k]x^2's last diagonal entry is -(1 - v_z^2), so
+  // that of R0 is v_z).
+  const double x = v.x(), y = v.y(), xy = -x * y / c;
+  Mat3 R0;
+  R0 << 1.0 - x * x / c, xy, -x,
+        xy, 1.0 - y * y / c, -y,
+        x, y, v.z();
+  a.C_tilt_out = R0 * C_level;
+  a.tilt_reported_apart = true;
+  // Rows of Rz(yaw) C_tilt_out: its third row is C_tilt_out's, so pitch and roll are read off
+  // it directly; yaw is the field's heading by construction.
+  const Mat3& T = a.C_tilt_out;
+  const double s = std::max(-1.0, std::min(1.0, -T(2, 0)));
+  a.euler.pitch_rad = fast_atan2(s, std::sqrt(1.0 - s * s));
+  a.euler.roll_rad = fast_atan2(T(2, 1), T(2, 2));
+}
+
 AttitudeEstimate attitude_from_vectors(const Vec3& gravity_body, const Mat3& gravity_cov, const Vec3& field_body,
                                        const Mat3& field_cov, const Vec3& raw_mag_body, double declination_rad,
                                        double fallback_sigma_rad, double declination_sigma_rad) {
   const Tilt t = tilt_from_gravity(gravity_body);
   AttitudeEstimate a;
   a.tilt = t;
+  a.C_tilt_out = C_level_from(t);
   a.euler.pitch_rad = t.pitch_rad;
   a.euler.roll_rad = t.roll_rad;
   a.euler.yaw_rad = wrap_pi(magnetic_heading(field_body, t) + declination_rad);

@@ -108,6 +108,7 @@ void Estimator::step(const SensorSample& s, bool evaluate_now) {
                                     mag_.P().block<3, 3>(state::kEarthField, state::kEarthField), last_mag_body_uT_,
                                     setup_.declination_rad, rad(mag_.settings().heading_fallback_sigma_deg),
                                     rad(mag_.settings().declination_sigma_deg));
+  if (gravity_.tilt_lowpass_on()) report_tilt(attitude_, gravity_.tilt_gravity_body_m_s2());
   if (fallback_on_) {
     attitude_.heading_fallback_rad =
         wrap_pi(magnetic_heading(fallback_F_uT_, attitude_.tilt) + setup_.declination_rad);

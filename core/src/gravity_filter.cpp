@@ -27,6 +27,55 @@ void GravityFilter::reset() {
   r_used_m_s2_ = settings_.r_m_s2;
   F_.setZero();
   lowpass_started_ = false;
+  tilt_L_.setZero();
+  tilt_z0_.setZero();
+  tilt_z1_.setZero();
+  tilt_sum_.setZero();
+  tilt_count_ = tilt_mean_s_ = 0.0;
+  tilt_running_ = tilt_seen_ = false;
+}
+
+Vec3 GravityFilter::tilt_gravity_body_m_s2() const {
+  const double n = tilt_L_.norm();
+  if (!tilt_seen_ || !(n > 0.0)) return G_;
+  return tilt_L_ * (-kStandardGravity_m_s2 / n);
+}
+
+void GravityFilter::tilt_lowpass(const Vec3& a, double dt_s) {
+  const double tau = settings_.tilt_lowpass_s;
+  tilt_seen_ = true;
+  if (!tilt_running_) {
+    // The mean of the first tau seconds, then the filter starts in its steady state for it.
+    tilt_sum_ += a;
+    tilt_count_ += 1.0;
+    tilt_mean_s_ += dt_s;
+    tilt_L_ = tilt_sum_ / tilt_count_;
+    if (tilt_mean_s_ < tau || !(dt_s > 0.0)) return;
+    tilt_running_ = true;
+    tilt_dt_s_ = 0.0;
+  }
+  // Butterworth by the bilinear transform (VQF's filterCoeffs), for this interval; recomputed
+  // only when the interval moves by more than 0.1 %.
+  if (std::abs(dt_s - tilt_dt_s_) > 1e-3 * tilt_dt_s_ || tilt_dt_s_ == 0.0) {
+    const double fc = (std::sqrt(2.0) / (2.0 * kPi)) / tau;
+    const double C = std::tan(kPi * fc * dt_s);
+    const double D = C * C + std::sqrt(2.0) * C + 1.0;
+    tb0_ = C * C / D;
+    tb1_ = 2.0 * tb0_;
+    tb2_ = tb0_;
+    ta1_ = 2.0 * (C * C - 1.0) / D;
+    ta2_ = (1.0 - std::sqrt(2.0) * C + C * C) / D;
+    if (tilt_dt_s_ == 0.0) {
+      // Steady state for a constant input equal to the mean (scipy's lfilter_zi).
+      tilt_z0_ = tilt_L_ * (1.0 - tb0_);
+      tilt_z1_ = tilt_L_ * (tb2_ - ta2_);
+    }
+    tilt_dt_s_ = dt_s;
+  }
+  const Vec3 y = tb0_ * a + tilt_z0_;
+  tilt_z0_ = tb1_ * a - ta1_ * y + tilt_z1_;
+  tilt_z1_ = tb2_ * a - ta2_ * y;
+  tilt_L_ = y;
 }
 
 void GravityFilter::predict(const Mat3& A, const Vec3& gyro_body_rad_s, double dt_s) {
@@ -45,6 +94,15 @@ void GravityFilter::predict(const Mat3& A, const Vec3& gyro_body_rad_s, double d
   }
   G_ = (A * G_).eval();
   if (settings_.accel_lowpass_s > 0.0) F_ = (A * F_).eval();
+  if (settings_.tilt_lowpass_s > 0.0) {
+    tilt_L_ = (A * tilt_L_).eval();
+    if (tilt_running_) {
+      tilt_z0_ = (A * tilt_z0_).eval();
+      tilt_z1_ = (A * tilt_z1_).eval();
+    } else {
+      tilt_sum_ = (A * tilt_sum_).eval();
+    }
+  }
   const Mat3 P = A * P_ * A.transpose();
   P_ = 0.5 * (P + P.transpose()) + Q;
 }
@@ -54,6 +112,7 @@ void GravityFilter::update(const Vec3& accel_body_m_s2) {
   if (since_update_s_ > 0.0)
     update_interval_s_ = update_interval_s_ > 0.0 ? 0.9 * update_interval_s_ + 0.1 * since_update_s_ : since_update_s_;
   since_update_s_ = 0.0;
+  if (settings_.tilt_lowpass_s > 0.0) tilt_lowpass(accel_body_m_s2, since > 0.0 ? since : update_interval_s_);
   // The reading low-passed in the gyro-propagated (nearly inertial) frame: F follows G's
   // transition in predict, so gravity passes unchanged and only what moves in nav is
   // smoothed.

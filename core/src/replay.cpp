@@ -34,6 +34,10 @@ ReplaySettings replay_defaults(const std::string& format) {
   // m/s: 0.15 m/s^2), r = 0.2 m/s^2 in all.
   s.gravity_filter.accel_lowpass_s = 1.0;
   s.gravity_filter.r_m_s2 = 0.2;
+  // The tilt reported from the accelerometer low-passed over 2.5 s (second order), G still
+  // levelling the field: on BROAD's 15 trials the mean inclination error is 0.698 deg at
+  // 2.5 s, 0.705 at 2.25, 0.701 at 2.75 and 0.708 at VQF's 3 s (scripts/benchmark-broad).
+  s.gravity_filter.tilt_lowpass_s = 2.5;
   if (format == "sunsided") {
     f.gyro_model.bias_deg_s = 0.05;
     f.gyro_model.scale_factor = 0.01;
@@ -78,25 +82,16 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// C_nav_body = Rz(psi) Ry(theta) Rx(phi) from sines and cosines (no trigonometric calls).
-Mat3 C_from(double cy, double sy, const Tilt& t) {
-  const double cp = t.cos_pitch, sp = t.sin_pitch, cr = t.cos_roll, sr = t.sin_roll;
-  Mat3 C;
-  C << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
-       sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
-       -sp, cp * sr, cp * cr;
-  return C;
-}
-
 // Heading errors of estimates that share one tilt and differ in their body-frame field.
-// C_est = Rz(psi) C_tilt with psi = magnetic heading + declination, so E = C_est C_true^T
+// C_est = Rz(psi) C_tilt with psi = magnetic heading (of the field levelled by tilt t) +
+// declination and C_tilt the attitude's C_tilt_out (t's own, or tilted apart), so E = C_est C_true^T
 // = Rz(psi) B with B = C_tilt C_true^T, and E's twist atan2(E10 - E01, E00 + E11) is the
 // angle of (cos psi + i sin psi)(a + i b), a = B00 + B11, b = B10 - B01: B's four entries
 // once per sample, then per estimate its levelled field and one atan2.
 class SharedTiltHeadingError {
  public:
-  SharedTiltHeadingError(const Tilt& t, const Mat3& C_true, double cos_d, double sin_d) : t_(t), cd_(cos_d), sd_(sin_d) {
-    const Mat3 C_tilt = C_from(1.0, 0.0, t);
+  SharedTiltHeadingError(const Tilt& t, const Mat3& C_tilt, const Mat3& C_true, double cos_d, double sin_d)
+      : t_(t), cd_(cos_d), sd_(sin_d) {
     auto B = [&](int r, int c) { return C_tilt.row(r).dot(C_true.row(c)); };
     a_ = B(0, 0) + B(1, 1);
     b_ = B(1, 0) - B(0, 1);
@@ -618,14 +613,16 @@ void Replay::track_bias(std::size_t i) {
 }
 
 void Replay::score(const Mat3& C_true, bool movement) {
-  const Tilt& tilt = estimator_.attitude().tilt;  // of the same gravity estimate
+  const AttitudeEstimate& att = estimator_.attitude();
+  const Tilt& tilt = att.tilt;  // levels every field-based estimate
   const double d = rad(settings_.earth_field.declination_deg);
   const double cd = std::cos(d), sd = std::sin(d);
   const Vec3& m = snapshot_.mag_body_uT;
   // Every field-based estimate shares the gravity channel's tilt, hence its inclination.
   const Vec3 down_true = C_true.row(2).transpose();
-  const double inclination = inclination_error_part(snapshot_.gravity_body_est_m_s2.normalized(), down_true);
-  const SharedTiltHeadingError heading_error_of(tilt, C_true, cd, sd);
+  // The reported down direction: C_tilt_out's third row (G's, or the tilt low-pass's).
+  const double inclination = inclination_error_part(att.C_tilt_out.row(2).transpose(), down_true);
+  const SharedTiltHeadingError heading_error_of(tilt, att.C_tilt_out, C_true, cd, sd);
   auto field_error = [&](const Vec3& field_body) { return HeadingInclination{heading_error_of(field_body), inclination}; };
   snapshot_.error = field_error(snapshot_.field_body_est_uT);
   snapshot_.error_raw = field_error(m);

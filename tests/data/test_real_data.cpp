@@ -204,9 +204,10 @@ ReplaySummary broad_whole(const Recording& rec, Tilt tilt, bool track_rest = tru
 }
 
 // Hand-held translation: the accelerometer carries the hand's acceleration beside gravity.
-// The nav-frame low-pass (the defaults) averages it out: BROAD's inclination error at most
-// VQF's figure plus a margin, and well under the plain channel's on the fast trial
-// (measured: 10: 0.47 -> 0.29, 14: 0.53 -> 0.45, 15: 1.31 -> 0.48; VQF 0.30, 0.41, 0.47).
+// The nav-frame low-passes (the defaults: G's over 1 s, the reported tilt's over 2.5 s)
+// average it out: BROAD's inclination error at most VQF's figure plus a margin, and well
+// under the plain channel's on the fast trial (measured: 10: 0.47 -> 0.37, 14: 0.55 -> 0.45,
+// 15: 1.31 -> 0.48; VQF 0.30, 0.41, 0.47).
 struct TranslationTrial {
   const char* name;
   double at_most_deg;  // VQF's figure + 0.2 deg
@@ -254,7 +255,7 @@ TEST(RealData, BroadFastTranslationLowPassHalvesThePlainError) {
 TEST(RealData, BroadFastRotationAdaptiveRLosesToTheLowPass) {
   // ... and in fast rotation it leans on a gyro whose errors at 800 deg/s outgrow the
   // centripetal accelerations it weighs down, which the low-pass averages out instead
-  // (measured: plain 1.92, adaptive 5.2, low-pass 1.51; VQF 1.21).
+  // (measured: plain 1.92, adaptive 5.2, the defaults 1.15, G's own tilt 1.51; VQF 1.21).
   LOAD_OR_SKIP(rec, "broad/28_disturbed_stationary_magnet_A.csv", kBroad);
   const ReplaySummary plain = broad_whole(rec, Tilt::kPlain);
   const ReplaySummary lowpass = broad_whole(rec, Tilt::kDefaults);
@@ -262,6 +263,25 @@ TEST(RealData, BroadFastRotationAdaptiveRLosesToTheLowPass) {
   EXPECT_LT(lowpass.broad_inclination_rmse_deg, 1.65);
   EXPECT_LT(lowpass.broad_inclination_rmse_deg, 0.85 * plain.broad_inclination_rmse_deg);
   EXPECT_GT(adaptive.broad_inclination_rmse_deg, plain.broad_inclination_rmse_deg);
+}
+
+// Rotation by hand: G, carried by the gyro over a long memory, drifts from the true vertical
+// while the device turns (the gyro's errors the model does not know); the reported tilt,
+// the accelerometer low-passed over 2.5 s in the gyro frame, is corrected within that time
+// and the attitude tilted onto it without touching the heading. Measured on 01 / 04: G's tilt
+// 0.82 / 1.01, reported 0.57 / 0.73, VQF 0.60 / 0.79; the heading 2.93 / 2.31 either way.
+TEST(RealData, BroadRotationReportedTiltBeatsGsAndVqfsAndKeepsTheHeading) {
+  for (const char* name : {"01_undisturbed_slow_rotation_A", "04_undisturbed_slow_rotation_with_breaks_A"}) {
+    SCOPED_TRACE(name);
+    LOAD_OR_SKIP(rec, std::string("broad/") + name + ".csv", kBroad);
+    ReplaySettings s = broad_settings(-1e9, 1e9, 0.0);
+    const ReplaySummary reported = replay(rec, s);
+    s.gravity_filter.tilt_lowpass_s = 0.0;
+    const ReplaySummary own = replay(rec, s);
+    EXPECT_LT(reported.broad_inclination_rmse_deg, 0.8 * own.broad_inclination_rmse_deg);
+    EXPECT_LT(reported.broad_inclination_rmse_deg, baseline(reported, "vqf").broad_inclination_rmse_deg);
+    EXPECT_NEAR(reported.broad_heading_rmse_deg, own.broad_heading_rmse_deg, 0.01);
+  }
 }
 
 // Trials with breaks (rests between motion segments): the bias is re-measured at each rest,

@@ -5,6 +5,7 @@
 
 #include "magcone/attitude.hpp"
 #include "magcone/conventions.hpp"
+#include "magcone/replay.hpp"  // heading_error_part
 #include "magcone/rng.hpp"
 
 namespace magcone {
@@ -35,6 +36,42 @@ TEST(Attitude, TiltFromGravityRecoversPitchAndRoll) {
   const Vec3 G = gravity_body(C_nav_body_from_euler({0.0, 0.3, -0.4}));
   EXPECT_NEAR(tilt_from_gravity(3.0 * G).pitch_rad, 0.3, 1e-14);
   EXPECT_NEAR(tilt_from_gravity(3.0 * G).roll_rad, -0.4, 1e-14);
+}
+
+// report_tilt: in the reported attitude Rz(psi) C_tilt_out the reported down is vertical;
+// the correction from the levelling tilt turns about a horizontal axis (no twist: the two
+// attitudes' heading error is 0 whatever psi) by the angle between the two downs (the least
+// rotation); pitch and roll are those of the reported down, the yaw the levelled field's.
+TEST(Attitude, ReportedTiltMakesItsDownVerticalAndKeepsTheHeading) {
+  Rng rng(611);
+  for (int i = 0; i < 2000; ++i) {
+    const EulerZYX e = random_euler(rng, 80.0);
+    const Mat3 C = C_nav_body_from_euler(e);
+    const Vec3 G = gravity_body(C);
+    const Vec3 axis = Vec3(rng.normal(), rng.normal(), rng.normal()).normalized();
+    const Vec3 down = Eigen::AngleAxisd(rad(rng.uniform(0.0, 5.0)), axis) * G;
+    const Vec3 T = C.transpose() * field_nav_uT();
+    AttitudeEstimate a = attitude_from_vectors(G, 0.01 * Mat3::Identity(), T, Mat3::Identity(), T, kDeclination_rad, 1.0);
+    const Mat3 level = a.C_tilt_out;
+    const EulerZYX before = a.euler;
+    const double fused_before = a.heading_fused_rad;
+    EXPECT_LT((level - C_level_from(a.tilt)).norm(), 1e-15);
+    report_tilt(a, 2.0 * down);
+    ASSERT_TRUE(a.tilt_reported_apart);
+    EXPECT_LT((a.C_tilt_out * down.normalized() - Vec3::UnitZ()).norm(), 1e-12) << i;
+    EXPECT_LT((a.C_tilt_out * a.C_tilt_out.transpose() - Mat3::Identity()).norm(), 1e-12);
+    for (const double psi : {0.0, 1.0, -2.5}) {
+      const Mat3 Rz = Eigen::AngleAxisd(psi, Vec3::UnitZ()).toRotationMatrix();
+      EXPECT_NEAR(heading_error_part(Rz * a.C_tilt_out, Rz * level), 0.0, 1e-12) << i;
+    }
+    const Eigen::AngleAxisd turn(Mat3(a.C_tilt_out * level.transpose()));
+    EXPECT_NEAR(turn.angle(), angle_between(down, G), 1e-9) << i;
+    const Tilt t = tilt_from_gravity(down);
+    EXPECT_NEAR(a.euler.pitch_rad, t.pitch_rad, 1e-12);
+    EXPECT_NEAR(wrap_pi(a.euler.roll_rad - t.roll_rad), 0.0, 1e-12);
+    EXPECT_EQ(a.euler.yaw_rad, before.yaw_rad);
+    EXPECT_EQ(a.heading_fused_rad, fused_before);
+  }
 }
 
 TEST(Attitude, AttitudeFromVectorsRecoversEulerAnglesIncludingDeclination) {

@@ -236,20 +236,23 @@ enum Disturbance { kPushes = 1, kTaps = 2, kShake = 4 };
 
 struct AccelRun {
   double worst_tilt_deg = 0.0, mean_tilt_deg = 0.0, nees = 0.0;
+  double reported_worst_tilt_deg = 0.0, reported_mean_tilt_deg = 0.0;  // tilt_gravity_body_m_s2
 };
 
-AccelRun run_with_accelerations(const GravityFilterSettings& gs, int disturbances, std::uint64_t seed = 77) {
+AccelRun run_with_accelerations(const GravityFilterSettings& gs, int disturbances, std::uint64_t seed = 77,
+                                const Vec3& gyro_scale_error = Vec3::Zero()) {
   MotionSettings m = tumble();
   m.segments[0].rate_deg_s = 20.0;
   m.segments[0].rate2_deg_s = -10.0;
   const MotionProfile motion(m);
   GyroSettings gyro;  // 0.05 deg/s noise, no bias: the gyro the filter's model describes
+  gyro.scale_factor_error = gyro_scale_error;  // unless an error it does not know is asked for
   AccelerometerSettings accel;  // 0.02 m/s^2 noise, every sample
   SensorSimulator sensors(gyro, accel, MagnetometerSettings{}, Vec3(20.0, 0.0, 45.0));
   GravityFilter filter(gs, MagFilterSettings{});
   Rng rng(seed);
   AccelRun out;
-  double nees_sum = 0.0, tilt_sum = 0.0;
+  double nees_sum = 0.0, tilt_sum = 0.0, reported_sum = 0.0;
   int n = 0;
   const double dt_s = 0.01;
   Mat3 C_prev = motion.at(0.0).C_nav_body;
@@ -272,6 +275,9 @@ AccelRun run_with_accelerations(const GravityFilterSettings& gs, int disturbance
       const double tilt = deg(angle_between(filter.gravity_body_m_s2(), G_true));
       out.worst_tilt_deg = std::max(out.worst_tilt_deg, tilt);
       tilt_sum += tilt;
+      const double reported = deg(angle_between(filter.tilt_gravity_body_m_s2(), G_true));
+      out.reported_worst_tilt_deg = std::max(out.reported_worst_tilt_deg, reported);
+      reported_sum += reported;
       const Vec3 d = filter.gravity_body_m_s2().normalized();
       Eigen::Matrix<double, 3, 2> B;
       B.col(0) = d.unitOrthogonal();
@@ -284,6 +290,7 @@ AccelRun run_with_accelerations(const GravityFilterSettings& gs, int disturbance
     C_prev = C_now;
   }
   out.mean_tilt_deg = tilt_sum / n;
+  out.reported_mean_tilt_deg = reported_sum / n;
   out.nees = nees_sum / n;
   return out;
 }
@@ -335,6 +342,45 @@ TEST(GravityFilterLinearAcceleration, NavFrameLowPassAveragesOutAShake) {
   EXPECT_LT(quiet.worst_tilt_deg, 0.1);
   EXPECT_GT(quiet.nees, 0.5);
   EXPECT_LT(quiet.nees, 3.0);
+}
+
+TEST(GravityFilterLinearAcceleration, TheReportedTiltIsTheSecondOrderLowPassAndLeavesG) {
+  // tilt_lowpass_s: the reported tilt is the reading low-passed (second order, 2.5 s) in the
+  // gyro frame, and G is exactly what it is without it.
+  GravityFilterSettings plain_settings = simulated_gravity_filter();
+  plain_settings.r_m_s2 = 0.1;
+  GravityFilterSettings tilt_settings = lowpass_settings(0.1);
+  tilt_settings.tilt_lowpass_s = 2.5;
+  const AccelRun plain = run_with_accelerations(plain_settings, kShake);
+  const AccelRun lowpass = run_with_accelerations(lowpass_settings(0.1), kShake);
+  const AccelRun tilt = run_with_accelerations(tilt_settings, kShake);
+  EXPECT_EQ(tilt.mean_tilt_deg, lowpass.mean_tilt_deg) << "G does not depend on the reported tilt";
+  EXPECT_EQ(tilt.nees, lowpass.nees);
+  EXPECT_EQ(lowpass.reported_mean_tilt_deg, lowpass.mean_tilt_deg) << "off: the reported tilt is G's";
+  // Under the shake it is off by about half what the plain channel is (measured 0.096
+  // against 0.19 deg on average, 0.19 against 0.59 at worst). With a gyro the model describes
+  // exactly, G's long memory is the better tilt (0.033 deg); while the body tumbles with
+  // nothing but gravity, the low-pass does not lag (its delays turn with the body).
+  EXPECT_LT(tilt.reported_mean_tilt_deg, 0.6 * plain.mean_tilt_deg);
+  EXPECT_LT(tilt.reported_worst_tilt_deg, 0.4 * plain.worst_tilt_deg);
+  GravityFilterSettings quiet_settings = lowpass_settings(0.02);
+  quiet_settings.tilt_lowpass_s = 2.5;
+  EXPECT_LT(run_with_accelerations(quiet_settings, 0).reported_worst_tilt_deg, 0.1);
+  // What it is for: gyro errors the model does not know (scale factors of 1 to 2 %, as a
+  // real, uncalibrated gyro's). G, trusting the gyro over a long memory, drifts by about
+  // 1.2 deg on average; the low-pass, corrected within 2.5 s, by half that (0.64), with the
+  // shake or without, on every seed.
+  const Vec3 scale_error(0.02, -0.015, 0.01);
+  for (const std::uint64_t seed : {77, 78, 79}) {
+    for (const int d : {0, int{kShake}}) {
+      SCOPED_TRACE(testing::Message() << "seed " << seed << ", disturbances " << d);
+      const AccelRun g = run_with_accelerations(lowpass_settings(0.1), d, seed, scale_error);
+      const AccelRun r = run_with_accelerations(tilt_settings, d, seed, scale_error);
+      EXPECT_GT(g.mean_tilt_deg, 0.8);
+      EXPECT_LT(r.reported_mean_tilt_deg, 0.6 * g.mean_tilt_deg);
+      EXPECT_LT(r.reported_worst_tilt_deg, 0.6 * g.worst_tilt_deg);
+    }
+  }
 }
 
 TEST(GravityFilterLinearAcceleration, WithoutAccelerationsTheAdaptiveChannelIsThePlainOne) {

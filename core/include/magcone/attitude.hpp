@@ -20,6 +20,13 @@
 // that comes from P_TT (what the filter adds; the tilt and the site's declination affect
 // the uncompensated heading just as much) is under a threshold, else the uncompensated
 // magnetometer's.
+// The reported attitude is C_nav_body = Rz(heading) C_tilt_out. C_tilt_out = C_level =
+// Ry(pitch) Rx(roll) of `tilt` unless the tilt is reported from another down direction d
+// than the one that levels the field (report_tilt, GravityFilterSettings::tilt_lowpass_s):
+// then C_tilt_out = R0 C_level with R0 the least rotation taking v = C_level d to e_z,
+//   R0 = E + [k]x + [k]x^2 / (1 + v_z),  k = v x e_z  (horizontal),
+// so C_tilt_out d = e_z and, since Rz(psi) R0 Rz(psi)^T is the least rotation for the
+// attitude with heading psi, the heading is the levelled field's whatever psi is.
 #pragma once
 
 #include "magcone/conventions.hpp"
@@ -51,8 +58,13 @@ struct AttitudeEstimate {
   double heading_fallback_rad = 0.0;  // the fallback: heading_raw_rad, or the estimator's smoothed one
   double heading_fused_rad = 0.0;  // filter heading when trusted, else heading_fallback_rad
   bool fused_uses_filter = false;
-  Tilt tilt;                       // from the gravity estimate: euler's pitch and roll, with their sines and cosines
+  Tilt tilt;                       // the levelling tilt, from the gravity estimate G, with its sines and cosines
+  Mat3 C_tilt_out = Mat3::Identity();  // the reported attitude is Rz(heading) C_tilt_out (see above)
+  bool tilt_reported_apart = false;    // report_tilt gave C_tilt_out; euler is of Rz(yaw) C_tilt_out
 };
+
+// C_level = Ry(pitch) Rx(roll) from the tilt's sines and cosines.
+Mat3 C_level_from(const Tilt& tilt);
 
 // field_cov: covariance of field_body (P_TT); gravity_cov: of gravity_body;
 // fallback_sigma_rad: trust threshold for heading_field_sigma_rad; declination_sigma_rad:
@@ -60,5 +72,10 @@ struct AttitudeEstimate {
 AttitudeEstimate attitude_from_vectors(const Vec3& gravity_body, const Mat3& gravity_cov, const Vec3& field_body,
                                        const Mat3& field_cov, const Vec3& raw_mag_body, double declination_rad,
                                        double fallback_sigma_rad, double declination_sigma_rad = 0.0);
+
+// Reports the tilt of down_body (a down direction in body axes, any length > 0) instead of
+// the levelling one: C_tilt_out as above, euler.pitch, .roll from Rz(yaw) C_tilt_out (yaw
+// and every heading stay those of the levelled field).
+void report_tilt(AttitudeEstimate& a, const Vec3& down_body);
 
 }  // namespace magcone

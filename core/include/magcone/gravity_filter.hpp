@@ -42,6 +42,14 @@
 // inclination error but doubles the fast-rotation trials', whose centripetal accelerations
 // last the whole trial (and average out in nav: the low-pass's case) while the gyro's
 // unmodelled errors at 800 deg/s take over once the reading is weighed down.
+//
+// tilt_lowpass_s = tau_t (replays of calibrated devices): the tilt the estimator reports is
+// that of L, the reading low-passed by a second-order Butterworth of time constant tau_t in
+// the same gyro-propagated frame (its two delays follow G's transition, z <- A z, in
+// predict), as VQF's inclination (Laidig & Seel 2023): the output is down = -L / |L|. G itself
+// is left as it is and still levels the field for the heading: G and T are carried by the
+// same gyro over comparable memories, so a common gyro error rotates both and leaves the
+// heading; the low-passed tilt, corrected within tau_t, is the better absolute tilt.
 #pragma once
 
 #include "magcone/conventions.hpp"
@@ -63,6 +71,10 @@ class GravityFilter {
   const Mat3& P() const { return P_; }
   double variance_m2_s4() const { return P_.trace() / 3.0; }   // mean per axis
   const GravityFilterSettings& settings() const { return settings_; }
+  // The down direction the tilt is reported from (tilt_lowpass_s), as a gravity vector of
+  // magnitude g; G's own before the low-pass has seen a reading, or when it is off.
+  Vec3 tilt_gravity_body_m_s2() const;
+  bool tilt_lowpass_on() const { return settings_.tilt_lowpass_s > 0.0; }
   // The accelerometer sigma the last update used (r, or more under accel_adaptive).
   double r_used_m_s2() const { return r_used_m_s2_; }
 
@@ -77,6 +89,14 @@ class GravityFilter {
   double r_used_m_s2_ = 0.0;
   Vec3 F_ = Vec3::Zero();         // the low-passed reading (accel_lowpass_s)
   bool lowpass_started_ = false;
+  // tilt_lowpass_s: the Butterworth's output L and two delays (transposed direct form II),
+  // and the running mean that starts it in steady state (as VQF's filterVec); coefficients
+  // for the interval they were computed for.
+  Vec3 tilt_L_ = Vec3::Zero(), tilt_z0_ = Vec3::Zero(), tilt_z1_ = Vec3::Zero(), tilt_sum_ = Vec3::Zero();
+  double tilt_count_ = 0.0, tilt_mean_s_ = 0.0;
+  bool tilt_running_ = false, tilt_seen_ = false;
+  double tilt_dt_s_ = 0.0, tb0_ = 0.0, tb1_ = 0.0, tb2_ = 0.0, ta1_ = 0.0, ta2_ = 0.0;
+  void tilt_lowpass(const Vec3& accel_body_m_s2, double dt_s);
   Vec3 w_ = Vec3::Zero(), wdot_ = Vec3::Zero();      // sqrt of the last update's R per axis
 };
 

@@ -408,6 +408,7 @@ struct GravityFilterSettings {
   bool accel_adaptive = false;        // R grows with the linear acceleration the reading shows
   double accel_correlation_s = 0.0;   // its samples count as one per this time (0: each alone)
   double accel_release_s = 0.3;       // the acceleration's size is remembered this long (decay)
+  double tilt_lowpass_s = 0.0;        // the reported tilt: the reading low-passed (2nd order) in the gyro frame (0: G's)
 };
 
 template <class V>
@@ -419,6 +420,7 @@ void describe(V& v, GravityFilterSettings& s) {
   v.field("accel_adaptive", s.accel_adaptive, Meta{"", 0, 0, "R grows by the linear acceleration the reading shows beyond 3 r (| |a| - g | and the innovation across G beyond its sigma; held, decaying), weighted for its correlation over accel_correlation_s: accelerations, taps and vibration are not taken for gravity"});
   v.field("accel_correlation_s", s.accel_correlation_s, Meta{"s", 0.0, 100.0, "correlation time of manoeuvre accelerations (accel_adaptive): per sample their variance counts max(1, 2 tau / dt) times, so a sustained push is not averaged away as if each sample were new (0: every sample counts alone; on BROAD larger values lose more to gyro drift than they gain)"});
   v.field("accel_release_s", s.accel_release_s, Meta{"s", 1e-3, 1e3, "time constant over which the held acceleration size decays once | |a| - g | is small again (accel_adaptive)"});
+  v.field("tilt_lowpass_s", s.tilt_lowpass_s, Meta{"s", 0.0, 100.0, "the reported tilt (pitch, roll, inclination) is that of the accelerometer low-passed by a second-order Butterworth of this time constant in the gyro-propagated frame, as VQF's (0: G's tilt). G still levels the field for the heading, and the attitude is tilted onto it by the least rotation, about a horizontal axis, so the heading is kept"});
 }
 
 // The simulated vehicle only rotates about its accelerometer, which then measures gravity
