@@ -16,7 +16,10 @@ endif()
 # The app-state layer (no GL, no ImGui): Lab, History, the embedded presets.
 magcone_embed_json(MAGCONE_PRESETS_CPP preset ${MAGCONE_ASSETS_DIR}/scenarios MAGCONE_PRESET_ORDER magcone/lab/presets.hpp
                    magcone::lab EmbeddedPreset embedded_presets)
-add_library(magcone_lab lab/src/lab.cpp lab/src/history.cpp lab/src/chi_square.cpp lab/src/filter_model.cpp lab/src/recording_run.cpp lab/src/lesson_mode.cpp lab/src/tuner.cpp ${MAGCONE_PRESETS_CPP})
+# The Ukrainian of the lab's texts (assets/i18n), for the panels and the Lab's messages.
+magcone_embed_json(MAGCONE_CATALOGUES_CPP catalogue ${MAGCONE_ASSETS_DIR}/i18n MAGCONE_I18N_ORDER magcone/lab/i18n.hpp
+                   magcone::lab EmbeddedCatalogue embedded_catalogues)
+add_library(magcone_lab lab/src/lab.cpp lab/src/i18n.cpp lab/src/history.cpp lab/src/chi_square.cpp lab/src/filter_model.cpp lab/src/recording_run.cpp lab/src/lesson_mode.cpp lab/src/tuner.cpp ${MAGCONE_PRESETS_CPP} ${MAGCONE_CATALOGUES_CPP})
 target_include_directories(magcone_lab PUBLIC lab/include)
 target_link_libraries(magcone_lab PUBLIC magcone_io)
 

@@ -2,6 +2,7 @@
 #include "magcone/lab/lab.hpp"
 
 #include <algorithm>
+#include <cstdarg>
 #include <cstdio>
 #include <cmath>
 #include <stdexcept>
@@ -14,11 +15,25 @@
 #include "magcone/io/recording_io.hpp"
 #include "magcone/io/replay_io.hpp"
 #include "magcone/io/scenario_io.hpp"
+#include "magcone/lab/i18n.hpp"
 #include "magcone/lab/presets.hpp"
 
 namespace magcone::lab {
 
 namespace {
+
+// printf into a string: the status messages are translated formats (i18n.hpp).
+#if defined(__GNUC__)
+__attribute__((format(printf, 1, 2)))
+#endif
+std::string printf_string(const char* fmt, ...) {
+  char buf[1024];
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(buf, sizeof buf, fmt, args);
+  va_end(args);
+  return buf;
+}
 
 const EmbeddedPreset* find_preset(const std::string& name) {
   for (const auto& p : embedded_presets())
@@ -58,31 +73,31 @@ ChangeKind Lab::classify() const {
 }
 
 bool Lab::apply_tuned(TuneKind kind, bool use_constant_model) {
-  char text[160];
+  char text[320];
   if (kind == TuneKind::kQ) {
     const std::optional<QTuneResult> q = tuner_.q_result();
     if (!q || tuner_.state(kind) != TuneState::kDone) {
-      set_message("no tuned q to apply: run the Monte Carlo to its end first", true);
+      set_message(tr(language_, "no tuned q to apply: run the Monte Carlo to its end first"), true);
       return false;
     }
     edited_.filter.q_uT2 = q->q_uT2;
     if (use_constant_model) edited_.filter.process_model = ProcessModel::kConstant;
-    std::snprintf(text, sizeof text, "q = %.3g uT^2 from the Fig. 3 Monte Carlo", q->q_uT2);
+    std::snprintf(text, sizeof text, tr(language_, "applied q = %.3g uT^2 from the Fig. 3 Monte Carlo"), q->q_uT2);
   } else {
     const std::optional<RTuneResult> r = tuner_.r_result();
     if (!r || tuner_.state(kind) != TuneState::kDone) {
-      set_message("no tuned R to apply: run the static record to its end first", true);
+      set_message(tr(language_, "no tuned R to apply: run the static record to its end first"), true);
       return false;
     }
     edited_.filter.r_uT = r->r_uT;
-    std::snprintf(text, sizeof text, "R sigma = %.3g uT from the three-sigma rule", r->r_uT);
+    std::snprintf(text, sizeof text, tr(language_, "applied R sigma = %.3g uT from the three-sigma rule"), r->r_uT);
   }
   if (!validate(edited_).empty()) {
     edited_changed();  // names what does not validate
     return false;
   }
   edited_changed();
-  set_message(std::string("applied ") + text, false);
+  set_message(text, false);
   return true;
 }
 
@@ -102,14 +117,14 @@ ChangeKind Lab::edited_changed() {
       const bool prior_changed = before.bounded_prior != edited_.filter.bounded_prior ||
                                  (edited_.filter.bounded_prior && before.field_bound_uT != edited_.filter.field_bound_uT);
       sim_->apply_live(edited_);
-      set_message("applied on the fly at t = " + std::to_string(sim_->time_s()).substr(0, 6) + " s" +
-                      (prior_changed ? "; the bounded prior acts from the next Reset" : ""),
+      set_message(printf_string(tr(language_, "applied on the fly at t = %.3f s%s"), sim_->time_s(),
+                                prior_changed ? tr(language_, "; the bounded prior acts from the next Reset") : ""),
                   false);
     } else if (kind == ChangeKind::kRestart) {
       const bool was_playing = playing_;
       if (!start(edited_, "edit")) return ChangeKind::kNone;
       playing_ = was_playing;
-      set_message("run restarted from t = 0", false);
+      set_message(tr(language_, "run restarted from t = 0"), false);
     }
   } catch (const std::exception& e) {
     set_message(std::string("not applied: ") + e.what(), true);
@@ -121,7 +136,7 @@ ChangeKind Lab::edited_changed() {
 
 void Lab::revert_edit() {
   edited_ = running();
-  set_message("edit reverted", false);
+  set_message(tr(language_, "edit reverted"), false);
 }
 
 bool Lab::start(const Scenario& scenario, const std::string& source) {
@@ -154,7 +169,7 @@ bool Lab::load_preset(const std::string& name) {
   }
   if (!start(s, "preset " + name)) return false;
   preset_name_ = name;
-  set_message("loaded preset " + name, false);
+  set_message(printf_string(tr(language_, "loaded preset %s"), name.c_str()), false);
   return true;
 }
 
@@ -168,7 +183,7 @@ bool Lab::load_json(const std::string& text, const std::string& source) {
   }
   if (!start(s, source)) return false;
   preset_name_.clear();
-  set_message("loaded " + source, false);
+  set_message(printf_string(tr(language_, "loaded %s"), source.c_str()), false);
   return true;
 }
 
@@ -182,7 +197,7 @@ bool Lab::load_file(const std::string& path) {
   }
   if (!start(s, path)) return false;
   preset_name_.clear();
-  set_message("loaded " + path, false);
+  set_message(printf_string(tr(language_, "loaded %s"), path.c_str()), false);
   return true;
 }
 
@@ -193,7 +208,7 @@ bool Lab::save_file(const std::string& path) {
     set_message(e.what(), true);
     return false;
   }
-  set_message("saved " + path, false);
+  set_message(printf_string(tr(language_, "saved %s"), path.c_str()), false);
   return true;
 }
 
@@ -259,8 +274,8 @@ bool Lab::start_recording(Recording rec, const std::string& source, const Replay
   const Recording& r = recording_->recording();
   const std::size_t slash = source.find_last_of('/');
   const std::string name = slash == std::string::npos || slash + 1 == source.size() ? source : source.substr(slash + 1);
-  set_message("replaying " + name + " (" + r.format + ": " + std::to_string(r.imu.size()) + " gyro, " +
-                  std::to_string(r.mag.size()) + " magnetometer" + (r.truth.empty() ? ", no reference)" : ", reference)"),
+  set_message(printf_string(tr(language_, "replaying %s (%s: %zu gyro, %zu magnetometer, %s)"), name.c_str(), r.format.c_str(),
+                            r.imu.size(), r.mag.size(), r.truth.empty() ? tr(language_, "no reference") : tr(language_, "reference")),
               false);
   return true;
 }
@@ -273,7 +288,7 @@ void Lab::close_recording() {
   sim_->reset();
   reset_trackers();
   do_step();
-  set_message("back to the simulation", false);
+  set_message(tr(language_, "back to the simulation"), false);
 }
 
 double Lab::time_s() const { return recording_ ? recording_->time_s() : sim_->time_s(); }
@@ -414,9 +429,9 @@ bool Lab::open_lesson(const std::string& name, std::size_t step, bool apply_acti
     const std::filesystem::path path = std::filesystem::path(settings_.data_dir) / r.file;
     std::error_code ec;
     if (settings_.data_dir.empty() || !std::filesystem::is_regular_file(path, ec)) {
-      step_note_ = path.string() + " is not here. " + r.missing.in(language_);
+      step_note_ = printf_string(tr(language_, "%s is not here."), path.string().c_str()) + " " + r.missing.in(language_);
       reset_trackers();
-      set_message("lesson " + name + ": the recording is not at hand", false);
+      set_message(printf_string(tr(language_, "lesson %s: the recording is not at hand"), name.c_str()), false);
       return true;
     }
     try {
@@ -445,7 +460,7 @@ bool Lab::open_lesson(const std::string& name, std::size_t step, bool apply_acti
     if (!start(sc, source)) return false;
     preset_name_ = base.setup.preset;
   }
-  set_message("lesson " + name + ", step " + std::to_string(step + 1), false);
+  set_message(printf_string(tr(language_, "lesson %s, step %zu"), name.c_str(), step + 1), false);
   return true;
 }
 
