@@ -92,7 +92,7 @@ options:
   --lesson NAME       open a guided lesson (magcone-cli lessons list) in the Lessons tab
   --step K            its step, from 1 (default 1); headless: the step's action done, the
                       right answer chosen and the run taken to the end of its check's span
-  --lang en|uk        language of the lesson texts (default en)
+  --lang en|uk        language of the whole UI: panels, messages, lessons (default en)
   --progress FILE     lesson progress file (default $XDG_CONFIG_HOME/magcone/progress.json,
                       or ~/.config/magcone/progress.json; headless runs save only to FILE)
   --list-presets      print the built-in presets
@@ -256,6 +256,9 @@ int main(int argc, char** argv) {
     return 1;
   }
   lab::Lab& lab = *lab_ptr;
+  // Before the first preset loads, so its status message is in the chosen language too.
+  const Language language = opt.lang == "uk" ? Language::kUk : Language::kEn;
+  lab.set_lesson_language(language);
   if (opt.preset.empty() && opt.scenario_file.empty() && opt.sets.empty()) lab.load_preset(lab::LabSettings{}.default_preset);
   else if (!opt.preset.empty() && opt.sets.empty()) lab.load_preset(opt.preset);
   if (!opt.recording.empty() && !lab.load_recording(opt.recording, opt.recording_format)) {
@@ -273,8 +276,6 @@ int main(int argc, char** argv) {
     lab.set_progress(lab::load_progress_file(progress_path, &why));
     if (!why.empty()) std::cerr << "magcone: " << why << " (starting with no progress)\n";
   }
-  const Language lesson_language = opt.lang == "uk" ? Language::kUk : Language::kEn;
-  lab.set_lesson_language(lesson_language);
   if (!opt.lesson.empty()) {
     if (!lab.open_lesson(opt.lesson, static_cast<std::size_t>(opt.lesson_step - 1), opt.headless)) {
       std::cerr << "magcone: " << lab.message() << "\n";
@@ -322,7 +323,7 @@ int main(int argc, char** argv) {
     if (opt.tune != "q") lab.start_tuning(lab::TuneKind::kR);
   }
   ui.tab_request = true;
-  ui.lesson_language = lesson_language;
+  ui.language = language;
   if (!opt.lesson.empty()) {
     ui.right_tab = gui::RightTab::kLessons;
     ui.lesson_list = false;

@@ -253,7 +253,7 @@ TEST(LessonGui, UkrainianTextsAreShown) {
   app.frames(2);
   const auto uk = app.rect("Українська");
   app.click(cx(uk), cy(uk));
-  EXPECT_EQ(app.ui.lesson_language, magcone::Language::kUk);
+  EXPECT_EQ(app.ui.language, magcone::Language::kUk);
   EXPECT_EQ(app.lab.lesson_language(), magcone::Language::kUk);
   app.frames(2);
   EXPECT_TRUE(app.rects.count("choice 3"));

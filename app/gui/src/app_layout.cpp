@@ -21,7 +21,8 @@ void place(float x, float y, float w, float h) {
   ImGui::SetNextWindowSize(ImVec2(w, h), ImGuiCond_Always);
 }
 
-const char* kShortcuts =
+const char* shortcuts() {
+  return tr(
     "Space      play / pause\n"
     "S, Right   one step\n"
     "R          reset to t = 0\n"
@@ -32,7 +33,8 @@ const char* kShortcuts =
     "Ctrl + / - bigger / smaller UI\n"
     "Ctrl S     save scenario JSON\n"
     "Ctrl O     load scenario JSON\n"
-    "F1         this help";
+    "F1         this help");
+}
 
 }  // namespace
 
@@ -43,25 +45,25 @@ namespace {
 void draw_replay_scores(const lab::Lab& lab) {
   const lab::RecordingRun& run = *lab.recording();
   const ReplaySummary sum = run.summary();
-  ImGui::Text("Replay: %s", sum.format.c_str());
+  ImGui::Text(tr("Replay: %s"), sum.format.c_str());
   wrapped_coloured(IM_COL32(200, 200, 120, 255), sum.source.c_str());
-  ImGui::TextWrapped("Observability over the run: %s most of the time (rank %d to %d).",
-                     case_name(sum.dominant_case), sum.observability_rank_min, sum.observability_rank_max);
+  ImGui::TextWrapped(tr("Observability over the run: %s most of the time (rank %d to %d)."),
+                     case_label(sum.dominant_case), sum.observability_rank_min, sum.observability_rank_max);
   if (!run.has_truth()) {
     ImGui::TextWrapped(
-        "This recording has no reference attitude, so no heading errors: watch the hard-iron estimate settle "
-        "and compare it with the sphere fit's offset below.");
+        "%s", tr("This recording has no reference attitude, so no heading errors: watch the hard-iron estimate settle "
+        "and compare it with the sphere fit's offset below."));
   } else if (!sum.has_truth) {
-    ImGui::TextWrapped("No reference sample scored yet (scoring starts at %.1f s, the window start + settle).",
+    ImGui::TextWrapped(tr("No reference sample scored yet (scoring starts at %.1f s, the window start + settle)."),
                        sum.t_from_s + sum.settle_s);
   } else {
-    ImGui::TextWrapped("Heading RMSE from %.1f s (window start + settle), %zu reference samples so far:",
+    ImGui::TextWrapped(tr("Heading RMSE from %.1f s (window start + settle), %zu reference samples so far:"),
                        sum.t_from_s + sum.settle_s, sum.truth_samples_scored);
   }
   if (ImGui::BeginTable("scores", 3, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerH)) {
-    ImGui::TableSetupColumn("method");
-    ImGui::TableSetupColumn("heading RMSE");
-    ImGui::TableSetupColumn("hard iron (uT)");
+    ImGui::TableSetupColumn(tr("method"));
+    ImGui::TableSetupColumn(tr("heading RMSE"));
+    ImGui::TableSetupColumn(tr("hard iron (uT)"));
     ImGui::TableHeadersRow();
     auto row = [&](const char* name, double rmse, const Vec3* offset, bool available, const std::string& note) {
       ImGui::TableNextRow();
@@ -69,14 +71,14 @@ void draw_replay_scores(const lab::Lab& lab) {
       ImGui::TextUnformatted(name);
       if (!note.empty() && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", note.c_str());
       ImGui::TableNextColumn();
-      if (!available) ImGui::TextDisabled("n/a");
-      else if (std::isfinite(rmse)) ImGui::Text("%.2f deg", rmse);
+      if (!available) ImGui::TextDisabled("%s", tr("n/a"));
+      else if (std::isfinite(rmse)) ImGui::Text(tr("%.2f deg"), rmse);
       else ImGui::TextDisabled("-");
       ImGui::TableNextColumn();
       if (offset) ImGui::Text("%.1f %.1f %.1f", offset->x(), offset->y(), offset->z());
     };
-    row("magcone (fused)", sum.heading_rmse_deg, &sum.hard_iron_est_uT, true, "the filter while its own sigma is small, else the uncompensated heading");
-    row("filter alone", sum.heading_rmse_filter_deg, nullptr, true, "");
+    row(tr("magcone (fused)"), sum.heading_rmse_deg, &sum.hard_iron_est_uT, true, tr("the filter while its own sigma is small, else the uncompensated heading"));
+    row(tr("filter alone"), sum.heading_rmse_filter_deg, nullptr, true, "");
     for (const BaselineResult& b : sum.baselines) {
       const bool fit = b.name == "sphere_fit" || b.name == "ellipsoid_fit";
       row(b.name.c_str(), b.heading_rmse_deg, fit && b.available ? &b.offset_uT : nullptr, b.available, b.note);
@@ -94,31 +96,50 @@ void draw_lesson(const lab::Lab& lab, UiState& ui) {
   }
   const Scenario& s = lab.running();
   ImGui::Text("%s", s.name.c_str());
-  if (!s.description.empty()) wrapped_coloured(IM_COL32(200, 200, 120, 255), s.description.c_str());
+  if (!s.description.empty())
+    wrapped_coloured(IM_COL32(200, 200, 120, 255), preset_description(s, ui.language).c_str());
   ImGui::Spacing();
   if (!s.lesson.empty())
-    ImGui::TextWrapped("%s", s.lesson.c_str());
+    ImGui::TextWrapped("%s", preset_lesson(s, ui.language).c_str());
   else
-    ImGui::TextDisabled("This scenario has no lesson text (an edited or loaded scenario).");
+    ImGui::TextDisabled("%s", tr("This scenario has no lesson text (an edited or loaded scenario)."));
   ImGui::Spacing();
   ImGui::Separator();
-  ImGui::TextDisabled("How to read the app");
+  ImGui::TextDisabled("%s", tr("How to read the app"));
   ImGui::TextWrapped(
-      "3D view: the cone holds every nose direction that fits the magnetometer reading; the "
+      "%s", tr("3D view: the cone holds every nose direction that fits the magnetometer reading; the "
       "yellow circle is the estimated pitch, cutting the cone in two candidates; gravity picks "
-      "the unique one (white). Toggle the raw cone to see how the hard iron moves it.");
+      "the unique one (white). Toggle the raw cone to see how the hard iron moves it."));
   ImGui::TextWrapped(
-      "Plots: heading error of the filter, the uncompensated magnetometer and the fused heading, "
+      "%s", tr("Plots: heading error of the filter, the uncompensated magnetometer and the fused heading, "
       "with the filter's own 3-sigma band; dT per axis against the truth with its 3-sigma band. "
       "NEES and NIS (last column): is the filter honest about its uncertainty? An honest one stays "
-      "in the shaded chi-square bands, near 6 and 3; an over-confident one climbs far above them.");
-  ImGui::TextWrapped("Observability: which combinations of T and dT the motion lets the filter see.");
-  (void)ui;
+      "in the shaded chi-square bands, near 6 and 3; an over-confident one climbs far above them."));
+  ImGui::TextWrapped("%s", tr("Observability: which combinations of T and dT the motion lets the filter see."));
 }
 
-void draw_status_bar(const lab::Lab& lab, const UiState& ui) {
-  ImGui::Text("%st %.2f / %.0f s | %s | %.1fx | %.0f fps", lab.replaying() ? "replay | " : "", lab.time_s(), lab.end_s(),
-              lab.playing() ? "playing" : (lab.done() ? "finished" : "paused"), lab.speed(),
+// The one language switch of the whole lab, at the right end of the status bar (its choices
+// in their own language, so either reader finds it).
+void language_combo(UiState& ui, float right_edge) {
+  const char* names[2] = {"English", "Українська"};
+  const int current = ui.language == Language::kUk ? 1 : 0;
+  const float w = ImGui::CalcTextSize(names[1]).x + ImGui::GetFrameHeight() + 2.0f * ImGui::GetStyle().FramePadding.x;
+  ImGui::SameLine(right_edge - w);
+  ImGui::SetNextItemWidth(w);
+  if (ImGui::BeginCombo("##language", names[current])) {
+    for (int i = 0; i < 2; ++i) {
+      if (ImGui::Selectable(names[i], i == current)) ui.language = i == 1 ? Language::kUk : Language::kEn;
+      record_item(ui, i == 1 ? "language uk" : "language en");
+    }
+    ImGui::EndCombo();
+  }
+  record_item(ui, "language");
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Language / Мова");
+}
+
+void draw_status_bar(const lab::Lab& lab, UiState& ui) {
+  ImGui::Text(tr("%st %.2f / %.0f s | %s | %.1fx | %.0f fps"), lab.replaying() ? tr("replay | ") : "", lab.time_s(), lab.end_s(),
+              lab.playing() ? tr("playing") : (lab.done() ? tr("finished") : tr("paused")), lab.speed(),
               ImGui::GetIO().Framerate);
   ImGui::SameLine();
   const std::string& msg = ui.notice.empty() ? lab.message() : ui.notice;
@@ -127,8 +148,11 @@ void draw_status_bar(const lab::Lab& lab, const UiState& ui) {
     ImGui::TextColored(to_vec4((ui.notice.empty() ? lab.message_is_error() : ui.notice_is_error) ? colour::kWarn : colour::kLive), "| %s",
                        msg.c_str());
   }
-  ImGui::SameLine(ImGui::GetWindowWidth() - ImGui::CalcTextSize("F1: help").x - ImGui::GetStyle().WindowPadding.x);
-  ImGui::TextDisabled("F1: help");
+  const char* help = tr("F1: help");
+  const float help_x = ImGui::GetWindowWidth() - ImGui::CalcTextSize(help).x - ImGui::GetStyle().WindowPadding.x;
+  language_combo(ui, help_x - ImGui::GetStyle().ItemSpacing.x * 2.0f);
+  ImGui::SameLine(help_x);
+  ImGui::TextDisabled("%s", help);
 }
 
 void handle_shortcuts(lab::Lab& lab, UiState& ui) {
@@ -176,6 +200,8 @@ void handle_shortcuts(lab::Lab& lab, UiState& ui) {
 void draw_app(lab::Lab& lab, UiState& ui) {
   // A running tune-q / tune-r does one slice of its work per frame, whichever tab is shown.
   lab.tune_slice();
+  set_ui_language(ui.language);
+  lab.set_lesson_language(ui.language);
   handle_shortcuts(lab, ui);
   update_lesson_highlight(lab, ui);
   const ImGuiIO& io = ImGui::GetIO();
@@ -188,12 +214,12 @@ void draw_app(lab::Lab& lab, UiState& ui) {
   const float mid_w = W - left - right;
 
   place(0, 0, left, body_h);
-  ImGui::Begin("Controls", nullptr, kPanel);
+  ImGui::Begin(tl("Controls"), nullptr, kPanel);
   draw_controls(lab, ui);
   ImGui::End();
 
   place(left, 0, mid_w, top_h);
-  ImGui::Begin("3D view", nullptr, kPanel | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
+  ImGui::Begin(tl("3D view"), nullptr, kPanel | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
   draw_view3d(lab, ui);
   ImGui::End();
 
@@ -202,10 +228,10 @@ void draw_app(lab::Lab& lab, UiState& ui) {
   if (ImGui::BeginTabBar("side")) {
     const RightTab tabs[kRightTabCount] = {RightTab::kLesson, RightTab::kObservability, RightTab::kInsideFilter,
                                            RightTab::kLessons, RightTab::kTuning};
-    const char* names[kRightTabCount] = {"Lesson", "Observability", "Inside the filter", "Lessons", "Tuning"};
+    const char* names[kRightTabCount] = {tk("Lesson"), tk("Observability"), tk("Inside the filter"), tk("Lessons"), tk("Tuning")};
     for (int i = 0; i < kRightTabCount; ++i) {
       const ImGuiTabItemFlags flags = ui.right_tab == tabs[i] && ui.tab_request ? ImGuiTabItemFlags_SetSelected : 0;
-      if (ImGui::BeginTabItem(names[i], nullptr, flags)) {
+      if (ImGui::BeginTabItem(tl(names[i]), nullptr, flags)) {
         if (!ui.tab_request) ui.right_tab = tabs[i];
         if (tabs[i] == RightTab::kLesson) draw_lesson(lab, ui);
         if (tabs[i] == RightTab::kObservability) draw_observability(lab, ui);
@@ -225,7 +251,7 @@ void draw_app(lab::Lab& lab, UiState& ui) {
   ImGui::End();
 
   place(left, top_h, W - left, body_h - top_h);
-  ImGui::Begin("Plots", nullptr, kPanel);
+  ImGui::Begin(tl("Plots"), nullptr, kPanel);
   draw_plots(lab, ui);
   ImGui::End();
 
@@ -236,10 +262,10 @@ void draw_app(lab::Lab& lab, UiState& ui) {
 
   if (ui.show_help) {
     ImGui::SetNextWindowPos(ImVec2(W * 0.5f, H * 0.5f), ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
-    ImGui::Begin("Help", &ui.show_help, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings);
-    ImGui::TextUnformatted("Keyboard shortcuts");
+    ImGui::Begin(tl("Help"), &ui.show_help, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings);
+    ImGui::TextUnformatted(tr("Keyboard shortcuts"));
     ImGui::Separator();
-    ImGui::TextUnformatted(kShortcuts);
+    ImGui::TextUnformatted(shortcuts());
     ImGui::End();
   }
   ui.highlight_reveal = false;  // the highlighted widget's section was opened this frame

@@ -14,11 +14,11 @@ namespace magcone::gui {
 
 const std::vector<City>& cities() {
   static const std::vector<City> list{
-      {"Kyiv", 50.45, 30.52, 180.0},          {"London", 51.51, -0.13, 20.0},
-      {"Reykjavik", 64.15, -21.94, 30.0},     {"New York", 40.71, -74.01, 10.0},
-      {"Sao Paulo", -23.55, -46.63, 760.0},   {"Cape Town", -33.92, 18.42, 20.0},
-      {"Singapore", 1.35, 103.82, 20.0},      {"Tokyo", 35.68, 139.69, 40.0},
-      {"Sydney", -33.87, 151.21, 50.0},       {"McMurdo Station", -77.85, 166.67, 20.0},
+      {tk("Kyiv"), 50.45, 30.52, 180.0},          {tk("London"), 51.51, -0.13, 20.0},
+      {tk("Reykjavik"), 64.15, -21.94, 30.0},     {tk("New York"), 40.71, -74.01, 10.0},
+      {tk("Sao Paulo"), -23.55, -46.63, 760.0},   {tk("Cape Town"), -33.92, 18.42, 20.0},
+      {tk("Singapore"), 1.35, 103.82, 20.0},      {tk("Tokyo"), 35.68, 139.69, 40.0},
+      {tk("Sydney"), -33.87, 151.21, 50.0},       {tk("McMurdo Station"), -77.85, 166.67, 20.0},
   };
   return list;
 }
@@ -57,10 +57,10 @@ bool location_pad(UiState& ui, EarthFieldSettings& f, float width) {
   bool changed = false;
   const float fs = ImGui::GetFontSize();
   ImGui::SetNextItemWidth(value_width());
-  if (ImGui::BeginCombo("##city", "pick a city")) {
+  if (ImGui::BeginCombo("##city", tr("pick a city"))) {
     for (const City& c : cities()) {
       char label[96];
-      std::snprintf(label, sizeof label, "%s  (%.1f, %.1f)", c.name, c.latitude_deg, c.longitude_deg);
+      std::snprintf(label, sizeof label, "%s  (%.1f, %.1f)", tr(c.name), c.latitude_deg, c.longitude_deg);
       if (ImGui::Selectable(label)) {
         f.latitude_deg = c.latitude_deg;
         f.longitude_deg = c.longitude_deg;
@@ -74,7 +74,7 @@ bool location_pad(UiState& ui, EarthFieldSettings& f, float width) {
   apply_tag(Apply::kRestart);
   ImGui::SameLine(0.0f, ImGui::GetStyle().ItemInnerSpacing.x);
   ImGui::AlignTextToFramePadding();
-  ImGui::TextUnformatted("place");
+  ImGui::TextUnformatted(tr("place"));
 
   const double year = std::clamp(f.decimal_year, kWmm2025Epoch_yr, kWmm2025ValidUntil_yr);
   refresh(ui.declination_map, year);
@@ -133,12 +133,12 @@ bool location_pad(UiState& ui, EarthFieldSettings& f, float width) {
       if (std::hypot(q.x - mp.x, q.y - mp.y) < 0.6f * fs) near = &c;
     }
     const GeomagneticField g = wmm2025(lat, lon, 0.0, year);
-    ImGui::SetTooltip("%s%slat %.1f, lon %.1f: B %.1f uT, I %.1f deg, D %.1f deg\nclick or drag to put the vehicle here",
-                      near ? near->name : "", near ? "  " : "", lat, lon, g.magnitude_uT, g.inclination_deg,
+    ImGui::SetTooltip(tr("%s%slat %.1f, lon %.1f: B %.1f uT, I %.1f deg, D %.1f deg\nclick or drag to put the vehicle here"),
+                      near ? tr(near->name) : "", near ? "  " : "", lat, lon, g.magnitude_uT, g.inclination_deg,
                       g.declination_deg);
   }
   ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
-  ImGui::TextWrapped("declination D at sea level, %.1f: blue west, red east, white none (agonic line)", year);
+  ImGui::TextWrapped(tr("declination D at sea level, %.1f: blue west, red east, white none (agonic line)"), year);
   ImGui::PopStyleColor();
   return changed;
 }

@@ -19,10 +19,11 @@ bool vec3_sliders(UiState& ui, const char* what, Vec3& v, double lo, double hi, 
   bool changed = false;
   static const char* axis[3] = {"x", "y", "z"};
   for (int i = 0; i < 3; ++i) {
-    char label[96];
+    char label[96], display[160];
     std::snprintf(label, sizeof label, "%s %s", what, axis[i]);
+    std::snprintf(display, sizeof display, "%s %s", tr(what), axis[i]);
     double c = v[i];
-    if (slider(ui, label, c, lo, hi, fmt, a, false, tooltip)) {
+    if (slider_as(ui, label, display, c, lo, hi, fmt, a, false, tooltip)) {
       v[i] = c;
       changed = true;
     }
@@ -34,12 +35,12 @@ bool harmonic_angle(UiState& ui, const char* name, HarmonicAngle& h) {
   bool changed = false;
   char label[96];
   ImGui::PushID(name);
-  ImGui::TextDisabled("%s", name);
-  std::snprintf(label, sizeof label, "amplitude##%s", name);
+  ImGui::TextDisabled("%s", tr(name));
+  std::snprintf(label, sizeof label, "%s##%s", tk("amplitude"), name);
   changed |= slider(ui, label, h.amplitude_deg, 0.0, 180.0, "%.0f deg", Apply::kRestart);
-  std::snprintf(label, sizeof label, "frequency##%s", name);
+  std::snprintf(label, sizeof label, "%s##%s", tk("frequency"), name);
   changed |= slider(ui, label, h.frequency_hz, 0.0, 2.0, "%.2f Hz", Apply::kRestart);
-  std::snprintf(label, sizeof label, "rate##%s", name);
+  std::snprintf(label, sizeof label, "%s##%s", tk("rate"), name);
   changed |= slider(ui, label, h.rate_deg_s, -180.0, 180.0, "%.0f deg/s", Apply::kRestart);
   ImGui::PopID();
   return changed;
@@ -47,11 +48,11 @@ bool harmonic_angle(UiState& ui, const char* name, HarmonicAngle& h) {
 
 bool motion_section(UiState& ui, MotionSettings& m) {
   bool changed = false;
-  static const char* initial[3] = {"initial yaw", "initial pitch", "initial roll"};
+  const char* const initial[3] = {tk("initial yaw"), tk("initial pitch"), tk("initial roll")};
   for (int i = 0; i < 3; ++i) {
     double a = m.initial_euler_deg[i];
     if (slider(ui, initial[i], a, i == 1 ? -90.0 : -180.0, i == 1 ? 90.0 : 180.0, "%.0f deg", Apply::kRestart,
-               false, "attitude at t = 0 (ZYX Euler angles)")) {
+               false, tr("attitude at t = 0 (ZYX Euler angles)"))) {
       m.initial_euler_deg[i] = a;
       changed = true;
     }
@@ -61,11 +62,11 @@ bool motion_section(UiState& ui, MotionSettings& m) {
     MotionSegment& seg = m.segments[i];
     ImGui::PushID(static_cast<int>(i));
     ImGui::Separator();
-    ImGui::Text("Segment %zu", i + 1);
+    ImGui::Text(tr("Segment %zu"), i + 1);
     ImGui::SameLine();
-    if (m.segments.size() > 1 && ImGui::SmallButton("remove")) remove = static_cast<int>(i);
+    if (m.segments.size() > 1 && ImGui::SmallButton(tl("remove"))) remove = static_cast<int>(i);
     int type = static_cast<int>(seg.type);
-    const char* types[] = {"static", "spin (fixed axis)", "tumble (axis changes)", "harmonic (Euler sines)"};
+    const char* types[] = {tr("static"), tr("spin (fixed axis)"), tr("tumble (axis changes)"), tr("harmonic (Euler sines)")};
     ImGui::SetNextItemWidth(value_width());
     if (ImGui::Combo("##type", &type, types, 4)) {
       seg.type = static_cast<SegmentType>(type);
@@ -74,24 +75,24 @@ bool motion_section(UiState& ui, MotionSettings& m) {
     record_item(ui, "type");
     apply_tag(Apply::kRestart);
     ImGui::SameLine();
-    ImGui::TextUnformatted("motion");
+    ImGui::TextUnformatted(tr("motion"));
     const bool last = i + 1 == m.segments.size();
     changed |= slider(ui, "duration", seg.duration_s, 0.0, 120.0, "%.1f s", Apply::kRestart, false,
-                      last ? "the last segment runs on to the end of the run" : "length of this segment");
+                      last ? tr("the last segment runs on to the end of the run") : tr("length of this segment"));
     switch (seg.type) {
       case SegmentType::kStatic:
         break;
       case SegmentType::kSpin:
         changed |= vec3_sliders(ui, "spin axis", seg.axis_body, -1.0, 1.0, "%.2f", Apply::kRestart,
-                                "body axis of the spin (normalised)");
+                                tr("body axis of the spin (normalised)"));
         changed |= slider(ui, "spin rate", seg.rate_deg_s, -360.0, 360.0, "%.0f deg/s", Apply::kRestart);
         break;
       case SegmentType::kTumble:
         changed |= vec3_sliders(ui, "axis 1", seg.axis_body, -1.0, 1.0, "%.2f", Apply::kRestart,
-                                "primary spin axis in body axes");
+                                tr("primary spin axis in body axes"));
         changed |= slider(ui, "rate 1", seg.rate_deg_s, -360.0, 360.0, "%.0f deg/s", Apply::kRestart);
         changed |= vec3_sliders(ui, "axis 2", seg.axis2_body, -1.0, 1.0, "%.2f", Apply::kRestart,
-                                "axis that carries the primary spin round, so the rotation axis changes");
+                                tr("axis that carries the primary spin round, so the rotation axis changes"));
         changed |= slider(ui, "rate 2", seg.rate2_deg_s, -360.0, 360.0, "%.0f deg/s", Apply::kRestart);
         break;
       case SegmentType::kHarmonic:
@@ -106,7 +107,7 @@ bool motion_section(UiState& ui, MotionSettings& m) {
     m.segments.erase(m.segments.begin() + remove);
     changed = true;
   }
-  if (m.segments.size() < 8 && ImGui::Button("add segment")) {
+  if (m.segments.size() < 8 && ImGui::Button(tl("add segment"))) {
     m.segments.push_back(m.segments.back());
     changed = true;
   }
@@ -117,18 +118,18 @@ bool motion_section(UiState& ui, MotionSettings& m) {
 bool earth_section(UiState& ui, EarthFieldSettings& f, const EarthFieldSettings& in_use) {
   bool changed = false;
   int src = f.source == FieldSource::kManual ? 0 : 1;
-  if (ImGui::RadioButton("manual", &src, 0)) changed = true;
+  if (ImGui::RadioButton(tl("manual"), &src, 0)) changed = true;
   ImGui::SameLine();
-  if (ImGui::RadioButton("WMM2025 at a place", &src, 1)) changed = true;
+  if (ImGui::RadioButton(tl("WMM2025 at a place"), &src, 1)) changed = true;
   record_item(ui, "WMM2025 at a place");
   apply_tag(Apply::kRestart);
   f.source = src == 0 ? FieldSource::kManual : FieldSource::kWmm;
   if (f.source == FieldSource::kManual) {
     changed |= slider(ui, "magnitude B", f.magnitude_uT, 20.0, 70.0, "%.1f uT", Apply::kRestart);
     changed |= slider(ui, "inclination", f.inclination_deg, -90.0, 90.0, "%.1f deg", Apply::kRestart,
-                      "dip below the horizontal, positive down");
+                      tr("dip below the horizontal, positive down"));
     changed |= slider(ui, "declination", f.declination_deg, -180.0, 180.0, "%.1f deg", Apply::kRestart,
-                      "magnetic north east of true north");
+                      tr("magnetic north east of true north"));
   } else {
     changed |= location_pad(ui, f, ImGui::GetContentRegionAvail().x);
     changed |= slider(ui, "latitude", f.latitude_deg, -90.0, 90.0, "%.2f deg", Apply::kRestart);
@@ -136,10 +137,10 @@ bool earth_section(UiState& ui, EarthFieldSettings& f, const EarthFieldSettings&
     changed |= slider(ui, "altitude", f.altitude_m, -1000.0, 20000.0, "%.0f m", Apply::kRestart);
     changed |= slider(ui, "date", f.decimal_year, 2025.0, 2030.0, "%.2f yr", Apply::kRestart);
   }
-  ImGui::TextDisabled("in use: B %.1f uT, I %.1f deg, D %.1f deg", in_use.magnitude_uT, in_use.inclination_deg,
+  ImGui::TextDisabled(tr("in use: B %.1f uT, I %.1f deg, D %.1f deg"), in_use.magnitude_uT, in_use.inclination_deg,
                       in_use.declination_deg);
   if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("the running field: magnitude, inclination (down) and declination (east)");
+    ImGui::SetTooltip("%s", tr("the running field: magnitude, inclination (down) and declination (east)"));
   return changed;
 }
 
@@ -162,12 +163,12 @@ bool filter_model_section(UiState& ui, MagFilterSettings& f, bool live, double r
   bool changed = false;
   const lab::FilterModel model = lab::filter_model(f);
   int pick = model == lab::FilterModel::kPaper ? 0 : model == lab::FilterModel::kConsistent ? 1 : -1;
-  static const char* kSwitchTip =
+  const char* kSwitchTip = tr(
       "Paper's filter: Q = q E, every update learns, P0 = range^2 on T, a constant dT.\n"
       "Consistent model: Q from the gyro error model below, no learning along directions the motion has not "
       "resolved, the bounded prior on T, a slow dT walk.\n"
       "Sets those four together; the propagation form, q, R and the gyro model's sizes stay. The bounded prior "
-      "only acts when the run starts again (Reset).";
+      "only acts when the run starts again (Reset).");
   if (radio(ui, "Paper's filter", pick, 0, kSwitchTip)) {
     lab::set_filter_model(f, lab::FilterModel::kPaper);
     changed = true;
@@ -179,13 +180,13 @@ bool filter_model_section(UiState& ui, MagFilterSettings& f, bool live, double r
   }
   apply_tag(now);
   if (model == lab::FilterModel::kMixed)
-    wrapped_coloured(ImGui::GetColorU32(ImGuiCol_TextDisabled), "(mixed: the parts below match neither)");
+    wrapped_coloured(ImGui::GetColorU32(ImGuiCol_TextDisabled), tr("(mixed: the parts below match neither)"));
 
   int pm = f.process_model == ProcessModel::kConstant ? 0 : 1;
-  const char* kQTip =
+  const char* kQTip = tr(
       "Q = q E: the paper's constant process noise on T (and q E on G), tuned by tune-q for white gyro noise only.\n"
       "From gyro errors: Q of T and G derived from the gyro error model below, perpendicular to T, growing with |T| "
-      "and the turn.";
+      "and the turn.");
   if (radio(ui, "Q = q E", pm, 0, kQTip)) changed = true;
   same_line_if_fits("Q from gyro errors");
   if (radio(ui, "Q from gyro errors", pm, 1, kQTip)) changed = true;
@@ -193,65 +194,65 @@ bool filter_model_section(UiState& ui, MagFilterSettings& f, bool live, double r
   f.process_model = pm == 0 ? ProcessModel::kConstant : ProcessModel::kGyroErrors;
   ImGui::BeginDisabled(f.process_model != ProcessModel::kConstant);
   changed |= slider(ui, "Q (q)", f.q_uT2, 1e-8, 1.0, "%.2e uT2", now, true,
-                    "Q = q E on the T block (Q = q E only): one-step prediction error variance (magcone-cli tune-q)");
+                    tr("Q = q E on the T block (Q = q E only): one-step prediction error variance (magcone-cli tune-q)"));
   ImGui::EndDisabled();
-  if (ImGui::TreeNodeEx("Gyro error model (1-sigma)", ImGuiTreeNodeFlags_DefaultOpen)) {
-    wrapped_coloured(ImGui::GetColorU32(ImGuiCol_TextDisabled), "what the filter assumes; it estimates none of them");
+  if (ImGui::TreeNodeEx(tl("Gyro error model (1-sigma)"), ImGuiTreeNodeFlags_DefaultOpen)) {
+    wrapped_coloured(ImGui::GetColorU32(ImGuiCol_TextDisabled), tr("what the filter assumes; it estimates none of them"));
     if (rest_noise_deg_s > 0.0) {
-      ImGui::TextDisabled("noise: %.3f deg/s, measured at rest", rest_noise_deg_s);
+      ImGui::TextDisabled(tr("noise: %.3f deg/s, measured at rest"), rest_noise_deg_s);
     } else {
       changed |= slider(ui, "noise##gm", f.gyro_model.noise_deg_s, 0.0, 1.0, "%.3f deg/s", now, true,
-                        "white noise per sample (Q's white part, and the observability floor)");
+                        tr("white noise per sample (Q's white part, and the observability floor)"));
     }
     changed |= slider(ui, "bias##gm", f.gyro_model.bias_deg_s, 0.0, 1.0, "%.3f deg/s", now, true,
-                      "bias left uncorrected, per axis: a constant rotation error that adds up");
+                      tr("bias left uncorrected, per axis: a constant rotation error that adds up"));
     changed |= slider(ui, "bias walk##gm", f.gyro_model.bias_walk_deg_s_sqrt_s, 0.0, 0.05, "%.4f deg/s/rt s", now, true,
-                      "bias instability: the bias wanders by this per square root of a second");
+                      tr("bias instability: the bias wanders by this per square root of a second"));
     changed |= scaled_slider(ui, "scale factor##gm", f.gyro_model.scale_factor, 100.0, 0.0, 5.0, "%.2f %%", now, false,
-                             "scale-factor error per axis: a turn of 360 deg reads this much too far or short");
+                             tr("scale-factor error per axis: a turn of 360 deg reads this much too far or short"));
     changed |= scaled_slider(ui, "misalignment##gm", f.gyro_model.misalignment_rad, 1000.0, 0.0, 50.0, "%.1f mrad", now,
-                             false, "cross-axis coupling per off-diagonal entry: a turn about x leaks into y and z");
+                             false, tr("cross-axis coupling per off-diagonal entry: a turn about x leaks into y and z"));
     ImGui::TreePop();
   }
   changed |= checkbox(ui, "observable update", f.observable_update, now,
-                      "no learning along the T/dT splits the observability window has not resolved: at rest or spinning "
-                      "about one axis, gyro noise cannot pose as information");
+                      tr("no learning along the T/dT splits the observability window has not resolved: at rest or spinning "
+                      "about one axis, gyro noise cannot pose as information"));
   changed |= checkbox(ui, "bounded prior", f.bounded_prior, at_reset,
-                      "P0 of T from the largest Earth field (bound^2 / 3 E) instead of P0 range^2: the first reading "
-                      "then splits into T and dT sensibly. Acts when the run starts again.");
+                      tr("P0 of T from the largest Earth field (bound^2 / 3 E) instead of P0 range^2: the first reading "
+                      "then splits into T and dT sensibly. Acts when the run starts again."));
   if (f.bounded_prior)
     changed |= slider(ui, "field bound", f.field_bound_uT, 20.0, 200.0, "%.0f uT", at_reset, false,
-                      "no Earth field exceeds this (about 70 uT anywhere on Earth)");
+                      tr("no Earth field exceeds this (about 70 uT anywhere on Earth)"));
   changed |= slider(ui, "dT walk", f.hard_iron_walk_uT_sqrt_s, 0.0, 0.1, "%.4f uT/rt s", now, true,
-                    "random walk of the hard iron, so a changed dT is relearnt (0: the paper's constant dT)");
+                    tr("random walk of the hard iron, so a changed dT is relearnt (0: the paper's constant dT)"));
   changed |= scaled_slider(ui, "soft-iron sigma", f.soft_iron_sigma, 100.0, 0.0, 20.0, "%.1f %%", now, false,
-                           "soft iron the filter does not model, per matrix entry: R grows by (sigma B)^2");
+                           tr("soft iron the filter does not model, per matrix entry: R grows by (sigma B)^2"));
   changed |= slider(ui, "decl. sigma", f.declination_sigma_deg, 0.0, 20.0, "%.1f deg", now, false,
-                    "how well the field's direction at the site is known (local anomaly, indoors): added to the heading "
-                    "sigma, not to the fallback test");
-  if (ImGui::TreeNodeEx("Real magnetometers (beyond the paper)", ImGuiTreeNodeFlags_DefaultOpen)) {
+                    tr("how well the field's direction at the site is known (local anomaly, indoors): added to the heading "
+                    "sigma, not to the fallback test"));
+  if (ImGui::TreeNodeEx(tl("Real magnetometers (beyond the paper)"), ImGuiTreeNodeFlags_DefaultOpen)) {
     changed |= checkbox(ui, "innovation gate", f.gate.enabled, now,
-                        "a reading whose NIS exceeds the gate (chi-square, 3 dof) is not used: a magnet passing by does not "
+                        tr("a reading whose NIS exceeds the gate (chi-square, 3 dof) is not used: a magnet passing by does not "
                         "enter T or dT, the gyro carries the heading. Readings that keep failing for longer than 'change "
-                        "after' mean the hard iron changed: dT's covariance is re-inflated and the new one learnt.");
+                        "after' mean the hard iron changed: dT's covariance is re-inflated and the new one learnt."));
     ImGui::BeginDisabled(!f.gate.enabled);
     changed |= slider(ui, "gate (NIS)", f.gate.nis_gate, 7.8, 100.0, "%.1f", now, true,
-                      "chi-square threshold, 3 dof: 7.8 is 95 %, 11.3 is 99 %, 16.3 is 99.9 %");
+                      tr("chi-square threshold, 3 dof: 7.8 is 95 %, 11.3 is 99 %, 16.3 is 99.9 %"));
     changed |= slider(ui, "change after", f.gate.change_after_s, 0.1, 30.0, "%.1f s", now, true,
-                      "rejected this long (less twice the time accepted): the hard iron has changed");
+                      tr("rejected this long (less twice the time accepted): the hard iron has changed"));
     ImGui::EndDisabled();
     changed |= slider(ui, "dT prior", f.hard_iron_prior_uT, 0.0, 100.0, "%.1f uT", at_reset, false,
-                      "1-sigma of dT at the start for a calibrated magnetometer (0: the paper's P0 range, nothing known). "
-                      "Acts when the run starts again.");
+                      tr("1-sigma of dT at the start for a calibrated magnetometer (0: the paper's P0 range, nothing known). "
+                      "Acts when the run starts again."));
     changed |= checkbox(ui, "split by the prior", f.split_by_prior, now,
-                        "while the motion has not resolved a direction, a change of T + dT along it goes to T and dT in "
+                        tr("while the motion has not resolved a direction, a change of T + dT along it goes to T and dT in "
                         "the ratio of their prior variances (with a small dT prior, nearly all to T), not half to each as "
-                        "the paper's observable update does");
+                        "the paper's observable update does"));
     changed |= slider(ui, "fallback smoothing", f.fallback_smoothing_s, 0.0, 30.0, "%.1f s", now, false,
-                      "while the filter cannot vouch for its heading, the fused heading is the reading minus dT, carried by "
-                      "the gyro and low-passed over this (0: the raw reading, the paper's fallback)");
+                      tr("while the filter cannot vouch for its heading, the fused heading is the reading minus dT, carried by "
+                      "the gyro and low-passed over this (0: the raw reading, the paper's fallback)"));
     changed |= slider(ui, "fallback at", f.heading_fallback_sigma_deg, 0.5, 45.0, "%.1f deg", now, false,
-                      "the fused heading is the filter's while its own 1-sigma is below this");
+                      tr("the fused heading is the filter's while its own 1-sigma is below this"));
     ImGui::TreePop();
   }
   return changed;
@@ -262,10 +263,10 @@ const char* const kFormats[] = {"auto", "broad", "sunsided", "xio", "generic"};
 // Loading a recording: its format (or auto) and, natively, a path; in the browser a file
 // picker (one CSV, or a sunsided folder's imu_raw.csv and mag_raw.csv together).
 void recording_section(lab::Lab& lab, UiState& ui) {
-  const bool open = ImGui::CollapsingHeader("Recording");
+  const bool open = ImGui::CollapsingHeader(tl("Recording"));
   record_item(ui, "Recording");
   if (!open) return;
-  ImGui::TextWrapped("Replay a sensor log through the same filter and panels, ground truth overlaid when the log has it.");
+  ImGui::TextWrapped("%s", tr("Replay a sensor log through the same filter and panels, ground truth overlaid when the log has it."));
   ImGui::SetNextItemWidth(value_width());
   if (ImGui::BeginCombo("##format", ui.recording_format.c_str())) {
     for (const char* f : kFormats)
@@ -273,22 +274,22 @@ void recording_section(lab::Lab& lab, UiState& ui) {
     ImGui::EndCombo();
   }
   ImGui::SameLine();
-  ImGui::TextUnformatted("format");
+  ImGui::TextUnformatted(tr("format"));
   if (ui.browser_files) {
-    if (ImGui::Button("Open recording...")) ui.file_requests.open_recording = true;
+    if (ImGui::Button(tl("Open recording..."))) ui.file_requests.open_recording = true;
     record_item(ui, "Open recording...");
-    ImGui::TextDisabled("or drop the CSV on the page");
+    ImGui::TextDisabled("%s", tr("or drop the CSV on the page"));
   } else {
     char buf[1024];
     std::snprintf(buf, sizeof buf, "%s", ui.recording_path.c_str());
     ImGui::SetNextItemWidth(-1.0f);
-    if (ImGui::InputTextWithHint("##recording path", "path to a CSV (or a sunsided folder)", buf, sizeof buf))
+    if (ImGui::InputTextWithHint("##recording path", tr("path to a CSV (or a sunsided folder)"), buf, sizeof buf))
       ui.recording_path = buf;
-    if (ImGui::Button("Replay")) lab.load_recording(ui.recording_path, ui.recording_format);
+    if (ImGui::Button(tl("Replay"))) lab.load_recording(ui.recording_path, ui.recording_format);
     record_item(ui, "Replay");
-    ImGui::TextDisabled("or drop the CSV (or folder) on the window");
+    ImGui::TextDisabled("%s", tr("or drop the CSV (or folder) on the window"));
   }
-  ImGui::TextDisabled("formats: README, Recordings");
+  ImGui::TextDisabled("%s", tr("formats: README, Recordings"));
 }
 
 // While a recording replays: what it is, the replay's settings (applied by replaying again)
@@ -296,109 +297,109 @@ void recording_section(lab::Lab& lab, UiState& ui) {
 void replay_section(lab::Lab& lab, UiState& ui) {
   const lab::RecordingRun& run = *lab.recording();
   const Recording& rec = run.recording();
-  ImGui::TextColored(to_vec4(colour::kLive), "Replaying a recording");
+  ImGui::TextColored(to_vec4(colour::kLive), "%s", tr("Replaying a recording"));
   ImGui::TextWrapped("%s", rec.source.c_str());
-  ImGui::TextDisabled("%s: %zu gyro, %zu magnetometer samples, %s", rec.format.c_str(), rec.imu.size(), rec.mag.size(),
-                      rec.truth.empty() ? "no reference" : "with reference attitude");
-  if (ImGui::Button("Back to the simulation")) {
+  ImGui::TextDisabled(tr("%s: %zu gyro, %zu magnetometer samples, %s"), rec.format.c_str(), rec.imu.size(), rec.mag.size(),
+                      rec.truth.empty() ? tr("no reference") : tr("with reference attitude"));
+  if (ImGui::Button(tl("Back to the simulation"))) {
     lab.close_recording();
     return;
   }
   record_item(ui, "Back to the simulation");
   ReplaySettings& rs = lab.replay_settings();
   bool changed = false;
-  if (ImGui::CollapsingHeader("Replay settings", ImGuiTreeNodeFlags_DefaultOpen)) {
+  if (ImGui::CollapsingHeader(tl("Replay settings"), ImGuiTreeNodeFlags_DefaultOpen)) {
     const double lo = std::floor(run.recording().imu.empty() ? 0.0 : run.recording().imu.front().t_s);
     const double hi = std::ceil(run.recording().imu.empty() ? 1.0 : run.recording().imu.back().t_s);
     double from = std::clamp(rs.t_from_s, lo, hi), to = std::clamp(rs.t_to_s, lo, hi);
-    if (slider(ui, "from", from, lo, hi, "%.1f s", Apply::kRestart, false, "start of the replay window")) {
+    if (slider(ui, "from", from, lo, hi, "%.1f s", Apply::kRestart, false, tr("start of the replay window"))) {
       rs.t_from_s = from;
       changed = true;
     }
-    if (slider(ui, "to", to, lo, hi, "%.1f s", Apply::kRestart, false, "end of the replay window")) {
+    if (slider(ui, "to", to, lo, hi, "%.1f s", Apply::kRestart, false, tr("end of the replay window"))) {
       rs.t_to_s = to;
       changed = true;
     }
     changed |= slider(ui, "settle", rs.settle_s, 0.0, std::max(1.0, hi - lo), "%.0f s", Apply::kRestart, false,
-                      "errors are scored from the window's start plus this");
+                      tr("errors are scored from the window's start plus this"));
     int bias = rs.gyro_bias.mode == GyroBiasMode::kNone ? 0 : 1;
-    if (ImGui::RadioButton("gyro bias: none", &bias, 0)) changed = true;
+    if (ImGui::RadioButton(tl("gyro bias: none"), &bias, 0)) changed = true;
     ImGui::SameLine();
-    if (ImGui::RadioButton("from a rest period", &bias, 1)) changed = true;
+    if (ImGui::RadioButton(tl("from a rest period"), &bias, 1)) changed = true;
     rs.gyro_bias.mode = bias == 0 ? GyroBiasMode::kNone : GyroBiasMode::kDetect;
     ImGui::BeginDisabled(rs.gyro_bias.mode == GyroBiasMode::kNone);
     changed |= checkbox(ui, "track the bias at every rest", rs.gyro_bias.track_rest, Apply::kRestart,
-                        "re-estimate the gyro bias whenever the last 2 s are at rest (gyro, accelerometer and "
+                        tr("re-estimate the gyro bias whenever the last 2 s are at rest (gyro, accelerometer and "
                         "magnetometer steady), not only at the first rest: a small Kalman update per rest window, "
-                        "so a long recording with breaks does not drift");
+                        "so a long recording with breaks does not drift"));
     ImGui::EndDisabled();
     changed |= checkbox(ui, "|T| = B aid", rs.filter.field_aid.enabled, Apply::kRestart,
-                        "the filter also knows the field magnitude B of the place below");
+                        tr("the filter also knows the field magnitude B of the place below"));
     changed |= checkbox(ui, "estimate the magnetometer's lag", rs.magnetometer_delay.estimate, Apply::kRestart,
-                        "a reading lags the gyro (the sensor's own filter, the bus): the lag that best fits dm/dt = -w x "
+                        tr("a reading lags the gyro (the sensor's own filter, the bus): the lag that best fits dm/dt = -w x "
                         "(m - dT) over the recording, and every reading taken at its stamp minus it. A lag of 12 ms at "
-                        "200 deg/s is a field error of 2 uT, which the filter would take for a hard iron.");
+                        "200 deg/s is a field error of 2 uT, which the filter would take for a hard iron."));
     changed |= slider(ui, "turn for a split", rs.observability.min_spread_deg, 0.0, 90.0, "%.1f deg", Apply::kRestart,
                       false,
-                      "a direction counts as turned (T and dT separable along it) only past this turn within the "
+                      tr("a direction counts as turned (T and dT separable along it) only past this turn within the "
                       "observability window: a hand carrying the device through a room whose field varies by a few uT "
-                      "fakes a split from smaller turns (35 deg for calibrated devices)");
+                      "fakes a split from smaller turns (35 deg for calibrated devices)"));
   }
-  if (ImGui::CollapsingHeader("Earth field at the recording site", ImGuiTreeNodeFlags_DefaultOpen))
+  if (ImGui::CollapsingHeader(tl("Earth field at the recording site"), ImGuiTreeNodeFlags_DefaultOpen))
     changed |= earth_section(ui, rs.earth_field, run.settings().earth_field);
   const GyroBiasReport& b = run.gyro_bias();
   ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
   if (b.found)
-    ImGui::TextWrapped("gyro bias removed: (%.2f, %.2f, %.2f) deg/s from rest %.1f-%.1f s", deg(b.bias_rad_s.x()),
+    ImGui::TextWrapped(tr("gyro bias removed: (%.2f, %.2f, %.2f) deg/s from rest %.1f-%.1f s"), deg(b.bias_rad_s.x()),
                        deg(b.bias_rad_s.y()), deg(b.bias_rad_s.z()), b.from_s, b.to_s);
   else
-    ImGui::TextWrapped("gyro bias: %s", b.note.empty() ? "none removed" : b.note.c_str());
+    ImGui::TextWrapped(tr("gyro bias: %s"), b.note.empty() ? tr("none removed") : b.note.c_str());
   const MagDelayEstimate& d = run.magnetometer_delay();
   if (d.found)
-    ImGui::TextWrapped("magnetometer lag: %.1f ms, estimated (%zu readings in fast turns)", 1e3 * d.delay_s, d.samples);
+    ImGui::TextWrapped(tr("magnetometer lag: %.1f ms, estimated (%zu readings in fast turns)"), 1e3 * d.delay_s, d.samples);
   else if (d.delay_s != 0.0)
-    ImGui::TextWrapped("magnetometer lag: %.1f ms, given", 1e3 * d.delay_s);
+    ImGui::TextWrapped(tr("magnetometer lag: %.1f ms, given"), 1e3 * d.delay_s);
   else if (rs.magnetometer_delay.estimate)
-    ImGui::TextWrapped("magnetometer lag: none (%s)", d.note.c_str());
+    ImGui::TextWrapped(tr("magnetometer lag: none (%s)"), d.note.c_str());
   if (b.rest_updates > 0)
-    ImGui::TextWrapped("tracked at %d rest windows (the last ending %.1f s): (%.3f, %.3f, %.3f) +- %.4f deg/s now",
+    ImGui::TextWrapped(tr("tracked at %d rest windows (the last ending %.1f s): (%.3f, %.3f, %.3f) +- %.4f deg/s now"),
                        b.rest_updates, b.last_rest_to_s, deg(b.bias_end_rad_s.x()), deg(b.bias_end_rad_s.y()),
                        deg(b.bias_end_rad_s.z()), deg(b.bias_sigma_end_rad_s));
   ImGui::PopStyleColor();
-  if (ImGui::CollapsingHeader("Filter##replay", ImGuiTreeNodeFlags_DefaultOpen)) {
+  if (ImGui::CollapsingHeader(tl("Filter##replay"), ImGuiTreeNodeFlags_DefaultOpen)) {
     wrapped_coloured(ImGui::GetColorU32(ImGuiCol_TextDisabled),
-                     ("starts from the defaults for " + rec.format + " recordings").c_str());
+                     format(tr("starts from the defaults for %s recordings"), rec.format.c_str()).c_str());
     const double rest_noise = rs.noise_from_rest && b.found ? run.settings().filter.gyro_model.noise_deg_s : 0.0;
     changed |= filter_model_section(ui, rs.filter, false, rest_noise);
   }
-  if (ImGui::CollapsingHeader("Gravity channel##replay", ImGuiTreeNodeFlags_DefaultOpen)) {
+  if (ImGui::CollapsingHeader(tl("Gravity channel##replay"), ImGuiTreeNodeFlags_DefaultOpen)) {
     GravityFilterSettings& g = rs.gravity_filter;
     changed |= slider(ui, "accel sigma", g.r_m_s2, 0.01, 5.0, "%.2f m/s2", Apply::kRestart, true,
-                      "R = r^2 E: the accelerometer's noise and the small manoeuvres the filter takes as noise");
+                      tr("R = r^2 E: the accelerometer's noise and the small manoeuvres the filter takes as noise"));
     bool lowpass = g.accel_lowpass_s > 0.0;
     if (checkbox(ui, "low-pass the accelerometer in nav", lowpass, Apply::kRestart,
-                 "the reading is gravity plus the body's own acceleration; low-passed in the gyro-propagated "
+                 tr("the reading is gravity plus the body's own acceleration; low-passed in the gyro-propagated "
                  "(nearly inertial) frame, gravity passes and the acceleration of a held or carried device, whose "
                  "velocity stays bounded, averages out (with the update's own smoothing: a second-order low-pass, "
-                 "as VQF's). Off: every reading is taken as gravity plus noise.")) {
+                 "as VQF's). Off: every reading is taken as gravity plus noise."))) {
       g.accel_lowpass_s = lowpass ? 1.0 : 0.0;
       changed = true;
     }
     if (lowpass)
       changed |= slider(ui, "low-pass tau", g.accel_lowpass_s, 0.05, 10.0, "%.2f s", Apply::kRestart, true,
-                        "time constant of the low-pass in the nav frame: longer removes slower accelerations and lets "
-                        "more of the gyro's drift in");
+                        tr("time constant of the low-pass in the nav frame: longer removes slower accelerations and lets "
+                        "more of the gyro's drift in"));
     changed |= checkbox(ui, "R grows with linear acceleration", g.accel_adaptive, Apply::kRestart,
-                        "the reading is gravity plus the body's own acceleration: R grows by what the reading shows "
+                        tr("the reading is gravity plus the body's own acceleration: R grows by what the reading shows "
                         "of it beyond 3 r (| |a| - g | and the innovation across gravity), held and decaying, so pushes, "
                         "taps and vibration are not taken for gravity. The tilt then leans on the gyro: on BROAD it "
-                        "helps fast translation, and hurts fast rotation, where the gyro's own errors take over.");
+                        "helps fast translation, and hurts fast rotation, where the gyro's own errors take over."));
     ImGui::BeginDisabled(!g.accel_adaptive);
     changed |= slider(ui, "accel release", g.accel_release_s, 0.01, 10.0, "%.2f s", Apply::kRestart, true,
-                      "how long the size of a seen acceleration is remembered (it decays with this time constant)");
+                      tr("how long the size of a seen acceleration is remembered (it decays with this time constant)"));
     changed |= slider(ui, "accel correlation", g.accel_correlation_s, 0.0, 1.0, "%.3f s", Apply::kRestart, false,
-                      "samples of one push count as one per this time: its variance is weighted max(1, 2 tau / dt) "
-                      "(0: every sample counts alone)");
+                      tr("samples of one push count as one per this time: its variance is weighted max(1, 2 tau / dt) "
+                      "(0: every sample counts alone)"));
     ImGui::EndDisabled();
   }
   if (changed) lab.reload_recording();
@@ -412,9 +413,9 @@ void draw_controls(lab::Lab& lab, UiState& ui) {
 
   // Presets and files.
   const auto& presets = lab::embedded_presets();
-  const std::string current = lab.preset_name().empty() ? std::string("(edited)") : lab.preset_name();
+  const std::string current = lab.preset_name().empty() ? std::string(tr("(edited)")) : lab.preset_name();
   ImGui::SetNextItemWidth(-1.0f);
-  if (ImGui::BeginCombo("##preset", ("preset: " + current).c_str())) {
+  if (ImGui::BeginCombo("##preset", format(tr("preset: %s"), current.c_str()).c_str())) {
     for (const auto& p : presets) {
       const bool selected = lab.preset_name() == p.name;
       if (ImGui::Selectable(p.name, selected)) lab.load_preset(p.name);
@@ -424,20 +425,20 @@ void draw_controls(lab::Lab& lab, UiState& ui) {
   record_item(ui, "preset");
   if (!lab.replaying() && !lab.running().description.empty()) {
     ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
-    ImGui::TextWrapped("%s", lab.running().description.c_str());
+    ImGui::TextWrapped("%s", preset_description(lab.running(), ui_language()).c_str());
     ImGui::PopStyleColor();
   }
 
   // Run control.
   const bool playing = lab.playing();
-  if (ImGui::Button(playing ? "Pause" : "Play", ImVec2(ImGui::GetFontSize() * 4.0f, 0))) lab.toggle_playing();
+  if (ImGui::Button(playing ? tl("Pause##play") : tl("Play##play"), ImVec2(ImGui::GetFontSize() * 4.0f, 0))) lab.toggle_playing();
   record_item(ui, "play");
   ImGui::SameLine();
-  if (ImGui::Button("Step")) lab.step_once();
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("One sample (pauses). Shortcut: S or Right arrow");
+  if (ImGui::Button(tl("Step"))) lab.step_once();
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", tr("One sample (pauses). Shortcut: S or Right arrow"));
   ImGui::SameLine();
-  if (ImGui::Button("Reset")) lab.restart();
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Back to t = 0 with the same settings and seed. Shortcut: R");
+  if (ImGui::Button(tl("Reset"))) lab.restart();
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", tr("Back to t = 0 with the same settings and seed. Shortcut: R"));
   ImGui::SameLine();
   const double span = std::max(1e-9, lab.end_s() - lab.begin_s());
   const float frac = lab.done() ? 1.0f : static_cast<float>(std::clamp((lab.time_s() - lab.begin_s()) / span, 0.0, 1.0));
@@ -450,22 +451,22 @@ void draw_controls(lab::Lab& lab, UiState& ui) {
   if (ImGui::SliderScalar("##speed", ImGuiDataType_Double, &speed, &smin, &smax, "%.1fx", ImGuiSliderFlags_Logarithmic))
     lab.set_speed(speed);
   record_item(ui, "speed");
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Simulated seconds per wall-clock second. Shortcuts: + and -");
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", tr("Simulated seconds per wall-clock second. Shortcuts: + and -"));
   ImGui::SameLine();
-  ImGui::TextUnformatted("speed");
+  ImGui::TextUnformatted(tr("speed"));
 
   ImGui::AlignTextToFramePadding();
-  ImGui::TextUnformatted("Marks:");
+  ImGui::TextUnformatted(tr("Marks:"));
   apply_tag(Apply::kLive);
   ImGui::SameLine(0, 2);
-  ImGui::TextDisabled("live");
+  ImGui::TextDisabled("%s", tr("live"));
   apply_tag(Apply::kRestart);
   ImGui::SameLine(0, 2);
-  ImGui::TextDisabled("restarts");
+  ImGui::TextDisabled("%s", tr("restarts"));
   apply_tag(Apply::kAtReset);
   ImGui::SameLine(0, 2);
-  ImGui::TextDisabled("at Reset");
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("hover a mark for what it means");
+  ImGui::TextDisabled("%s", tr("at Reset"));
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", tr("hover a mark for what it means"));
 
   ImGui::BeginChild("settings", ImVec2(0, 0), false);
   if (ui.item_rects) {  // the scrolling region: a widget outside it is clipped (tests scroll into it)
@@ -478,19 +479,19 @@ void draw_controls(lab::Lab& lab, UiState& ui) {
     return;
   }
   open_if_highlighted(ui, "Run");
-  if (ImGui::CollapsingHeader("Run", ImGuiTreeNodeFlags_DefaultOpen)) {
+  if (ImGui::CollapsingHeader(tl("Run"), ImGuiTreeNodeFlags_DefaultOpen)) {
     changed |= slider(ui, "duration", s.duration_s, 5.0, 300.0, "%.0f s", Apply::kRestart);
     int seed = static_cast<int>(s.seed % 100000);
-    if (slider_int(ui, "seed", seed, 0, 99999, Apply::kRestart, "random seed of the sensor noise")) {
+    if (slider_int(ui, "seed", seed, 0, 99999, Apply::kRestart, tr("random seed of the sensor noise"))) {
       s.seed = static_cast<std::uint64_t>(seed);
       changed = true;
     }
   }
   open_if_highlighted(ui, "Hard and soft iron");
-  if (ImGui::CollapsingHeader("Hard and soft iron", ImGuiTreeNodeFlags_DefaultOpen)) {
+  if (ImGui::CollapsingHeader(tl("Hard and soft iron"), ImGuiTreeNodeFlags_DefaultOpen)) {
     changed |= vec3_sliders(ui, "hard iron", s.magnetometer.hard_iron_uT, -100.0, 100.0, "%.1f uT", Apply::kLive,
-                            "the vehicle's own constant field dT in body axes (FRD)");
-    if (ImGui::TreeNode("soft iron W (rows)")) {
+                            tr("the vehicle's own constant field dT in body axes (FRD)"));
+    if (ImGui::TreeNode(tl("soft iron W (rows)"))) {
       for (int r = 0; r < 3; ++r) {
         ImGui::PushID(r);
         float row[3] = {static_cast<float>(s.magnetometer.soft_iron(r, 0)), static_cast<float>(s.magnetometer.soft_iron(r, 1)),
@@ -503,94 +504,94 @@ void draw_controls(lab::Lab& lab, UiState& ui) {
         apply_tag(Apply::kLive);
         ImGui::PopID();
       }
-      if (ImGui::SmallButton("identity (no soft iron)")) {
+      if (ImGui::SmallButton(tl("identity (no soft iron)"))) {
         s.magnetometer.soft_iron = Mat3::Identity();
         changed = true;
       }
-      ImGui::TextDisabled("The filter does not model soft iron:\nwatch what it does to the estimate.");
+      ImGui::TextDisabled("%s", tr("The filter does not model soft iron:\nwatch what it does to the estimate."));
       ImGui::TreePop();
     }
   }
   open_if_highlighted(ui, "Motion");
-  if (ImGui::CollapsingHeader("Motion", ImGuiTreeNodeFlags_DefaultOpen)) changed |= motion_section(ui, s.motion);
+  if (ImGui::CollapsingHeader(tl("Motion"), ImGuiTreeNodeFlags_DefaultOpen)) changed |= motion_section(ui, s.motion);
   open_if_highlighted(ui, "Sensor noise");
-  if (ImGui::CollapsingHeader("Sensor noise")) {
+  if (ImGui::CollapsingHeader(tl("Sensor noise"))) {
     changed |= slider(ui, "mag noise", s.magnetometer.noise_uT, 0.0, 5.0, "%.2f uT", Apply::kLive,
-                      "magnetometer white noise sigma per axis");
+                      tr("magnetometer white noise sigma per axis"));
     changed |= slider(ui, "gyro noise", s.gyro.noise_deg_s, 0.0, 2.0, "%.3f deg/s", Apply::kLive,
-                      "gyro white noise sigma per sample");
+                      tr("gyro white noise sigma per sample"));
     changed |= vec3_sliders(ui, "gyro bias", s.gyro.bias_deg_s, -5.0, 5.0, "%.2f deg/s", Apply::kLive,
-                            "constant gyro bias; the paper's filter does not estimate it");
+                            tr("constant gyro bias; the paper's filter does not estimate it"));
     changed |= slider(ui, "bias walk", s.gyro.bias_walk_deg_s_sqrt_s, 0.0, 0.5, "%.3f deg/s/rt s", Apply::kLive, false,
-                      "the true bias wanders by this per square root of a second");
+                      tr("the true bias wanders by this per square root of a second"));
     Vec3 sf = s.gyro.scale_factor_error * 100.0;
     if (vec3_sliders(ui, "gyro scale", sf, -5.0, 5.0, "%.2f %%", Apply::kLive,
-                     "true scale-factor error per axis (1 % reads a turn 1 % too far)")) {
+                     tr("true scale-factor error per axis (1 % reads a turn 1 % too far)"))) {
       s.gyro.scale_factor_error = sf / 100.0;
       changed = true;
     }
-    ImGui::TextDisabled("cross-axis coupling: JSON only (gyro.misalignment)");
+    ImGui::TextDisabled("%s", tr("cross-axis coupling: JSON only (gyro.misalignment)"));
     changed |= slider(ui, "accel noise", s.accelerometer.noise_m_s2, 0.0, 2.0, "%.2f m/s2", Apply::kLive);
     changed |= slider(ui, "gyro rate", s.gyro.rate_hz, 10.0, 1000.0, "%.0f Hz", Apply::kRestart, true,
-                      "gyro sample rate = filter step rate");
+                      tr("gyro sample rate = filter step rate"));
     changed |= slider(ui, "mag rate", s.magnetometer.rate_hz, 1.0, s.gyro.rate_hz, "%.0f Hz", Apply::kRestart, true);
   }
   open_if_highlighted(ui, "Earth field");
-  const bool earth_open = ImGui::CollapsingHeader("Earth field");
+  const bool earth_open = ImGui::CollapsingHeader(tl("Earth field"));
   record_item(ui, "Earth field");
   if (earth_open) changed |= earth_section(ui, s.earth_field, lab.running().earth_field);
   open_if_highlighted(ui, "Filter");
-  if (ImGui::CollapsingHeader("Filter", ImGuiTreeNodeFlags_DefaultOpen)) {
+  if (ImGui::CollapsingHeader(tl("Filter"), ImGuiTreeNodeFlags_DefaultOpen)) {
     MagFilterSettings& f = s.filter;
     int prop = f.propagation == Propagation::kExact ? 0 : 1;
-    if (ImGui::RadioButton("exact Phi", &prop, 0)) changed = true;
+    if (ImGui::RadioButton(tl("exact Phi"), &prop, 0)) changed = true;
     ImGui::SameLine();
-    if (ImGui::RadioButton("first order (paper)", &prop, 1)) changed = true;
+    if (ImGui::RadioButton(tl("first order (paper)"), &prop, 1)) changed = true;
     record_item(ui, "propagation");
     apply_tag(Apply::kLive);
     f.propagation = prop == 0 ? Propagation::kExact : Propagation::kFirstOrder;
     changed |= filter_model_section(ui, f, true);
     changed |= slider(ui, "R (sigma)", f.r_uT, 0.01, 10.0, "%.3f uT", Apply::kLive, true,
-                      "R = sigma^2 E: the magnetometer noise the filter assumes");
-    if (ImGui::SmallButton("Tune Q and R...")) {
+                      tr("R = sigma^2 E: the magnetometer noise the filter assumes"));
+    if (ImGui::SmallButton(tl("Tune Q and R..."))) {
       ui.right_tab = RightTab::kTuning;
       ui.tab_request = true;
     }
     record_item(ui, "tune button");
     if (ImGui::IsItemHovered())
-      ImGui::SetTooltip("The paper's procedures: q by the Fig. 3 Monte Carlo, R by the three-sigma rule (the Tuning tab)");
+      ImGui::SetTooltip("%s", tr("The paper's procedures: q by the Fig. 3 Monte Carlo, R by the three-sigma rule (the Tuning tab)"));
     changed |= slider(ui, "P0 range", f.p0_range_uT, 1.0, 2000.0, "%.0f uT", Apply::kRestart, true,
-                      "P0 = range^2 E with x0 = 0");
+                      tr("P0 = range^2 E with x0 = 0"));
     changed |= checkbox(ui, "|T| = B aid", f.field_aid.enabled, Apply::kLive,
-                        "magnetic-map aid: the filter also knows the field magnitude B here");
+                        tr("magnetic-map aid: the filter also knows the field magnitude B here"));
     if (f.field_aid.enabled) {
       changed |= slider(ui, "aid sigma", f.field_aid.sigma_uT, 0.01, 10.0, "%.2f uT", Apply::kLive, true);
       changed |= slider(ui, "map error", f.field_aid.map_error_uT, -10.0, 10.0, "%.1f uT", Apply::kLive, false,
-                        "the map's B minus the true B");
+                        tr("the map's B minus the true B"));
     }
     changed |= slider(ui, "fallback at", f.heading_fallback_sigma_deg, 0.1, 20.0, "%.1f deg", Apply::kLive, true,
-                      "the fused heading uses the filter while its own 1-sigma is below this");
+                      tr("the fused heading uses the filter while its own 1-sigma is below this"));
   }
-  if (ui.browser_files && ImGui::CollapsingHeader("File and link", ImGuiTreeNodeFlags_DefaultOpen)) {
-    if (ImGui::Button("Copy link")) ui.file_requests.copy_link = true;
+  if (ui.browser_files && ImGui::CollapsingHeader(tl("File and link"), ImGuiTreeNodeFlags_DefaultOpen)) {
+    if (ImGui::Button(tl("Copy link"))) ui.file_requests.copy_link = true;
     record_item(ui, "Copy link");
-    help_marker("the page's address carries this scenario: send it and it opens the same case");
+    help_marker(tr("the page's address carries this scenario: send it and it opens the same case"));
     ImGui::SameLine();
-    if (ImGui::Button("Download JSON")) ui.file_requests.download = true;
+    if (ImGui::Button(tl("Download JSON"))) ui.file_requests.download = true;
     record_item(ui, "Download JSON");
     ImGui::SameLine();
-    if (ImGui::Button("Open JSON...")) ui.file_requests.open_picker = true;
+    if (ImGui::Button(tl("Open JSON..."))) ui.file_requests.open_picker = true;
     record_item(ui, "Open JSON...");
-    ImGui::TextDisabled("Ctrl+O / Ctrl+S; or drop a .json on the page");
-  } else if (!ui.browser_files && ImGui::CollapsingHeader("File")) {
+    ImGui::TextDisabled("%s", tr("Ctrl+O / Ctrl+S; or drop a .json on the page"));
+  } else if (!ui.browser_files && ImGui::CollapsingHeader(tl("File"))) {
     char buf[512];
     std::snprintf(buf, sizeof buf, "%s", ui.file_path.c_str());
     ImGui::SetNextItemWidth(-1.0f);
     if (ImGui::InputText("##path", buf, sizeof buf)) ui.file_path = buf;
-    if (ImGui::Button("Load JSON")) lab.load_file(ui.file_path);
+    if (ImGui::Button(tl("Load JSON"))) lab.load_file(ui.file_path);
     ImGui::SameLine();
-    if (ImGui::Button("Save JSON")) lab.save_file(ui.file_path);
-    ImGui::TextDisabled("Ctrl+O / Ctrl+S; or drop a .json on the window");
+    if (ImGui::Button(tl("Save JSON"))) lab.save_file(ui.file_path);
+    ImGui::TextDisabled("%s", tr("Ctrl+O / Ctrl+S; or drop a .json on the window"));
   }
   recording_section(lab, ui);
   ImGui::EndChild();

@@ -52,45 +52,45 @@ ImU32 diverging(double x) {
 void draw_inside_filter(lab::Lab& lab, UiState& ui) {
   const MagFilter& f = lab.estimator().mag();
   const float s = ui.scale();
-  if (ImGui::Button("Step one sample")) lab.step_once();
+  if (ImGui::Button(tl("Step one sample"))) lab.step_once();
   record_item(ui, "step filter");
   ImGui::SameLine();
-  ImGui::TextDisabled("t = %.3f s, sample %zu", lab.time_s(), lab.snapshot().index);
-  ImGui::TextWrapped("x- = Phi x,  P- = Phi P Phi' + Q,  K = P- H' (H P- H' + R)^-1,  H = [E E]");
+  ImGui::TextDisabled(tr("t = %.3f s, sample %zu"), lab.time_s(), lab.snapshot().index);
+  ImGui::TextWrapped("%s", tr("x- = Phi x,  P- = Phi P Phi' + Q,  K = P- H' (H P- H' + R)^-1,  H = [E E]"));
 
-  if (ImGui::CollapsingHeader("Phi = diag(A, E) (last gyro step)", ImGuiTreeNodeFlags_DefaultOpen))
+  if (ImGui::CollapsingHeader(tl("Phi = diag(A, E) (last gyro step)"), ImGuiTreeNodeFlags_DefaultOpen))
     matrix_table("phi", f.Phi(), kStateNames, kStateNames, "%.5f");
-  if (ImGui::CollapsingHeader("K (gain, state x reading)", ImGuiTreeNodeFlags_DefaultOpen)) {
+  if (ImGui::CollapsingHeader(tl("K (gain, state x reading)"), ImGuiTreeNodeFlags_DefaultOpen)) {
     static const char* m_names[3] = {"m_x", "m_y", "m_z"};
     matrix_table("k", f.K(), kStateNames, m_names, "%.4f");
   }
-  const bool q_open = ImGui::CollapsingHeader("Q of T (last gyro step)");
+  const bool q_open = ImGui::CollapsingHeader(tl("Q of T (last gyro step)"));
   record_item(ui, "Q of T");
   if (q_open) {
     static const char* t_names[3] = {"T_x", "T_y", "T_z"};
     const MagFilterSettings& fs = f.settings();
     if (fs.process_model == ProcessModel::kConstant) {
-      ImGui::TextWrapped("The paper's Q = q E, q = %.3g uT^2, whatever the turn.", fs.q_uT2);
+      ImGui::TextWrapped(tr("The paper's Q = q E, q = %.3g uT^2, whatever the turn."), fs.q_uT2);
     } else {
       ImGui::TextWrapped(
-          "From the gyro error model: perpendicular to T, growing with |T| and the turn; correlated errors "
-          "spread over tau = %.2f s, the filter's memory for them.",
+          tr("From the gyro error model: perpendicular to T, growing with |T| and the turn; correlated errors "
+          "spread over tau = %.2f s, the filter's memory for them."),
           f.correlation_horizon_s());
     }
     matrix_table("q", f.Q_T(), t_names, t_names, "%.2e");
     record_item(ui, "Q table");
     char buf[128];
     if (fs.observable_update && f.projected_last_update())
-      std::snprintf(buf, sizeof buf, "The last update learnt nothing along %d unresolved T/dT split%s.",
-                    f.projected_directions(), f.projected_directions() == 1 ? "" : "s");
+      std::snprintf(buf, sizeof buf, tr("The last update learnt nothing along %d unresolved T/dT split(s)."),
+                    f.projected_directions());
     else if (fs.observable_update)
-      std::snprintf(buf, sizeof buf, "The last update was unconstrained (first reading, or every split resolved).");
+      std::snprintf(buf, sizeof buf, "%s", tr("The last update was unconstrained (first reading, or every split resolved)."));
     else
-      std::snprintf(buf, sizeof buf, "Every update learns along every direction (observable update off).");
+      std::snprintf(buf, sizeof buf, "%s", tr("Every update learns along every direction (observable update off)."));
     wrapped_coloured(ImGui::GetColorU32(ImGuiCol_TextDisabled), buf);
   }
-  if (ImGui::CollapsingHeader("P (covariance)", ImGuiTreeNodeFlags_DefaultOpen)) {
-    ImGui::Checkbox("as correlation", &ui.p_as_correlation);
+  if (ImGui::CollapsingHeader(tl("P (covariance)"), ImGuiTreeNodeFlags_DefaultOpen)) {
+    ImGui::Checkbox(tl("as correlation"), &ui.p_as_correlation);
     ImGui::SameLine();
     ImGui::TextDisabled(ui.p_as_correlation ? "rho_ij = P_ij / sqrt(P_ii P_jj)" : "log10 |P_ij| (uT^2)");
     const auto& P = f.P();
@@ -131,24 +131,24 @@ void draw_inside_filter(lab::Lab& lab, UiState& ui) {
     dl->AddRect(ImVec2(g0.x + 3 * cell, g0.y), ImVec2(g0.x + 6 * cell, g0.y + 3 * cell), IM_COL32(255, 255, 255, 160), 0, 0, 1.5f);
     dl->AddRect(ImVec2(g0.x, g0.y + 3 * cell), ImVec2(g0.x + 3 * cell, g0.y + 6 * cell), IM_COL32(255, 255, 255, 160), 0, 0, 1.5f);
     if (hi >= 0 && ImGui::IsItemHovered())
-      ImGui::SetTooltip("P(%s, %s) = %.4g uT^2\nrho = %.3f", kStateNames[hi], kStateNames[hj], P(hi, hj),
+      ImGui::SetTooltip(tr("P(%s, %s) = %.4g uT^2\nrho = %.3f"), kStateNames[hi], kStateNames[hj], P(hi, hj),
                         P(hi, hj) / std::sqrt(std::max(P(hi, hi) * P(hj, hj), 1e-300)));
-    ImGui::TextDisabled("Outlined: the T-dT blocks. Near -1 means only the sum T + dT is known.");
+    ImGui::TextDisabled("%s", tr("Outlined: the T-dT blocks. Near -1 means only the sum T + dT is known."));
   }
-  if (ImGui::CollapsingHeader("State and innovation")) {
+  if (ImGui::CollapsingHeader(tl("State and innovation"))) {
     const auto& x = f.x();
-    ImGui::Text("T est.  = [%7.2f %7.2f %7.2f] uT", x[0], x[1], x[2]);
-    ImGui::Text("dT est. = [%7.2f %7.2f %7.2f] uT", x[3], x[4], x[5]);
+    ImGui::Text(tr("T est.  = [%7.2f %7.2f %7.2f] uT"), x[0], x[1], x[2]);
+    ImGui::Text(tr("dT est. = [%7.2f %7.2f %7.2f] uT"), x[3], x[4], x[5]);
     const Vec3& nu = f.innovation_uT();
-    ImGui::Text("innovation = [%6.3f %6.3f %6.3f] uT", nu.x(), nu.y(), nu.z());
+    ImGui::Text(tr("innovation = [%6.3f %6.3f %6.3f] uT"), nu.x(), nu.y(), nu.z());
     const Mat3& S = f.innovation_cov_uT2();
-    ImGui::Text("sqrt diag S = [%6.3f %6.3f %6.3f] uT", std::sqrt(S(0, 0)), std::sqrt(S(1, 1)), std::sqrt(S(2, 2)));
+    ImGui::Text(tr("sqrt diag S = [%6.3f %6.3f %6.3f] uT"), std::sqrt(S(0, 0)), std::sqrt(S(1, 1)), std::sqrt(S(2, 2)));
     if (f.settings().gate.enabled) {
-      ImGui::Text("NIS = %.2f, gate %.2f: %s", f.nis(), f.settings().gate.nis_gate,
-                  f.hard_iron_change_last_update() ? "hard-iron change declared, dT re-inflated"
-                  : f.rejected_last_update()       ? "rejected (a field the model cannot explain)"
-                                                   : "used");
-      ImGui::TextDisabled("%zu readings rejected, %zu hard-iron changes so far", f.rejected_updates(), f.hard_iron_changes());
+      ImGui::Text(tr("NIS = %.2f, gate %.2f: %s"), f.nis(), f.settings().gate.nis_gate,
+                  f.hard_iron_change_last_update() ? tr("hard-iron change declared, dT re-inflated")
+                  : f.rejected_last_update()       ? tr("rejected (a field the model cannot explain)")
+                                                   : tr("used"));
+      ImGui::TextDisabled(tr("%zu readings rejected, %zu hard-iron changes so far"), f.rejected_updates(), f.hard_iron_changes());
     }
   }
 }

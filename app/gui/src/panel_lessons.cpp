@@ -3,7 +3,7 @@
 // the prediction (locked once the run moves), the verdict of the check when the run has
 // covered its span, with the explanations, and Back / Restart step / Next. Everything it
 // shows comes from the Lab (the step, the answer, the trackers' verdict); the texts' language
-// is UiState::lesson_language.
+// is UiState::language.
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -34,12 +34,12 @@ const Words& words(Language l) {
                         "set", "wait until t =", "done", "to do", "Predict before you run:",
                         "(locked: the run has started)", "Check:", "measuring", "Check passed", "Not shown yet",
                         "Skipped", "measured", "bound", "You chose:", "The right answer:", "Back", "Restart step",
-                        "Next", "Lesson texts:", "Choose an answer, then run."};
-  static const Words uk{"Уроки", "крок %zu з %zu", "Усі уроки", "Дія:", "натисніть Play", "перетягніть", "у межі",
+                        "Next", "Language:", "Choose an answer, then run."};
+  static const Words uk{"Уроки", "крок %zu з %zu", "Усі уроки", "Дія:", "натисніть Пуск", "перетягніть", "у межі",
                         "встановіть", "зачекайте до t =", "виконано", "ще ні", "Передбачте до запуску:",
                         "(зафіксовано: запуск почався)", "Перевірка:", "вимірюємо", "Перевірку пройдено",
                         "Поки що не видно", "Пропущено", "виміряно", "межа", "Ваш вибір:", "Правильна відповідь:",
-                        "Назад", "Крок спочатку", "Далі", "Мова уроків:", "Виберіть відповідь, тоді запускайте."};
+                        "Назад", "Крок спочатку", "Далі", "Мова:", "Виберіть відповідь, тоді запускайте."};
   return l == Language::kUk ? uk : en;
 }
 
@@ -49,7 +49,7 @@ void draw_list(lab::Lab& lab, UiState& ui, const Words& w) {
   for (const Lesson& l : lab.lessons()) {
     const std::size_t done = lab.progress().steps_passed(l.name), total = l.steps.size();
     char line[512];
-    std::snprintf(line, sizeof line, "%s %s  (%zu/%zu)##%s", done >= total ? "\u2713" : "  ", l.title.in(ui.lesson_language).c_str(),
+    std::snprintf(line, sizeof line, "%s %s  (%zu/%zu)##%s", done >= total ? "\u2713" : "  ", l.title.in(ui.language).c_str(),
                   done, total, l.name.c_str());
     if (ImGui::Selectable(line, lab.lesson() == &l)) {
       lab.close_lesson();  // a fresh run of the first step, not a move inside the current one
@@ -57,7 +57,7 @@ void draw_list(lab::Lab& lab, UiState& ui, const Words& w) {
       ui.lesson_list = false;
     }
     record_item(ui, ("lesson " + l.name).c_str());
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", l.summary.in(ui.lesson_language).c_str());
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", l.summary.in(ui.language).c_str());
   }
 }
 
@@ -71,12 +71,12 @@ std::string action_text(const LessonAction& a, const Words& w, const Scenario& s
       return std::string(w.wait_until) + " " + fmt_value(a.until_s) + " s";
     case ActionKind::kSlider: {
       const std::string label = widget_for_setting(a.key, s);
-      return std::string(w.drag) + " '" + (label.empty() ? a.key : label) + "' " + w.into + " [" + fmt_value(a.range_lo) +
+      return std::string(w.drag) + " '" + (label.empty() ? a.key : tr_shown(label.c_str())) + "' " + w.into + " [" + fmt_value(a.range_lo) +
              ", " + fmt_value(a.range_hi) + "]";
     }
     case ActionKind::kToggle: {
       const std::string label = widget_for_setting(a.key, s);
-      return std::string(w.set_toggle) + " '" + (label.empty() ? a.key : label) + "' = " + a.value_json;
+      return std::string(w.set_toggle) + " '" + (label.empty() ? a.key : tr_shown(label.c_str())) + "' = " + a.value_json;
     }
   }
   return "";
@@ -86,7 +86,7 @@ void draw_step(lab::Lab& lab, UiState& ui, const Words& w) {
   const Lesson& l = *lab.lesson();
   const std::size_t k = lab.lesson_step();
   const LessonStep& step = l.steps[k];
-  const Language lang = ui.lesson_language;
+  const Language lang = ui.language;
   if (ImGui::SmallButton(w.back_list)) ui.lesson_list = true;
   record_item(ui, "lessons list");
   ImGui::SameLine();
@@ -231,15 +231,15 @@ void update_lesson_highlight(const lab::Lab& lab, UiState& ui) {
 }
 
 void draw_lessons(lab::Lab& lab, UiState& ui) {
-  const Words& w = words(ui.lesson_language);
-  int lang = ui.lesson_language == Language::kUk ? 1 : 0;
+  const Words& w = words(ui.language);
+  int lang = ui.language == Language::kUk ? 1 : 0;
   ImGui::AlignTextToFramePadding();
   ImGui::TextDisabled("%s", w.language);
   ImGui::SameLine();
-  if (radio(ui, "English", lang, 0)) ui.lesson_language = Language::kEn;
+  if (radio(ui, "English", lang, 0)) ui.language = Language::kEn;
   ImGui::SameLine();
-  if (radio(ui, "Українська", lang, 1)) ui.lesson_language = Language::kUk;
-  lab.set_lesson_language(ui.lesson_language);
+  if (radio(ui, "Українська", lang, 1)) ui.language = Language::kUk;
+  lab.set_lesson_language(ui.language);
   ImGui::Separator();
   if (ui.lesson_list || !lab.lesson_active()) draw_list(lab, ui, w);
   else draw_step(lab, ui, w);

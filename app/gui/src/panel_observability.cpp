@@ -34,38 +34,39 @@ void draw_spread_floor(const lab::Lab& lab, const ObservabilityResult& r) {
   const ObservabilitySettings& os = lab.replaying() ? lab.recording()->settings().observability : lab.running().observability;
   const SpreadFloor& f = r.floor;
   const double sum = f.noise_deg + f.bias_deg + f.scale_misalignment_deg;
-  ImGui::Text("Gyro-error floor: %.2f deg", f.total_deg);
+  ImGui::Text(tr("Gyro-error floor: %.2f deg"), f.total_deg);
   help_marker(
-      "A weak direction counts as observable only when the body turned about it by more than this floor: "
+      tr("A weak direction counts as observable only when the body turned about it by more than this floor: "
       "noise_factor times the rotation the gyro errors the filter assumes (filter.gyro_model) could fake over the "
       "window. White noise and the residual bias grow with the window's length; scale-factor and misalignment "
       "errors grow with the turn itself, so a long hand-held turn about one axis, whose wobble is a few degrees, "
-      "reads single-axis with a consumer gyro.");
-  ImGui::TextDisabled("= %g x what the gyro model fakes:", os.noise_factor);
-  ImGui::TextDisabled("  noise %.2f + bias %.2f deg over %.2f s", f.noise_deg, f.bias_deg, f.window_span_s);
-  ImGui::TextDisabled("  + scale factor, misalignment %.2f deg", f.scale_misalignment_deg);
-  ImGui::TextDisabled("    of the %.0f deg turned in the window", r.turned_deg);
-  if (sum < f.total_deg) ImGui::TextDisabled("  (sum below the minimum turn, %.2f deg)", os.min_spread_deg);
+      "reads single-axis with a consumer gyro."));
+  ImGui::TextDisabled(tr("= %g x what the gyro model fakes:"), os.noise_factor);
+  ImGui::TextDisabled(tr("  noise %.2f + bias %.2f deg over %.2f s"), f.noise_deg, f.bias_deg, f.window_span_s);
+  ImGui::TextDisabled(tr("  + scale factor, misalignment %.2f deg"), f.scale_misalignment_deg);
+  ImGui::TextDisabled(tr("    of the %.0f deg turned in the window"), r.turned_deg);
+  if (sum < f.total_deg) ImGui::TextDisabled(tr("  (sum below the minimum turn, %.2f deg)"), os.min_spread_deg);
 }
 
 }  // namespace
 
 std::string observability_sentence(const ObservabilityResult& r) {
-  if (!r.valid) return "Waiting for the window to fill.";
+  if (!r.valid) return tr("Waiting for the window to fill.");
   switch (r.observability_case) {
     case ObservabilityCase::kNoRotation:
-      return "No rotation: only the sum T + dT is seen; neither the Earth field nor the hard iron can be told apart.";
+      return tr("No rotation: only the sum T + dT is seen; neither the Earth field nor the hard iron can be told apart.");
     case ObservabilityCase::kSingleAxis: {
-      if (r.unobservable_directions.empty()) return "Rotation about one axis.";
+      if (r.unobservable_directions.empty()) return tr("Rotation about one axis.");
       const Vec3 v = r.unobservable_directions.front().segment<3>(state::kEarthField);
       const std::string d = direction_words(v);
       if (d.size() == 1)
-        return "Rotation about one axis: only T_" + d + " + dT_" + d + " is seen along " + d +
-               "; the other components separate.";
-      return "Rotation about one axis " + d + ": along it only the sum T + dT is seen; across it T and dT separate.";
+        return format(tr("Rotation about one axis: only T_%s + dT_%s is seen along %s; the other components separate."),
+                      d.c_str(), d.c_str(), d.c_str());
+      return format(tr("Rotation about one axis %s: along it only the sum T + dT is seen; across it T and dT separate."),
+                    d.c_str());
     }
     case ObservabilityCase::kChangingAxis:
-      return "The rotation axis changes: every component of T and dT is observable.";
+      return tr("The rotation axis changes: every component of T and dT is observable.");
   }
   return "";
 }
@@ -74,20 +75,20 @@ void draw_observability(const lab::Lab& lab, UiState& ui) {
   const ObservabilityResult& r = lab.observability();
   const bool aided = lab.field_aid_enabled();
   const float s = ui.scale();
-  ImGui::Text("Rank %d of 6", r.rank);
+  ImGui::Text(tr("Rank %d of 6"), r.rank);
   ImGui::SameLine();
   ImGui::TextColored(to_vec4(r.rank == 6 ? colour::kLive : colour::kRestart), "(%s)",
-                     case_name(r.observability_case));
+                     case_label(r.observability_case));
   if (aided) {
     ImGui::SameLine();
-    ImGui::TextColored(to_vec4(colour::kFilter), "  with |T| = B aid: %d", r.rank_aided);
+    ImGui::TextColored(to_vec4(colour::kFilter), tr("  with |T| = B aid: %d"), r.rank_aided);
   }
   ImGui::TextWrapped("%s", observability_sentence(r).c_str());
   if (aided && r.rank_aided > r.rank)
-    wrapped_coloured(colour::kFilter, "The aid adds the field magnitude: the direction along T becomes observable.");
+    wrapped_coloured(colour::kFilter, tr("The aid adds the field magnitude: the direction along T becomes observable."));
   // One short line each: ImGui wraps at a decimal point, which would split a number.
-  ImGui::TextDisabled("Window: %d instants over %.2f s", r.window_samples, r.floor.window_span_s);
-  ImGui::TextDisabled("Threshold s_th = %.3g (%.2f deg of turn)", r.threshold_sv, r.threshold_deg);
+  ImGui::TextDisabled(tr("Window: %d instants over %.2f s"), r.window_samples, r.floor.window_span_s);
+  ImGui::TextDisabled(tr("Threshold s_th = %.3g (%.2f deg of turn)"), r.threshold_sv, r.threshold_deg);
   draw_spread_floor(lab, r);
 
   // Singular values on a log axis, with the threshold line.
@@ -129,11 +130,11 @@ void draw_observability(const lab::Lab& lab, UiState& ui) {
   dl->AddLine(ImVec2(a0.x, yt), ImVec2(a1.x, yt), colour::kRestart, 1.5f * s);
   dl->AddText(ImVec2(a1.x - ImGui::CalcTextSize("s_th").x - 2, yt - fs), colour::kRestart, "s_th");
 
-  ImGui::TextDisabled("Bars: singular values of O/sqrt(N) = sqrt(1 +- c_i)%s.", aided ? "; lighter: with the aid" : "");
+  ImGui::TextDisabled(tr("Bars: singular values of O/sqrt(N) = sqrt(1 +- c_i)%s."), aided ? tr("; lighter: with the aid") : "");
   if (ImGui::BeginTable("weak", 3, ImGuiTableFlags_Borders | ImGuiTableFlags_SizingStretchSame)) {
-    ImGui::TableSetupColumn("weak dir.");
-    ImGui::TableSetupColumn("turn (deg)");
-    ImGui::TableSetupColumn("resolution (uT)");
+    ImGui::TableSetupColumn(tr("weak dir."));
+    ImGui::TableSetupColumn(tr("turn (deg)"));
+    ImGui::TableSetupColumn(tr("resolution (uT)"));
     ImGui::TableHeadersRow();
     for (int i = 0; i < 3; ++i) {
       ImGui::TableNextRow();
@@ -143,7 +144,7 @@ void draw_observability(const lab::Lab& lab, UiState& ui) {
       ImGui::Text("%.2f", r.spread_deg[i]);
       ImGui::TableNextColumn();
       if (r.resolution_uT[i] > 1e4)
-        ImGui::TextUnformatted("none");
+        ImGui::TextUnformatted(tr("none"));
       else
         ImGui::Text("%.3g", r.resolution_uT[i]);
     }
@@ -151,10 +152,10 @@ void draw_observability(const lab::Lab& lab, UiState& ui) {
   }
   const auto& dirs = aided ? r.unobservable_directions_aided : r.unobservable_directions;
   if (!dirs.empty()) {
-    ImGui::TextUnformatted("Unobservable [T part; dT part] (body axes):");
+    ImGui::TextUnformatted(tr("Unobservable [T part; dT part] (body axes):"));
     for (const auto& d : dirs)
       ImGui::Text("[%5.2f %5.2f %5.2f ; %5.2f %5.2f %5.2f]", d[0], d[1], d[2], d[3], d[4], d[5]);
-    ImGui::TextDisabled("Drawn as a dashed red line through the dT estimate.");
+    ImGui::TextDisabled("%s", tr("Drawn as a dashed red line through the dT estimate."));
   }
 }
 

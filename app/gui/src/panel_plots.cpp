@@ -35,9 +35,9 @@ PlotSpec hard_iron_spec(int axis, bool with_truth) {
   const auto off = [axis](Series base) { return static_cast<Series>(static_cast<int>(base) + axis); };
   PlotSpec p = make_spec(titles[axis], "uT", {});
   p.bands.push_back(around_band(true, off(Series::kHardIronEstXuT), off(Series::kHardIron3SigmaXuT), 1.0f,
-                                with_alpha(colour::kFilter, 55), "filter's 3-sigma"));
-  if (with_truth) p.lines.push_back({off(Series::kHardIronTrueXuT), colour::kTruth, "truth"});
-  p.lines.push_back({off(Series::kHardIronEstXuT), colour::kFilter, "estimate"});
+                                with_alpha(colour::kFilter, 55), tk("filter's 3-sigma")));
+  if (with_truth) p.lines.push_back({off(Series::kHardIronTrueXuT), colour::kTruth, tk("truth")});
+  p.lines.push_back({off(Series::kHardIronEstXuT), colour::kFilter, tk("estimate")});
   return p;
 }
 
@@ -45,23 +45,23 @@ PlotSpec hard_iron_spec(int axis, bool with_truth) {
 // +-3-sigma band about zero. The y range follows the filter, the fused heading and the band,
 // so an error outside its band shows however large the uncompensated error is.
 PlotSpec heading_spec() {
-  PlotSpec p = make_spec("heading error", "deg",
-                         {{Series::kHeadingErrRawDeg, colour::kRaw, "raw", 1.0f, false},
-                          {Series::kHeadingErrFilterDeg, colour::kFilter, "filter"},
-                          {Series::kHeadingErrFusedDeg, colour::kFused, "fused"}},
+  PlotSpec p = make_spec(tk("heading error"), "deg",
+                         {{Series::kHeadingErrRawDeg, colour::kRaw, tk("raw"), 1.0f, false},
+                          {Series::kHeadingErrFilterDeg, colour::kFilter, tk("filter")},
+                          {Series::kHeadingErrFusedDeg, colour::kFused, tk("fused")}},
                          {span_band(Series::kMagRejected, colour::kRejected,
-                                    "readings the gate rejected (NIS above the gate: a field the model cannot explain, "
-                                    "the gyro carries the heading)"),
+                                    tk("readings the gate rejected (NIS above the gate: a field the model cannot explain, "
+                                    "the gyro carries the heading)")),
                           span_band(Series::kHardIronChange, colour::kChange,
-                                    "hard-iron change declared (readings kept failing the gate: dT re-inflated)"),
+                                    tk("hard-iron change declared (readings kept failing the gate: dT re-inflated)")),
                           around_band(false, Series::kHeadingSigmaDeg, Series::kHeadingSigmaDeg, 3.0f,
-                                      with_alpha(colour::kFilter, 55), "filter's 3-sigma")});
+                                      with_alpha(colour::kFilter, 55), tk("filter's 3-sigma"))});
   p.range_includes_bands = true;
   p.range_limit = 180.0f;
   p.help =
-      "Scaled to the filter and fused errors and the filter's 3-sigma band, so an error outside its own band "
+      tk("Scaled to the filter and fused errors and the filter's 3-sigma band, so an error outside its own band "
       "shows; the raw (uncompensated) error is clipped at the edges when it is larger. With the innovation gate, "
-      "violet spans mark readings it rejected, yellow ones a hard-iron change it declared.";
+      "violet spans mark readings it rejected, yellow ones a hard-iron change it declared.");
   return p;
 }
 
@@ -71,8 +71,8 @@ PlotSpec log_spec(PlotSpec p) {
 }
 
 PlotSpec rank_spec() {
-  PlotSpec p = make_spec("observability rank", "of 6",
-                         {{Series::kRank, colour::kRaw, "motion"}, {Series::kRankAided, colour::kFilter, "with aid"}});
+  PlotSpec p = make_spec(tk("observability rank"), tk("of 6"),
+                         {{Series::kRank, colour::kRaw, tk("motion")}, {Series::kRankAided, colour::kFilter, tk("with aid")}});
   p.fixed_y = true;
   p.y_min = 2.5f;
   p.y_max = 6.5f;
@@ -90,20 +90,20 @@ PlotSpec nees_spec(const ConsistencyLabels& labels) {
   p.log_y = true;
   const lab::Band95 one = lab::chi_square_band95(6.0);
   p.bands.push_back(constant_band(static_cast<float>(one.lo), static_cast<float>(one.hi), with_alpha(colour::kTruth, 50),
-                                  "95 % of single samples (chi-square, 6 dof)"));
+                                  tk("95 % of single samples (chi-square, 6 dof)")));
   p.refs.push_back({6.0f, with_alpha(colour::kTruth, 200)});
   p.lines.push_back({Series::kNees, colour::kFilter, "NEES"});
   p.lines.push_back({Series::kNeesMean, colour::kFused, labels.nees_mean.c_str()});
   p.range_includes_bands = true;
   p.range_limit = 1e9f;
   p.log_floor = 1e-2f;
-  p.empty_note = "needs the true state: simulation only";
+  p.empty_note = tk("needs the true state: simulation only");
   p.readout_unit = "";
   p.help =
-      "NEES = e' P^-1 e, e = estimate - truth of [T; dT]: near 6 when P is honest, far above when the filter is "
+      tk("NEES = e' P^-1 e, e = estimate - truth of [T; dT]: near 6 when P is honest, far above when the filter is "
       "over-confident. Shaded: where 95 % of single samples fall; dashed: 6. The mean has no band: one run's "
       "NEES samples are correlated (the error drifts slowly), so their mean's band is wider than for independent "
-      "samples.";
+      "samples.");
   return p;
 }
 
@@ -112,7 +112,7 @@ PlotSpec nis_spec(const ConsistencyLabels& labels) {
   p.log_y = true;
   const lab::Band95 one = lab::chi_square_band95(3.0);
   p.bands.push_back(constant_band(static_cast<float>(one.lo), static_cast<float>(one.hi), with_alpha(colour::kTruth, 40),
-                                  "95 % of single samples (chi-square, 3 dof)"));
+                                  tk("95 % of single samples (chi-square, 3 dof)")));
   p.bands.push_back(between_band(Series::kNisMeanLo, Series::kNisMeanHi, with_alpha(colour::kFused, 90),
                                  labels.nis_mean_band.c_str()));
   p.refs.push_back({3.0f, with_alpha(colour::kTruth, 200)});
@@ -123,10 +123,10 @@ PlotSpec nis_spec(const ConsistencyLabels& labels) {
   p.range_limit = 1e9f;
   p.log_floor = 1e-2f;
   p.help =
-      "NIS = nu' S^-1 nu of each magnetometer update: near 3 when the innovations are as large as the filter "
+      tk("NIS = nu' S^-1 nu of each magnetometer update: near 3 when the innovations are as large as the filter "
       "predicts. A consistent filter's innovations are white, so the mean over N updates has the narrow light band "
       "(chi-square(3N) / N, 95 %). NIS only checks what the reading sees, T + dT: when the filter is wrong about "
-      "the split it rises far less than the NEES.";
+      "the split it rises far less than the NEES.");
   return p;
 }
 
@@ -135,17 +135,17 @@ PlotSpec nis_spec(const ConsistencyLabels& labels) {
 void draw_plots(const lab::Lab& lab, UiState& ui) {
   ImGui::SetNextItemWidth(ImGui::GetFontSize() * 10.0f);
   const float max_window = static_cast<float>(std::min(lab.settings().history.span_s, std::max(1.0, lab.end_s() - lab.begin_s())));
-  ImGui::SliderFloat("time window", &ui.plot_window_s, 1.0f, std::max(1.0f, max_window), "%.0f s");
+  ImGui::SliderFloat(tl("time window"), &ui.plot_window_s, 1.0f, std::max(1.0f, max_window), "%.0f s");
   record_item(ui, "time window");
   ImGui::SameLine();
-  ImGui::TextDisabled("hover a plot to read values; shaded: filter's own 3-sigma, chi-square 95 %%");
+  ImGui::TextDisabled("%s", tr("hover a plot to read values; shaded: filter's own 3-sigma, chi-square 95 %"));
 
   static const PlotSpec specs_static[] = {
       heading_spec(),
-      make_spec("pitch, roll error", "deg",
-                {{Series::kPitchErrDeg, colour::kAxisY, "pitch"}, {Series::kRollErrDeg, colour::kAxisX, "roll"}}, {}, 0.2f),
-      log_spec(make_spec("P trace", "uT^2", {{Series::kPTraceuT2, colour::kFilter, "trace P"}})),
-      make_spec("innovation", "uT",
+      make_spec(tk("pitch, roll error"), "deg",
+                {{Series::kPitchErrDeg, colour::kAxisY, tk("pitch")}, {Series::kRollErrDeg, colour::kAxisX, tk("roll")}}, {}, 0.2f),
+      log_spec(make_spec(tk("P trace"), "uT^2", {{Series::kPTraceuT2, colour::kFilter, tk("trace P")}})),
+      make_spec(tk("innovation"), "uT",
                 {{Series::kInnovationXuT, colour::kAxisX, "x"},
                  {Series::kInnovationYuT, colour::kAxisY, "y"},
                  {Series::kInnovationZuT, colour::kAxisZ, "z"}}),
@@ -157,9 +157,9 @@ void draw_plots(const lab::Lab& lab, UiState& ui) {
   char buf[96];
   const double w = lab.history().consistency_window_s();
   ConsistencyLabels labels;
-  std::snprintf(buf, sizeof buf, "%g s mean", w);
+  std::snprintf(buf, sizeof buf, tr("%g s mean"), w);
   labels.nees_mean = labels.nis_mean = buf;
-  std::snprintf(buf, sizeof buf, "95 %% of a %g s mean for a consistent filter (N = %zu updates)", w,
+  std::snprintf(buf, sizeof buf, tr("95 %% of a %g s mean for a consistent filter (N = %zu updates)"), w,
                 lab.history().nis_mean_count());
   labels.nis_mean_band = buf;
   const PlotSpec nees = nees_spec(labels), nis = nis_spec(labels);

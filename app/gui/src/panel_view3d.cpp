@@ -114,14 +114,14 @@ struct LegendItem {
   ImU32 c;
   const char* text;
 };
-const LegendItem kLegend[] = {{colour::kEarth, "T: Earth field"}, {colour::kReading, "m: reading"},
-                        {colour::kHardIron, "dT: hard iron (true)"}, {colour::kFilter, "dT est. + 3-sigma"},
-                        {colour::kCone, "cone of noses"}, {IM_COL32(200, 200, 120, 255), "circle of the pitch"},
-                        {IM_COL32(250, 220, 80, 255), "1, 2: candidates"}, {IM_COL32(255, 255, 255, 255), "unique nose (gravity)"}};
+const LegendItem kLegend[] = {{colour::kEarth, tk("T: Earth field")}, {colour::kReading, tk("m: reading")},
+                        {colour::kHardIron, tk("dT: hard iron (true)")}, {colour::kFilter, tk("dT est. + 3-sigma")},
+                        {colour::kCone, tk("cone of noses")}, {IM_COL32(200, 200, 120, 255), tk("circle of the pitch")},
+                        {IM_COL32(250, 220, 80, 255), tk("1, 2: candidates")}, {IM_COL32(255, 255, 255, 255), tk("unique nose (gravity)")}};
 
 float legend_width(float s) {
   float w = 0.0f;
-  for (const auto& it : kLegend) w = std::max(w, ImGui::CalcTextSize(it.text).x);
+  for (const auto& it : kLegend) w = std::max(w, ImGui::CalcTextSize(tr(it.text)).x);
   return w + 30.0f * s;
 }
 
@@ -131,7 +131,7 @@ void legend(ImDrawList* dl, ImVec2 at, float s, bool with_true_dT) {
   for (const auto& it : kLegend) {
     if (!with_true_dT && it.c == colour::kHardIron) continue;
     dl->AddRectFilled(ImVec2(at.x, y + 3 * s), ImVec2(at.x + 10 * s, y + 13 * s), it.c);
-    dl->AddText(ImVec2(at.x + 14 * s, y), IM_COL32(220, 220, 220, 255), it.text);
+    dl->AddText(ImVec2(at.x + 14 * s, y), IM_COL32(220, 220, 220, 255), tr(it.text));
     y += ImGui::GetFontSize() + 2 * s;
   }
 }
@@ -144,23 +144,23 @@ void draw_view3d(const lab::Lab& lab, UiState& ui) {
 
   // Toolbar.
   int reading = ui.cone_reading == ConeReading::kRaw ? 0 : 1;
-  ImGui::TextUnformatted("cone from:");
+  ImGui::TextUnformatted(tr("cone from:"));
   ImGui::SameLine();
-  ImGui::RadioButton("raw reading m", &reading, 0);
+  ImGui::RadioButton(tl("raw reading m"), &reading, 0);
   record_item(ui, "cone raw");
   same_line_if_fits("compensated m - dT est.");
-  ImGui::RadioButton("compensated m - dT est.", &reading, 1);
+  ImGui::RadioButton(tl("compensated m - dT est."), &reading, 1);
   record_item(ui, "cone compensated");
   same_line_if_fits("legend");
-  ImGui::Checkbox("legend", &ui.show_legend);
+  ImGui::Checkbox(tl("legend"), &ui.show_legend);
   ui.cone_reading = reading == 0 ? ConeReading::kRaw : ConeReading::kCompensated;
   struct Toggle { const char* label; bool* on; };
-  const Toggle toggles[] = {{"cone", &ui.show_cone},           {"body axes", &ui.show_true_axes},
-                            {"estimate", &ui.show_est_axes},   {"fields", &ui.show_fields},
-                            {"3-sigma", &ui.show_uncertainty}, {"unobservable", &ui.show_unobservable}};
+  const Toggle toggles[] = {{tk("cone"), &ui.show_cone},           {tk("body axes"), &ui.show_true_axes},
+                            {tk("estimate"), &ui.show_est_axes},   {tk("fields"), &ui.show_fields},
+                            {tk("3-sigma"), &ui.show_uncertainty}, {tk("unobservable"), &ui.show_unobservable}};
   for (std::size_t i = 0; i < std::size(toggles); ++i) {
     if (i > 0) same_line_if_fits(toggles[i].label);
-    ImGui::Checkbox(toggles[i].label, toggles[i].on);
+    ImGui::Checkbox(tl(toggles[i].label), toggles[i].on);
   }
 
   const ImVec2 origin = ImGui::GetCursorScreenPos();
@@ -242,7 +242,7 @@ void draw_view3d(const lab::Lab& lab, UiState& ui) {
 
   // Body axes: truth solid, estimate dashed.
   const ImU32 axis_c[3] = {colour::kAxisX, colour::kAxisY, colour::kAxisZ};
-  const char* axis_l[3] = {"x (nose)", "y", "z"};
+  const char* axis_l[3] = {tr("x (nose)"), "y", "z"};
   if (ui.show_true_axes && truth)
     for (int i = 0; i < 3; ++i) arrow(dl, pr, Vec3::Zero(), 0.9 * C.col(i), axis_c[i], 2.5f * s, axis_l[i]);
   if (ui.show_est_axes) {
@@ -258,7 +258,7 @@ void draw_view3d(const lab::Lab& lab, UiState& ui) {
     arrow(dl, pr, Vec3::Zero(), T_tip, colour::kEarth, w, "T");
     arrow(dl, pr, Vec3::Zero(), m_tip, colour::kReading, w, "m");
     if (dT_true_nav.allFinite()) arrow(dl, pr, T_tip, T_tip + dT_true_nav, colour::kHardIron, w, "dT");
-    dot(dl, pr, dT_est_tip, colour::kFilter, 4.5f * s, "dT est.", true);
+    dot(dl, pr, dT_est_tip, colour::kFilter, 4.5f * s, tr("dT est."), true);
   }
   // 3-sigma ellipsoid of dT: principal axes of P_dTdT, shown through the true attitude.
   if (ui.show_uncertainty) {
@@ -289,7 +289,7 @@ void draw_view3d(const lab::Lab& lab, UiState& ui) {
         dashed(dl, pr, dT_est_tip - 0.8 * un, dT_est_tip + 0.8 * un, colour::kWarn, 2.0f * s, 18);
         ImVec2 p;
         if (pr.project(dT_est_tip + 0.85 * un, p))
-          dl->AddText(p, colour::kWarn, "unobservable");
+          dl->AddText(p, colour::kWarn, tr("unobservable"));
       }
     }
   }
@@ -300,10 +300,10 @@ void draw_view3d(const lab::Lab& lab, UiState& ui) {
     legend(dl, ImVec2(origin.x + 8 * s, origin.y + 6 * s), s, snap.hard_iron_body_true_uT.allFinite());
   char info[160];
   if (truth)
-    std::snprintf(info, sizeof info, "t = %.2f s   heading: true %.1f, est. %.1f deg   drag: orbit, wheel: zoom",
+    std::snprintf(info, sizeof info, tr("t = %.2f s   heading: true %.1f, est. %.1f deg   drag: orbit, wheel: zoom"),
                   lab.time_s(), deg(snap.euler_true.yaw_rad), deg(snap.euler_est.yaw_rad));
   else
-    std::snprintf(info, sizeof info, "t = %.2f s   heading est. %.1f deg (no reference)   drag: orbit, wheel: zoom",
+    std::snprintf(info, sizeof info, tr("t = %.2f s   heading est. %.1f deg (no reference)   drag: orbit, wheel: zoom"),
                   lab.time_s(), deg(snap.euler_est.yaw_rad));
   dl->AddText(ImVec2(origin.x + 8 * s, origin.y + size.y - ImGui::GetFontSize() - 6 * s), IM_COL32(190, 190, 190, 255),
               info);

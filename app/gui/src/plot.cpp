@@ -99,7 +99,7 @@ void draw_plot(const lab::History& h, const PlotSpec& spec, UiState& ui, ImVec2 
   const ImVec2 p1(p0.x + size.x, p0.y + size.y);
 
   char title[128];
-  std::snprintf(title, sizeof title, "%s [%s]", spec.title, spec.unit);
+  std::snprintf(title, sizeof title, "%s [%s]", tr(spec.title), tr(spec.unit));
   dl->AddText(ImVec2(p0.x + 4 * s, p0.y + 2 * s), IM_COL32(230, 230, 230, 255), title);
 
   // Plot area, leaving room for the y labels and the time axis.
@@ -119,7 +119,7 @@ void draw_plot(const lab::History& h, const PlotSpec& spec, UiState& ui, ImVec2 
   const int cols = std::max(1, static_cast<int>(aw));
   auto col_of = [&](float tv) { return std::clamp(static_cast<int>((tv - t_begin) / window * cols), 0, cols - 1); };
   const float floor_v = spec.log_y ? spec.log_floor : 0.0f;
-  auto tr = [&](float v) { return spec.log_y ? std::log10(std::max(v, floor_v)) : v; };
+  auto to_axis = [&](float v) { return spec.log_y ? std::log10(std::max(v, floor_v)) : v; };
 
   // Reduce every line and band to per-column min/max.
   std::vector<std::vector<Column>> line_cols(spec.lines.size(), std::vector<Column>(cols));
@@ -130,7 +130,7 @@ void draw_plot(const lab::History& h, const PlotSpec& spec, UiState& ui, ImVec2 
     for (std::size_t l = 0; l < spec.lines.size(); ++l) {
       const float raw = spec.lines[l].scale * h.series(spec.lines[l].series)[i];
       if (!std::isfinite(raw)) continue;
-      const float v = tr(raw);
+      const float v = to_axis(raw);
       line_cols[l][c].add(v);
       any_line.add(v);
       if (spec.lines[l].in_range) range.add(v);
@@ -154,16 +154,16 @@ void draw_plot(const lab::History& h, const PlotSpec& spec, UiState& ui, ImVec2 
       band_cols[b][c].add(lo);
       band_cols[b][c].add(hi);
       if (spec.range_includes_bands) {
-        range.add(tr(lo));
-        range.add(tr(hi));
+        range.add(to_axis(lo));
+        range.add(to_axis(hi));
       }
     }
   }
-  float y_lo = spec.fixed_y ? tr(spec.y_min) : range.any() ? range.lo : 0.0f;
-  float y_hi = spec.fixed_y ? tr(spec.y_max) : range.any() ? range.hi : 1.0f;
+  float y_lo = spec.fixed_y ? to_axis(spec.y_min) : range.any() ? range.lo : 0.0f;
+  float y_hi = spec.fixed_y ? to_axis(spec.y_max) : range.any() ? range.hi : 1.0f;
   if (!spec.fixed_y) {
     const float limit = spec.log_y ? std::log10(spec.range_limit) : spec.range_limit;
-    y_lo = std::max(y_lo, spec.log_y ? tr(floor_v) : -limit);
+    y_lo = std::max(y_lo, spec.log_y ? to_axis(floor_v) : -limit);
     y_hi = std::min(y_hi, limit);
     if (y_hi < y_lo) y_hi = y_lo;
     const float span = std::max(y_hi - y_lo, spec.log_y ? 1.0f : spec.min_span);
@@ -216,10 +216,10 @@ void draw_plot(const lab::History& h, const PlotSpec& spec, UiState& ui, ImVec2 
       if (band_cols[b][c].any() && spec.bands[b].kind == PlotBand::Kind::kSpans)
         dl->AddRectFilled(ImVec2(a0.x + c, a0.y), ImVec2(a0.x + c + 1.0f, a1.y), spec.bands[b].colour);
       else if (band_cols[b][c].any())
-        dl->AddRectFilled(ImVec2(a0.x + c, y_of(tr(band_cols[b][c].hi))), ImVec2(a0.x + c + 1.0f, y_of(tr(band_cols[b][c].lo))),
+        dl->AddRectFilled(ImVec2(a0.x + c, y_of(to_axis(band_cols[b][c].hi))), ImVec2(a0.x + c + 1.0f, y_of(to_axis(band_cols[b][c].lo))),
                           spec.bands[b].colour);
   for (const PlotRef& r : empty ? std::vector<PlotRef>{} : spec.refs) {
-    const float py = y_of(tr(r.y));
+    const float py = y_of(to_axis(r.y));
     for (float x = a0.x; x < a1.x; x += 8.0f * s) dl->AddLine(ImVec2(x, py), ImVec2(std::min(x + 4.0f * s, a1.x), py), r.colour, s);
   }
   std::vector<ImVec2> pts;
@@ -254,19 +254,21 @@ void draw_plot(const lab::History& h, const PlotSpec& spec, UiState& ui, ImVec2 
     flush();
   }
   if (empty) {
-    const ImVec2 ts = ImGui::CalcTextSize(spec.empty_note, nullptr, false, aw - 8 * s);
-    dl->AddText(nullptr, 0.0f, ImVec2(a0.x + 0.5f * (aw - ts.x), a0.y + 0.5f * (ah - ts.y)), label, spec.empty_note, nullptr,
+    const char* note = tr(spec.empty_note);
+    const ImVec2 ts = ImGui::CalcTextSize(note, nullptr, false, aw - 8 * s);
+    dl->AddText(nullptr, 0.0f, ImVec2(a0.x + 0.5f * (aw - ts.x), a0.y + 0.5f * (ah - ts.y)), label, note, nullptr,
                 aw - 8 * s);
   }
   // Legend inside the plot area, top left.
   float lx = a0.x + 4 * s;
   const float ly = a0.y + 2 * s;
   for (const auto& l : empty ? std::vector<PlotLine>{} : spec.lines) {
-    const float tw = ImGui::CalcTextSize(l.label).x;
+    const char* shown = tr(l.label);
+    const float tw = ImGui::CalcTextSize(shown).x;
     if (lx + tw + 9 * s > a1.x) break;
     dl->AddRectFilled(ImVec2(lx - 2 * s, ly), ImVec2(lx + tw + 9 * s, ly + fs), IM_COL32(15, 16, 20, 190));
     dl->AddRectFilled(ImVec2(lx, ly + 0.3f * fs), ImVec2(lx + 6 * s, ly + 0.3f * fs + 6 * s), l.colour);
-    dl->AddText(ImVec2(lx + 8 * s, ly), l.colour, l.label);
+    dl->AddText(ImVec2(lx + 8 * s, ly), l.colour, shown);
     lx += tw + 12 * s;
   }
   dl->PopClipRect();
@@ -282,24 +284,24 @@ void draw_plot(const lab::History& h, const PlotSpec& spec, UiState& ui, ImVec2 
       dl->AddLine(ImVec2(mx, a0.y), ImVec2(mx, a1.y), IM_COL32(200, 200, 200, 120));
       ImGui::BeginTooltip();
       ImGui::PushTextWrapPos(fs * 26.0f);
-      if (spec.help) ImGui::TextDisabled("%s", spec.help);
-      ImGui::Text("t = %.2f s", t[i]);
+      if (spec.help) ImGui::TextDisabled("%s", tr(spec.help));
+      ImGui::Text(tr("t = %.2f s"), t[i]);
       const char* unit = spec.readout_unit ? spec.readout_unit : spec.unit;
       for (const auto& l : spec.lines) {
         ImGui::PushStyleColor(ImGuiCol_Text, ImGui::ColorConvertU32ToFloat4(l.colour));
-        ImGui::Text("%s: %.4g %s", l.label, l.scale * h.series(l.series)[i], unit);
+        ImGui::Text("%s: %.4g %s", tr(l.label), l.scale * h.series(l.series)[i], unit);
         ImGui::PopStyleColor();
       }
       for (const auto& bd : spec.bands) {
-        const char* what = bd.label && bd.label[0] ? bd.label : "band";
+        const char* what = bd.label && bd.label[0] ? tr(bd.label) : tr("band");
         if (bd.kind == PlotBand::Kind::kAround)
           ImGui::TextDisabled("%s: +-%.4g %s", what, bd.scale * h.series(bd.half_width)[i], unit);
         else if (bd.kind == PlotBand::Kind::kBetween)
-          ImGui::TextDisabled("%s: %.4g to %.4g", what, h.series(bd.centre)[i], h.series(bd.half_width)[i]);
+          ImGui::TextDisabled(tr("%s: %.4g to %.4g"), what, h.series(bd.centre)[i], h.series(bd.half_width)[i]);
         else if (bd.kind == PlotBand::Kind::kSpans)
-          ImGui::TextDisabled("shaded: %s%s", what, h.series(bd.centre)[i] > 0.5f ? " (now)" : "");
+          ImGui::TextDisabled(tr("shaded: %s%s"), what, h.series(bd.centre)[i] > 0.5f ? tr(" (now)") : "");
         else
-          ImGui::TextDisabled("%s: %.4g to %.4g", what, bd.lo, bd.hi);
+          ImGui::TextDisabled(tr("%s: %.4g to %.4g"), what, bd.lo, bd.hi);
       }
       ImGui::PopTextWrapPos();
       ImGui::EndTooltip();
@@ -319,13 +321,13 @@ void draw_histogram(const lab::Histogram& h, const HistogramSpec& spec, UiState&
   dl->AddRectFilled(p0, p1, IM_COL32(20, 22, 28, 255));
   dl->AddRect(p0, p1, IM_COL32(80, 80, 90, 255));
   const float line_h = ImGui::GetTextLineHeight();
-  dl->AddText(ImVec2(p0.x + 4 * s, p0.y + 2 * s), IM_COL32(220, 220, 220, 255), spec.title);
+  dl->AddText(ImVec2(p0.x + 4 * s, p0.y + 2 * s), IM_COL32(220, 220, 220, 255), tr(spec.title));
   // Plot area: a title line above, a tick-label line below.
   const float x0 = p0.x + 4 * s, x1 = p1.x - 4 * s;
   const float y0 = p0.y + line_h + 6 * s, y1 = p1.y - line_h - 4 * s;
   const std::size_t n = h.density.size();
   if (n == 0 || h.samples == 0 || !(h.hi > h.lo) || y1 <= y0) {
-    dl->AddText(ImVec2(x0, 0.5f * (y0 + y1)), ImGui::GetColorU32(ImGuiCol_TextDisabled), "no samples yet");
+    dl->AddText(ImVec2(x0, 0.5f * (y0 + y1)), ImGui::GetColorU32(ImGuiCol_TextDisabled), tr("no samples yet"));
     ImGui::PopID();
     return;
   }
@@ -366,6 +368,7 @@ void draw_histogram(const lab::Histogram& h, const HistogramSpec& spec, UiState&
   float ly = p0.y + 2 * s;
   auto legend = [&](ImU32 c, const char* text) {
     if (!text || !*text) return;
+    text = tr(text);
     const float w = ImGui::CalcTextSize(text).x;
     const float lx = x1 - w;
     dl->AddLine(ImVec2(lx - 16 * s, ly + 0.5f * line_h), ImVec2(lx - 4 * s, ly + 0.5f * line_h), c, 2.0f * s);
@@ -378,8 +381,8 @@ void draw_histogram(const lab::Histogram& h, const HistogramSpec& spec, UiState&
     const double v = h.lo + (ImGui::GetIO().MousePos.x - x0) / (x1 - x0) * span;
     const double k = std::floor((v - h.lo) / width);
     if (k >= 0 && k < static_cast<double>(n))
-      ImGui::SetTooltip("%.3g %s: density %.3g / %s\n%zu samples%s", v, spec.unit, h.density[static_cast<std::size_t>(k)],
-                        spec.unit, h.samples, h.outside ? " (some outside the range shown)" : "");
+      ImGui::SetTooltip(tr("%.3g %s: density %.3g / %s\n%zu samples%s"), v, spec.unit, h.density[static_cast<std::size_t>(k)],
+                        spec.unit, h.samples, h.outside ? tr(" (some outside the range shown)") : "");
   }
   ImGui::PopID();
 }

@@ -3,9 +3,87 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <map>
 #include <string>
+#include <unordered_map>
+
+#include "magcone/io/scenario_io.hpp"
+#include "magcone/lab/i18n.hpp"
+#include "magcone/lab/presets.hpp"
 
 namespace magcone::gui {
+
+namespace {
+Language g_language = Language::kEn;
+}  // namespace
+
+void set_ui_language(Language l) { g_language = l; }
+Language ui_language() { return g_language; }
+
+const char* tr(const char* en) { return lab::tr(g_language, en); }
+
+const char* tl(const char* en) {
+  // One string per label and language, built once: ImGui takes the pointer each frame.
+  static std::unordered_map<std::string, std::string> made[2];
+  auto& cache = made[g_language == Language::kUk ? 1 : 0];
+  auto it = cache.find(en);
+  if (it == cache.end()) {
+    const std::string label = en;
+    const std::size_t hidden = label.find("##");
+    const std::string key = hidden == std::string::npos ? label : label.substr(0, hidden);
+    it = cache.emplace(label, std::string(tr(key.c_str())) + "###" + label).first;
+  }
+  return it->second.c_str();
+}
+
+std::string tr_shown(const char* label) {
+  const std::string l = label;
+  const auto k = l.find("##");
+  const std::string key = k == std::string::npos ? l : l.substr(0, k);
+  const char* shown = tr(key.c_str());
+  // A vector's component ("hard iron x"): the catalogue has the vector's name.
+  const std::size_t n = key.size();
+  if (shown == key.c_str() && n > 2 && key[n - 2] == ' ' && (key[n - 1] == 'x' || key[n - 1] == 'y' || key[n - 1] == 'z'))
+    return std::string(tr(key.substr(0, n - 2).c_str())) + key.substr(n - 2);
+  return shown;
+}
+
+std::string format(const char* fmt, ...) {
+  char buf[1024];
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(buf, sizeof buf, fmt, args);
+  va_end(args);
+  return buf;
+}
+
+namespace {
+// The presets' English texts as the files give them: a scenario shows the Ukrainian only
+// while its text is still the preset's (not an edited or loaded one under the same name).
+const Scenario* preset_english(const std::string& name) {
+  static const std::map<std::string, Scenario> parsed = [] {
+    std::map<std::string, Scenario> out;
+    for (const auto& p : lab::embedded_presets()) out.emplace(p.name, io::parse_scenario(p.json, p.name));
+    return out;
+  }();
+  const auto it = parsed.find(name);
+  return it == parsed.end() ? nullptr : &it->second;
+}
+}  // namespace
+
+std::string preset_description(const Scenario& s, Language lang) {
+  const lab::PresetTexts* uk = lang == Language::kUk ? lab::ukrainian_preset(s.name) : nullptr;
+  const Scenario* en = uk ? preset_english(s.name) : nullptr;
+  return en && en->description == s.description ? uk->description : s.description;
+}
+
+std::string preset_lesson(const Scenario& s, Language lang) {
+  const lab::PresetTexts* uk = lang == Language::kUk ? lab::ukrainian_preset(s.name) : nullptr;
+  const Scenario* en = uk ? preset_english(s.name) : nullptr;
+  return en && en->lesson == s.lesson ? uk->lesson : s.lesson;
+}
 
 void record_item(UiState& ui, const char* label) {
   // Every labelled widget passes here, so the lesson highlight needs no call of its own.
@@ -50,14 +128,14 @@ void apply_tag(Apply a) {
                           ImVec2(centre.x + 0.24f * fs, centre.y), ImVec2(centre.x - 0.24f * fs, centre.y + 0.24f * fs), c);
   ImGui::Dummy(ImVec2(0.6f * fs, ImGui::GetFrameHeight()));
   if (ImGui::IsItemHovered())
-    ImGui::SetTooltip(a == Apply::kLive      ? "live: applies on the fly, the run goes on"
-                      : a == Apply::kAtReset ? "at Reset: kept now, used when the run starts again (Reset, R); the run goes on"
-                                             : "restart: the run starts again from t = 0");
+    ImGui::SetTooltip("%s", a == Apply::kLive      ? tr("live: applies on the fly, the run goes on")
+                            : a == Apply::kAtReset ? tr("at Reset: kept now, used when the run starts again (Reset, R); the run goes on")
+                                                   : tr("restart: the run starts again from t = 0"));
 }
 
 void same_line_if_fits(const char* next_label) {
   const ImGuiStyle& st = ImGui::GetStyle();
-  const float need = ImGui::GetFrameHeight() + st.ItemInnerSpacing.x + ImGui::CalcTextSize(next_label, nullptr, true).x;
+  const float need = ImGui::GetFrameHeight() + st.ItemInnerSpacing.x + ImGui::CalcTextSize(tr_shown(next_label).c_str()).x;
   const float right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
   if (ImGui::GetItemRectMax().x + st.ItemSpacing.x + need <= right) ImGui::SameLine();
 }
@@ -69,23 +147,21 @@ void tip(const char* tooltip) {
   if (tooltip && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", tooltip);
 }
 
-// The text before "##" (ImGui's convention for a label with a hidden suffix).
-std::string shown(const char* label) {
-  const std::string l = label;
-  const auto k = l.find("##");
-  return k == std::string::npos ? l : l.substr(0, k);
-}
-
-void trailing_label(Apply a, const char* label) {
+void trailing_label(Apply a, const char* display) {
   apply_tag(a);
   ImGui::SameLine(0.0f, ImGui::GetStyle().ItemInnerSpacing.x);
   ImGui::AlignTextToFramePadding();
-  ImGui::TextUnformatted(shown(label).c_str());
+  ImGui::TextUnformatted(display);
 }
 }  // namespace
 
 bool slider(UiState& ui, const char* label, double& v, double lo, double hi, const char* fmt, Apply a, bool log,
             const char* tooltip) {
+  return slider_as(ui, label, tr_shown(label).c_str(), v, lo, hi, fmt, a, log, tooltip);
+}
+
+bool slider_as(UiState& ui, const char* label, const char* display, double& v, double lo, double hi, const char* fmt,
+               Apply a, bool log, const char* tooltip) {
   ImGui::PushID(label);
   ImGui::SetNextItemWidth(value_width());
   const ImGuiSliderFlags flags = log ? ImGuiSliderFlags_Logarithmic : ImGuiSliderFlags_None;
@@ -93,7 +169,7 @@ bool slider(UiState& ui, const char* label, double& v, double lo, double hi, con
   record_item(ui, label);
   tip(tooltip);
   ImGui::PopID();
-  trailing_label(a, label);
+  trailing_label(a, display);
   return changed;
 }
 
@@ -104,12 +180,12 @@ bool slider_int(UiState& ui, const char* label, int& v, int lo, int hi, Apply a,
   record_item(ui, label);
   tip(tooltip);
   ImGui::PopID();
-  trailing_label(a, label);
+  trailing_label(a, tr_shown(label).c_str());
   return changed;
 }
 
 bool checkbox(UiState& ui, const char* label, bool& v, Apply a, const char* tooltip) {
-  const bool changed = ImGui::Checkbox(label, &v);
+  const bool changed = ImGui::Checkbox(tl(label), &v);
   record_item(ui, label);
   tip(tooltip);
   apply_tag(a);
@@ -117,10 +193,19 @@ bool checkbox(UiState& ui, const char* label, bool& v, Apply a, const char* tool
 }
 
 bool radio(UiState& ui, const char* label, int& v, int value, const char* tooltip) {
-  const bool clicked = ImGui::RadioButton(label, &v, value);
+  const bool clicked = ImGui::RadioButton(tl(label), &v, value);
   record_item(ui, label);
   tip(tooltip);
   return clicked;
+}
+
+const char* case_label(ObservabilityCase c) {
+  switch (c) {
+    case ObservabilityCase::kNoRotation: return tr("no_rotation");
+    case ObservabilityCase::kSingleAxis: return tr("single_axis");
+    case ObservabilityCase::kChangingAxis: return tr("changing_axis");
+  }
+  return case_name(c);
 }
 
 void wrapped_coloured(ImU32 c, const char* text) {

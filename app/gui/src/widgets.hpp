@@ -8,6 +8,25 @@
 
 namespace magcone::gui {
 
+// The language of this frame's texts: draw_app sets it from UiState::language, so helpers
+// that see no UiState (tooltips, marks) translate too.
+void set_ui_language(Language l);
+Language ui_language();
+// A text in the UI language (the English is the catalogue's key, magcone/lab/i18n.hpp).
+const char* tr(const char* en);
+// A widget label in the UI language with an ID that does not change with it ("shown###en"),
+// so open sections, tabs and windows keep their state across a switch. `en` may carry
+// ImGui's "##suffix"; the text before it is what gets translated.
+const char* tl(const char* en);
+// A text before "##" (ImGui's hidden suffix), translated: what a labelled helper shows; a
+// vector component's label ("hard iron x") is its vector's name translated and the axis.
+std::string tr_shown(const char* label);
+// Marks an English text kept as a key (a record label, a plot title) and translated where it
+// is shown; the catalogue test collects these as it does tr() and tl().
+constexpr const char* tk(const char* en) { return en; }
+// printf into a string (for a translated format whose pieces are put together).
+std::string format(const char* fmt, ...) IM_FMTARGS(1);
+
 // kAtReset: taken on the fly but only used when the run starts again (Reset, or any
 // restart), like the filter's initial covariance: the run goes on meanwhile.
 enum class Apply { kLive, kRestart, kAtReset };
@@ -64,6 +83,9 @@ float value_width();
 // The label is shown after the mark; "text##key" shows text and records under the label.
 bool slider(UiState& ui, const char* label, double& v, double lo, double hi, const char* fmt, Apply a,
             bool log = false, const char* tooltip = nullptr);
+// As slider, showing `display` (already translated) after the mark; `label` is the record key.
+bool slider_as(UiState& ui, const char* label, const char* display, double& v, double lo, double hi, const char* fmt,
+               Apply a, bool log = false, const char* tooltip = nullptr);
 bool slider_int(UiState& ui, const char* label, int& v, int lo, int hi, Apply a, const char* tooltip = nullptr);
 bool checkbox(UiState& ui, const char* label, bool& v, Apply a, const char* tooltip = nullptr);
 // A radio button for one value of `v`; records its rectangle under the label.
@@ -72,6 +94,9 @@ bool radio(UiState& ui, const char* label, int& v, int value, const char* toolti
 // SameLine() when a checkbox or radio button labelled `next_label` still fits on the current
 // line, so toolbars wrap instead of running off a narrow (or scaled-up) window.
 void same_line_if_fits(const char* next_label);
+
+// The observability case's name (core's case_name: "no_rotation" ...) in the UI language.
+const char* case_label(ObservabilityCase c);
 
 // Text in a colour, wrapped to the window.
 void wrapped_coloured(ImU32 c, const char* text);

@@ -2,6 +2,9 @@
 // and the UiState, and edit those two only. draw_app lays them out for the window size.
 #pragma once
 
+#include <map>
+#include <string>
+
 #include "magcone/gui/ui_state.hpp"
 #include "magcone/lab/lab.hpp"
 
@@ -27,8 +30,17 @@ void draw_lessons(lab::Lab& lab, UiState& ui);
 void update_lesson_highlight(const lab::Lab& lab, UiState& ui);
 // The recorded label of the widget that edits a setting's key path ("" when none does).
 std::string widget_for_setting(const std::string& key, const Scenario& s, std::string* section = nullptr);
-void draw_status_bar(const lab::Lab& lab, const UiState& ui);
+void draw_status_bar(const lab::Lab& lab, UiState& ui);  // with the language switch
 void handle_shortcuts(lab::Lab& lab, UiState& ui);
+
+// A scenario's description and lesson paragraph: the catalogue's Ukrainian (i18n.hpp) for an
+// unedited preset, else the scenario's own (English) text.
+std::string preset_description(const Scenario& s, Language lang);
+std::string preset_lesson(const Scenario& s, Language lang);
+
+// Test seam, after ImGui::Render(): how many glyphs with code points in [first, last] each
+// window (by its stable id, e.g. "Controls") drew in the last frame.
+std::map<std::string, int> glyphs_drawn(unsigned first, unsigned last);
 
 // Words for the observability case of the latest window, e.g. "Rotation about one axis:
 // only T_x + dT_x is seen along x".

@@ -76,10 +76,12 @@ struct UiState {
   FileRequests file_requests;
   std::string notice;              // a line from the platform (e.g. file dropped, link copied)
   bool notice_is_error = false;
-  // Lesson mode: the language of the lesson texts, and the widget the open step talks about
-  // (its recorded label; "" none) with the settings section that holds it, opened (and
-  // scrolled to) once when the step changes (highlight_step remembers which step that was).
-  Language lesson_language = Language::kEn;
+  // The language of every text (panels, messages, lessons): the top bar's combo, the Lessons
+  // tab's radio, --lang, the page's #lang= or the browser's language. The Lab gets it too.
+  Language language = Language::kEn;
+  // Lesson mode: the widget the open step talks about (its recorded label; "" none) with the
+  // settings section that holds it, opened (and scrolled to) once when the step changes
+  // (highlight_step remembers which step that was).
   bool lesson_list = true;         // the Lessons tab shows the list (else the open step)
   std::string highlight;
   std::string highlight_section;
