@@ -150,8 +150,11 @@ if(TARGET magcone_lab)
   gtest_discover_tests(magcone-lab-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)
 endif()
 if(TARGET magcone_gui)
-  add_executable(magcone-gui-input-tests app/test_gui_input.cpp app/test_lessons_gui.cpp app/test_tuning_gui.cpp)
+  add_executable(magcone-gui-input-tests app/test_gui_input.cpp app/test_lessons_gui.cpp app/test_tuning_gui.cpp
+                 app/test_i18n.cpp)
   target_link_libraries(magcone-gui-input-tests PRIVATE magcone_gui GTest::gtest GTest::gtest_main)
+  # The catalogue test reads the app's sources for the texts they translate.
+  target_compile_definitions(magcone-gui-input-tests PRIVATE MAGCONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(magcone-gui-input-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)
 endif()
 
@@ -187,6 +190,9 @@ if(TARGET magcone)
   # A lesson step headless (the Lessons tab after its check's span), in both languages.
   gui_render(lesson_en --lesson rest-rank-3 --step 1 --frames 3)
   gui_render(lesson_uk --lesson level-turn --step 2 --lang uk --frames 3)
+  # The whole UI in Ukrainian (the panels, the plots, the status bar).
+  gui_render(lang_uk --preset tumble --frames 20 --advance 15 --paused --lang uk)
+  gui_render(lang_uk_observability --preset spin-x --frames 20 --advance 15 --paused --lang uk --tab observability)
   # A real recording in the same panels (BROAD trial 33, a magnet attached), when the shared
   # data are there.
   set(broad33 ${MAGCONE_DATA_DIR}/broad/33_disturbed_attached_magnet_2cm.csv)
