@@ -259,12 +259,18 @@ void draw_plot(const lab::History& h, const PlotSpec& spec, UiState& ui, ImVec2 
     dl->AddText(nullptr, 0.0f, ImVec2(a0.x + 0.5f * (aw - ts.x), a0.y + 0.5f * (ah - ts.y)), label, note, nullptr,
                 aw - 8 * s);
   }
-  // Legend inside the plot area, top left.
+  // Legend inside the plot area, top left; an entry that does not fit starts a second row
+  // (longer Ukrainian names, narrow plots), past that the rest is left out.
   float lx = a0.x + 4 * s;
-  const float ly = a0.y + 2 * s;
+  float ly = a0.y + 2 * s;
   for (const auto& l : empty ? std::vector<PlotLine>{} : spec.lines) {
     const char* shown = tr(l.label);
     const float tw = ImGui::CalcTextSize(shown).x;
+    if (lx + tw + 9 * s > a1.x) {
+      if (ly > a0.y + 2 * s || lx == a0.x + 4 * s) break;
+      lx = a0.x + 4 * s;
+      ly += fs + 1 * s;
+    }
     if (lx + tw + 9 * s > a1.x) break;
     dl->AddRectFilled(ImVec2(lx - 2 * s, ly), ImVec2(lx + tw + 9 * s, ly + fs), IM_COL32(15, 16, 20, 190));
     dl->AddRectFilled(ImVec2(lx, ly + 0.3f * fs), ImVec2(lx + 6 * s, ly + 0.3f * fs + 6 * s), l.colour);
