@@ -8,8 +8,8 @@ endif()
 set(MAGCONE_WEB_OUT ${CMAKE_BINARY_DIR}/web)
 
 # The page ships only the glyphs the lab can show (tools/font_glyphs.py: ASCII, Latin-1,
-# Cyrillic and every character of the app's, the core's, the presets' and the lessons'
-# texts), without hinting (stb_truetype does not use it) and with the copyright and licence
+# Cyrillic and every character of the app's, the core's, the presets', the lessons' and the
+# Ukrainian catalogue's texts), without hinting (stb_truetype does not use it) and with the copyright and licence
 # names kept: 32 KB instead of DejaVu's 760 KB.
 find_program(MAGCONE_PYFTSUBSET pyftsubset)
 if(NOT MAGCONE_PYFTSUBSET)
@@ -17,10 +17,10 @@ if(NOT MAGCONE_PYFTSUBSET)
 endif()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(MAGCONE_GLYPH_SOURCES ${PROJECT_SOURCE_DIR}/app ${PROJECT_SOURCE_DIR}/core ${PROJECT_SOURCE_DIR}/assets/lessons
-    ${PROJECT_SOURCE_DIR}/assets/scenarios)
+    ${PROJECT_SOURCE_DIR}/assets/scenarios ${PROJECT_SOURCE_DIR}/assets/i18n)
 file(GLOB_RECURSE MAGCONE_GLYPH_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/app/*.cpp ${PROJECT_SOURCE_DIR}/app/*.hpp
      ${PROJECT_SOURCE_DIR}/core/*.cpp ${PROJECT_SOURCE_DIR}/core/*.hpp ${PROJECT_SOURCE_DIR}/assets/lessons/*.json
-     ${PROJECT_SOURCE_DIR}/assets/scenarios/*.json)
+     ${PROJECT_SOURCE_DIR}/assets/scenarios/*.json ${PROJECT_SOURCE_DIR}/assets/i18n/*.json)
 set(MAGCONE_WEB_FONT ${CMAKE_BINARY_DIR}/web_font/DejaVuSans.ttf)
 add_custom_command(
   OUTPUT ${MAGCONE_WEB_FONT}

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "magcone/conventions.hpp"
+#include "magcone/gui/panels.hpp"
 #include "magcone/io/link.hpp"
 #include "magcone/lab/lesson_mode.hpp"
 
@@ -32,6 +33,7 @@ struct Attached {
   std::map<std::string, gui::PlotRange> plot_ranges;
   long frames = 0;
   std::string hash_json;     // the scenario the URL hash carries
+  std::string hash_suffix;   // and the language it names after it ("&lang=uk" or "")
   std::string hash_lesson;   // or the lesson link it carries ("lesson=NAME&step=K")
   std::string state;         // storage of the last magcone_state_json() result
 };
@@ -68,10 +70,10 @@ bool load_from_page(const std::string& json, const std::string& source) {
 // Opens the scenario a link carries (the URL hash), or shows why it cannot; true when one
 // was loaded. A hash with no link in it does nothing.
 bool open_link(const std::string& hash) {
-  // "lang=uk" (alone or in a lesson link) switches the lesson texts.
+  // "lang=uk" (alone, in a lesson link or after a scenario link) switches the whole UI.
   const std::optional<Language> language = lab::parse_hash_language(hash);
   if (language) {
-    g.ui->lesson_language = *language;  // the Lessons tab's choice, which it hands the Lab
+    g.ui->language = *language;  // the UI's language, which draw_app hands the Lab
     g.lab->set_lesson_language(*language);
   }
   // A lesson link (#lesson=NAME&step=K) opens that step in the Lessons tab.
@@ -93,7 +95,8 @@ bool open_link(const std::string& hash) {
     return true;
   }
   if (language && (hash == "#lang=uk" || hash == "#lang=en" || hash == "lang=uk" || hash == "lang=en")) return false;
-  const io::LinkContent link = io::decode_link(hash);
+  // A scenario link keeps the language after its encoding ("z=...&lang=uk"): base64url has no '&'.
+  const io::LinkContent link = io::decode_link(hash.substr(0, hash.find('&')));
   if (!link.error.empty()) {
     show_error(link.error);
     return false;
@@ -124,12 +127,13 @@ void attach(lab::Lab& lab, gui::UiState& ui, platform::Platform& plat) {
     return Module.magconeNewString(String(navigator.language || ""));
   }));
   if (browser_language.rfind("uk", 0) == 0) {
-    ui.lesson_language = Language::kUk;
+    ui.language = Language::kUk;
     lab.set_lesson_language(Language::kUk);
   }
   open_link(take_js_string(EM_ASM_INT({ return Module.magconeNewString(location.hash); })));
   // A link that did not load stays in the address bar until the scenario changes.
   g.hash_json = lab.scenario_json();
+  g.hash_suffix = ui.language == Language::kUk ? "&lang=uk" : "";
 }
 
 void before_frame() {
@@ -174,9 +178,12 @@ void after_frame() {
   // costs more than a frame should spend every time).
   if (r.copy_link || g.frames % 15 == 0) {
     std::string json = g.lab->scenario_json();
-    if (json != g.hash_json || r.copy_link) {
+    const std::string suffix = g.ui->language == Language::kUk ? "&lang=uk" : "";
+    if (json != g.hash_json || suffix != g.hash_suffix || r.copy_link) {
       g.hash_json = json;
-      EM_ASM({ Module.magconeSetHash(UTF8ToString($0), $1); }, json.c_str(), r.copy_link ? 1 : 0);
+      g.hash_suffix = suffix;
+      EM_ASM({ Module.magconeSetHash(UTF8ToString($0), $1, UTF8ToString($2)); }, json.c_str(), r.copy_link ? 1 : 0,
+             suffix.c_str());
     }
   }
   r = gui::FileRequests{};
@@ -286,6 +293,9 @@ EMSCRIPTEN_KEEPALIVE const char* magcone_state_json() {
   }
   j["lessons_tab"] = g.ui->right_tab == magcone::gui::RightTab::kLessons;
   j["lesson_language"] = lab.lesson_language() == magcone::Language::kUk ? "uk" : "en";
+  j["language"] = g.ui->language == magcone::Language::kUk ? "uk" : "en";
+  // Cyrillic glyphs (U+0400-U+04FF) each window drew in the last frame, read from the draw lists.
+  j["cyrillic_glyphs"] = magcone::gui::glyphs_drawn(0x0400, 0x04FF);
   j["progress"] = json::parse(magcone::lab::progress_to_json(lab.progress()))["passed"];
   json items = json::object();
   for (const auto& [label, r] : g.rects) items[label] = {r.x0, r.y0, r.x1, r.y1};

@@ -372,18 +372,54 @@ const tests = {
     console.log(`recording: BROAD 33 replayed (${s.recording.gyro_samples} gyro samples); notes.csv refused: "${banner}"`);
   },
 
-  // The lesson texts in Ukrainian: from a link's lang=uk (kept in the address), and by
-  // default in a browser whose language is Ukrainian; the titles the tab shows are Cyrillic.
+  // The whole UI in Ukrainian: from a link's lang=uk (kept in the address, a lesson's or a
+  // scenario's), and by default in a browser whose language is Ukrainian; every panel draws
+  // Cyrillic glyphs (read from the frame's draw lists), and the status bar's language combo
+  // switches back to English at run time.
   async lang(browser, url) {
     const { page, errors } = await open(browser, url, { hash: "#lesson=rest-rank-3&step=1&lang=uk" });
     await firstFrame(page);
     let s = await until(page, (x) => x.lesson && x.lesson.name === "rest-rank-3", "the lesson step");
-    check(s.lesson_language === "uk", `the lesson texts are Ukrainian (${s.lesson_language})`);
+    check(s.lesson_language === "uk" && s.language === "uk", `the UI is Ukrainian (${s.language}, lessons ${s.lesson_language})`);
     check(/[\u0400-\u04FF]/.test(s.lesson.title), `the tab's title is Cyrillic: "${s.lesson.title}"`);
+    const panels = ["Controls", "3D view", "Side", "Plots", "Status"];
+    for (const w of panels)
+      check((s.cyrillic_glyphs[w] || 0) > 20, `${w} draws Cyrillic: ${JSON.stringify(s.cyrillic_glyphs)}`);
     await sleep(300);
     const hash = await page.evaluate(() => location.hash);
     check(hash === "#lesson=rest-rank-3&step=1&lang=uk", `the address keeps the language: ${hash}`);
     await page.locator("#canvas").screenshot({ path: path.join(artifactDir, "magcone-web-lesson-uk.png") });
+    // Back to English with the combo (the status bar, below the controls' scrolling region).
+    for (const label of ["language", "language en"]) {
+      const r = await cssRect(page, label);
+      await page.mouse.move(r.cx, r.cy);
+      await frames(page);
+      await page.mouse.down();
+      await frames(page);
+      await page.mouse.up();
+      await frames(page);
+    }
+    s = await until(page, (x) => x.language === "en", "English after the combo");
+    check(s.lesson_language === "en" && !/[\u0400-\u04FF]/.test(s.lesson.title), `the lesson follows: "${s.lesson.title}"`);
+    for (const w of ["Controls", "3D view", "Plots"])
+      check(!s.cyrillic_glyphs[w], `${w} draws no Cyrillic in English: ${JSON.stringify(s.cyrillic_glyphs)}`);
+    await sleep(300);
+    const hash_en = await page.evaluate(() => location.hash);
+    check(hash_en === "#lesson=rest-rank-3&step=1", `the address drops lang=uk: ${hash_en}`);
+    // A scenario's address keeps the language after its encoding, and opens in it.
+    const sc = await open(browser, url, { hash: "#lang=uk" });
+    await firstFrame(sc.page);
+    s = await until(sc.page, (x) => x.language === "uk", "the scenario page in Ukrainian");
+    check((s.cyrillic_glyphs["Controls"] || 0) > 20, `the controls draw Cyrillic: ${JSON.stringify(s.cyrillic_glyphs)}`);
+    await click(sc.page, "Copy link");
+    await sc.page.waitForFunction(() => window.magconeLastLink, null, { timeout: 10000 });
+    const link = await sc.page.evaluate(() => window.magconeLastLink);
+    check(/#z=[A-Za-z0-9_-]+&lang=uk$/.test(link), `Copy link keeps lang=uk: ...${link.slice(-40)}`);
+    const again = await open(browser, link.split("#")[0], { hash: "#" + link.split("#")[1] });
+    await firstFrame(again.page);
+    s = await until(again.page, (x) => x.language === "uk" && x.frames > 2, "the link opened in Ukrainian");
+    check(!s.message_is_error, `the link opens without an error: "${s.message}"`);
+    check(sc.errors.length === 0 && again.errors.length === 0, "no console errors: " + sc.errors.concat(again.errors).join(" | "));
     const context = await browser.newContext({ viewport: { width: 1280, height: 720 }, locale: "uk-UA" });
     openContexts.push(context);
     const uk = await context.newPage();
