@@ -184,9 +184,8 @@ TEST(I18nGui, TheLanguageComboSwitchesEveryPanelAndBack) {
 
   choose_language(app, "language en");
   EXPECT_EQ(app.ui.language, Language::kEn);
-  // The status line keeps the message it was given until the next one comes, in English.
-  app.lab.load_preset("spin-x");
-  EXPECT_EQ(app.lab.message(), "loaded preset spin-x");
+  // The status line says its message again in English, and nothing is left in Cyrillic.
+  EXPECT_EQ(app.lab.message(), "loaded preset tumble");
   app.frames(2);
   EXPECT_EQ(cyrillic_drawn(), (std::map<std::string, int>{}));
 }

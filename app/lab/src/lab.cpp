@@ -73,24 +73,24 @@ ChangeKind Lab::classify() const {
 }
 
 bool Lab::apply_tuned(TuneKind kind, bool use_constant_model) {
-  char text[320];
+  std::function<std::string(Language)> text;
   if (kind == TuneKind::kQ) {
     const std::optional<QTuneResult> q = tuner_.q_result();
     if (!q || tuner_.state(kind) != TuneState::kDone) {
-      set_message(tr(language_, "no tuned q to apply: run the Monte Carlo to its end first"), true);
+      set_message([](Language l) -> std::string { return tr(l, "no tuned q to apply: run the Monte Carlo to its end first"); }, true);
       return false;
     }
     edited_.filter.q_uT2 = q->q_uT2;
     if (use_constant_model) edited_.filter.process_model = ProcessModel::kConstant;
-    std::snprintf(text, sizeof text, tr(language_, "applied q = %.3g uT^2 from the Fig. 3 Monte Carlo"), q->q_uT2);
+    text = [v = q->q_uT2](Language l) { return printf_string(tr(l, "applied q = %.3g uT^2 from the Fig. 3 Monte Carlo"), v); };
   } else {
     const std::optional<RTuneResult> r = tuner_.r_result();
     if (!r || tuner_.state(kind) != TuneState::kDone) {
-      set_message(tr(language_, "no tuned R to apply: run the static record to its end first"), true);
+      set_message([](Language l) -> std::string { return tr(l, "no tuned R to apply: run the static record to its end first"); }, true);
       return false;
     }
     edited_.filter.r_uT = r->r_uT;
-    std::snprintf(text, sizeof text, tr(language_, "applied R sigma = %.3g uT from the three-sigma rule"), r->r_uT);
+    text = [v = r->r_uT](Language l) { return printf_string(tr(l, "applied R sigma = %.3g uT from the three-sigma rule"), v); };
   }
   if (!validate(edited_).empty()) {
     edited_changed();  // names what does not validate
@@ -117,14 +117,17 @@ ChangeKind Lab::edited_changed() {
       const bool prior_changed = before.bounded_prior != edited_.filter.bounded_prior ||
                                  (edited_.filter.bounded_prior && before.field_bound_uT != edited_.filter.field_bound_uT);
       sim_->apply_live(edited_);
-      set_message(printf_string(tr(language_, "applied on the fly at t = %.3f s%s"), sim_->time_s(),
-                                prior_changed ? tr(language_, "; the bounded prior acts from the next Reset") : ""),
-                  false);
+      set_message(
+          [t = sim_->time_s(), prior_changed](Language l) {
+            return printf_string(tr(l, "applied on the fly at t = %.3f s%s"), t,
+                                 prior_changed ? tr(l, "; the bounded prior acts from the next Reset") : "");
+          },
+          false);
     } else if (kind == ChangeKind::kRestart) {
       const bool was_playing = playing_;
       if (!start(edited_, "edit")) return ChangeKind::kNone;
       playing_ = was_playing;
-      set_message(tr(language_, "run restarted from t = 0"), false);
+      set_message([](Language l) -> std::string { return tr(l, "run restarted from t = 0"); }, false);
     }
   } catch (const std::exception& e) {
     set_message(std::string("not applied: ") + e.what(), true);
@@ -136,7 +139,7 @@ ChangeKind Lab::edited_changed() {
 
 void Lab::revert_edit() {
   edited_ = running();
-  set_message(tr(language_, "edit reverted"), false);
+  set_message([](Language l) -> std::string { return tr(l, "edit reverted"); }, false);
 }
 
 bool Lab::start(const Scenario& scenario, const std::string& source) {
@@ -169,7 +172,7 @@ bool Lab::load_preset(const std::string& name) {
   }
   if (!start(s, "preset " + name)) return false;
   preset_name_ = name;
-  set_message(printf_string(tr(language_, "loaded preset %s"), name.c_str()), false);
+  set_message([name](Language l) { return printf_string(tr(l, "loaded preset %s"), name.c_str()); }, false);
   return true;
 }
 
@@ -183,7 +186,7 @@ bool Lab::load_json(const std::string& text, const std::string& source) {
   }
   if (!start(s, source)) return false;
   preset_name_.clear();
-  set_message(printf_string(tr(language_, "loaded %s"), source.c_str()), false);
+  set_message([source](Language l) { return printf_string(tr(l, "loaded %s"), source.c_str()); }, false);
   return true;
 }
 
@@ -197,7 +200,7 @@ bool Lab::load_file(const std::string& path) {
   }
   if (!start(s, path)) return false;
   preset_name_.clear();
-  set_message(printf_string(tr(language_, "loaded %s"), path.c_str()), false);
+  set_message([path](Language l) { return printf_string(tr(l, "loaded %s"), path.c_str()); }, false);
   return true;
 }
 
@@ -208,7 +211,7 @@ bool Lab::save_file(const std::string& path) {
     set_message(e.what(), true);
     return false;
   }
-  set_message(printf_string(tr(language_, "saved %s"), path.c_str()), false);
+  set_message([path](Language l) { return printf_string(tr(l, "saved %s"), path.c_str()); }, false);
   return true;
 }
 
@@ -274,9 +277,12 @@ bool Lab::start_recording(Recording rec, const std::string& source, const Replay
   const Recording& r = recording_->recording();
   const std::size_t slash = source.find_last_of('/');
   const std::string name = slash == std::string::npos || slash + 1 == source.size() ? source : source.substr(slash + 1);
-  set_message(printf_string(tr(language_, "replaying %s (%s: %zu gyro, %zu magnetometer, %s)"), name.c_str(), r.format.c_str(),
-                            r.imu.size(), r.mag.size(), r.truth.empty() ? tr(language_, "no reference") : tr(language_, "reference")),
-              false);
+  set_message(
+      [name, format = r.format, imu = r.imu.size(), mag = r.mag.size(), truth = !r.truth.empty()](Language l) {
+        return printf_string(tr(l, "replaying %s (%s: %zu gyro, %zu magnetometer, %s)"), name.c_str(), format.c_str(), imu,
+                             mag, truth ? tr(l, "reference") : tr(l, "no reference"));
+      },
+      false);
   return true;
 }
 
@@ -288,7 +294,7 @@ void Lab::close_recording() {
   sim_->reset();
   reset_trackers();
   do_step();
-  set_message(tr(language_, "back to the simulation"), false);
+  set_message([](Language l) -> std::string { return tr(l, "back to the simulation"); }, false);
 }
 
 double Lab::time_s() const { return recording_ ? recording_->time_s() : sim_->time_s(); }
@@ -431,7 +437,7 @@ bool Lab::open_lesson(const std::string& name, std::size_t step, bool apply_acti
     if (settings_.data_dir.empty() || !std::filesystem::is_regular_file(path, ec)) {
       step_note_ = printf_string(tr(language_, "%s is not here."), path.string().c_str()) + " " + r.missing.in(language_);
       reset_trackers();
-      set_message(printf_string(tr(language_, "lesson %s: the recording is not at hand"), name.c_str()), false);
+      set_message([name](Language lang) { return printf_string(tr(lang, "lesson %s: the recording is not at hand"), name.c_str()); }, false);
       return true;
     }
     try {
@@ -460,7 +466,7 @@ bool Lab::open_lesson(const std::string& name, std::size_t step, bool apply_acti
     if (!start(sc, source)) return false;
     preset_name_ = base.setup.preset;
   }
-  set_message(printf_string(tr(language_, "lesson %s, step %zu"), name.c_str(), step + 1), false);
+  set_message([name, step](Language lang) { return printf_string(tr(lang, "lesson %s, step %zu"), name.c_str(), step + 1); }, false);
   return true;
 }
 
@@ -631,7 +637,20 @@ bool Lab::take_progress_changed() {
 
 void Lab::set_message(std::string text, bool error) {
   message_ = std::move(text);
+  message_text_ = nullptr;
   message_is_error_ = error;
+}
+
+void Lab::set_message(std::function<std::string(Language)> text, bool error) {
+  message_ = text(language_);
+  message_text_ = std::move(text);
+  message_is_error_ = error;
+}
+
+void Lab::set_lesson_language(Language l) {
+  if (l == language_) return;
+  language_ = l;
+  if (message_text_) message_ = message_text_(l);
 }
 
 }  // namespace magcone::lab

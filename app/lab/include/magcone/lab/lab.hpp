@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -154,8 +155,10 @@ class Lab {
   // the run past the time. Steps with no action are done.
   bool action_done() const;
   StepVerdict step_verdict() const;
+  // The language of the lesson texts and the status messages (the UI's language): a switch
+  // says the current message again in the new language.
   Language lesson_language() const { return language_; }
-  void set_lesson_language(Language l) { language_ = l; }
+  void set_lesson_language(Language l);
   const LessonProgress& progress() const { return progress_; }
   void set_progress(const LessonProgress& p) { progress_ = p; }
   // True once after the progress changed (a step passed): the front end saves it then.
@@ -187,6 +190,8 @@ class Lab {
   bool start_recording(Recording recording, const std::string& source, const ReplaySettings& settings);
   void do_step();
   void set_message(std::string text, bool error);
+  // A message in the UI language, said again when the language changes.
+  void set_message(std::function<std::string(Language)> text, bool error);
   void reset_trackers();
   void update_verdict();
   std::size_t chain_base(std::size_t step) const;
@@ -203,6 +208,7 @@ class Lab {
   double speed_ = 1.0;
   double carry_steps_ = 0.0;
   std::string message_;
+  std::function<std::string(Language)> message_text_;  // empty: message_ has no translation
   bool message_is_error_ = false;
   unsigned run_id_ = 0;
 
