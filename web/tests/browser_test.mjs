@@ -401,7 +401,7 @@ const tests = {
     }
     s = await until(page, (x) => x.language === "en", "English after the combo");
     check(s.lesson_language === "en" && !/[\u0400-\u04FF]/.test(s.lesson.title), `the lesson follows: "${s.lesson.title}"`);
-    for (const w of ["Controls", "3D view", "Plots"])
+    for (const w of ["Controls", "3D view", "Plots", "Status"])
       check(!s.cyrillic_glyphs[w], `${w} draws no Cyrillic in English: ${JSON.stringify(s.cyrillic_glyphs)}`);
     await sleep(300);
     const hash_en = await page.evaluate(() => location.hash);

@@ -578,7 +578,7 @@ void Lab::update_verdict() {
     CheckResult r;
     r.skipped = true;
     r.unit = check_unit(c);
-    r.note = "skipped: " + step_note_;
+    r.note = printf_string(tr(language_, "skipped: %s"), step_note_.c_str());
     verdict_ = r;
     return;
   }
@@ -606,7 +606,7 @@ void Lab::update_verdict() {
       }
       std::string other_note;
       const double w = measure_simulated(c, other, other_note);
-      if (!other_note.empty()) note += (note.empty() ? "" : "; ") + std::string("compared run: ") + other_note;
+      if (!other_note.empty()) note += (note.empty() ? "" : "; ") + printf_string(tr(language_, "compared run: %s"), other_note.c_str());
       v = c.compare_as == "ratio" ? v / w : v - w;
     }
   }
