@@ -119,12 +119,17 @@ void draw_lesson(const lab::Lab& lab, UiState& ui) {
 }
 
 // The one language switch of the whole lab, at the right end of the status bar (its choices
-// in their own language, so either reader finds it).
-void language_combo(UiState& ui, float right_edge) {
-  const char* names[2] = {"English", "Українська"};
+// in their own language, so either reader finds it), starting at x.
+const char* const kLanguageNames[2] = {"English", "Українська"};
+float language_combo_width() {
+  return ImGui::CalcTextSize(kLanguageNames[1]).x + ImGui::GetFrameHeight() + 2.0f * ImGui::GetStyle().FramePadding.x;
+}
+
+void language_combo(UiState& ui, float x) {
+  const char* const* names = kLanguageNames;
   const int current = ui.language == Language::kUk ? 1 : 0;
-  const float w = ImGui::CalcTextSize(names[1]).x + ImGui::GetFrameHeight() + 2.0f * ImGui::GetStyle().FramePadding.x;
-  ImGui::SameLine(right_edge - w);
+  const float w = language_combo_width();
+  ImGui::SameLine(x);
   ImGui::SetNextItemWidth(w);
   if (ImGui::BeginCombo("##language", names[current])) {
     for (int i = 0; i < 2; ++i) {
@@ -141,16 +146,20 @@ void draw_status_bar(const lab::Lab& lab, UiState& ui) {
   ImGui::Text(tr("%st %.2f / %.0f s | %s | %.1fx | %.0f fps"), lab.replaying() ? tr("replay | ") : "", lab.time_s(), lab.end_s(),
               lab.playing() ? tr("playing") : (lab.done() ? tr("finished") : tr("paused")), lab.speed(),
               ImGui::GetIO().Framerate);
+  const char* help = tr("F1: help");
+  const float help_x = ImGui::GetWindowWidth() - ImGui::CalcTextSize(help).x - ImGui::GetStyle().WindowPadding.x;
+  const float combo_x = help_x - ImGui::GetStyle().ItemSpacing.x * 2.0f - language_combo_width();
   ImGui::SameLine();
   const std::string& msg = ui.notice.empty() ? lab.message() : ui.notice;
   if (!msg.empty()) {
-    ImGui::SameLine();
+    // A long message (a replay's file name, longer in Ukrainian) stops short of the combo.
+    const ImVec2 at = ImGui::GetCursorScreenPos(), win = ImGui::GetWindowPos();
+    ImGui::PushClipRect(at, ImVec2(win.x + combo_x - ImGui::GetStyle().ItemSpacing.x, win.y + ImGui::GetWindowHeight()), true);
     ImGui::TextColored(to_vec4((ui.notice.empty() ? lab.message_is_error() : ui.notice_is_error) ? colour::kWarn : colour::kLive), "| %s",
                        msg.c_str());
+    ImGui::PopClipRect();
   }
-  const char* help = tr("F1: help");
-  const float help_x = ImGui::GetWindowWidth() - ImGui::CalcTextSize(help).x - ImGui::GetStyle().WindowPadding.x;
-  language_combo(ui, help_x - ImGui::GetStyle().ItemSpacing.x * 2.0f);
+  language_combo(ui, combo_x);
   ImGui::SameLine(help_x);
   ImGui::TextDisabled("%s", help);
 }

@@ -324,7 +324,7 @@ void replay_section(lab::Lab& lab, UiState& ui) {
                       tr("errors are scored from the window's start plus this"));
     int bias = rs.gyro_bias.mode == GyroBiasMode::kNone ? 0 : 1;
     if (ImGui::RadioButton(tl("gyro bias: none"), &bias, 0)) changed = true;
-    ImGui::SameLine();
+    same_line_if_fits("from a rest period");
     if (ImGui::RadioButton(tl("from a rest period"), &bias, 1)) changed = true;
     rs.gyro_bias.mode = bias == 0 ? GyroBiasMode::kNone : GyroBiasMode::kDetect;
     ImGui::BeginDisabled(rs.gyro_bias.mode == GyroBiasMode::kNone);
