@@ -185,30 +185,30 @@ std::string widget_for_setting(const std::string& key, const Scenario& s, std::s
     const std::string field = close == std::string::npos ? "" : key.substr(close + 2);
     const std::size_t n = close == std::string::npos ? 0 : static_cast<std::size_t>(std::atoi(key.c_str() + 16));
     const bool tumble = n < s.motion.segments.size() && s.motion.segments[n].type == SegmentType::kTumble;
-    if (field == "rate_deg_s") return in("Motion", tumble ? "rate 1" : "spin rate");
-    if (field == "rate2_deg_s") return in("Motion", "rate 2");
-    if (field == "duration_s") return in("Motion", "duration");
-    return in("Motion", "type");
+    if (field == "rate_deg_s") return in("Motion", tumble ? tk("rate 1") : tk("spin rate"));
+    if (field == "rate2_deg_s") return in("Motion", tk("rate 2"));
+    if (field == "duration_s") return in("Motion", tk("duration"));
+    return in("Motion", tk("type"));
   }
   static const struct {
     const char *key, *section, *label;
-  } table[] = {{"duration_s", "Run", "duration"},
-               {"seed", "Run", "seed"},
-               {"magnetometer.noise_uT", "Sensor noise", "mag noise"},
-               {"gyro.noise_deg_s", "Sensor noise", "gyro noise"},
-               {"accelerometer.noise_m_s2", "Sensor noise", "accel noise"},
-               {"gyro.rate_hz", "Sensor noise", "gyro rate"},
-               {"magnetometer.rate_hz", "Sensor noise", "mag rate"},
-               {"filter.propagation", "Filter", "propagation"},
-               {"filter.r_uT", "Filter", "R (sigma)"},
-               {"filter.q_uT2", "Filter", "Q (q)"},
-               {"filter.p0_range_uT", "Filter", "P0 range"},
-               {"filter.field_aid.enabled", "Filter", "|T| = B aid"},
-               {"filter.field_aid.sigma_uT", "Filter", "aid sigma"},
-               {"filter.field_aid.map_error_uT", "Filter", "map error"},
-               {"filter.observable_update", "Filter", "observable update"},
-               {"filter.bounded_prior", "Filter", "bounded prior"},
-               {"magnetometer.hard_iron_uT", "Hard and soft iron", "hard iron x"}};
+  } table[] = {{"duration_s", "Run", tk("duration")},
+               {"seed", "Run", tk("seed")},
+               {"magnetometer.noise_uT", "Sensor noise", tk("mag noise")},
+               {"gyro.noise_deg_s", "Sensor noise", tk("gyro noise")},
+               {"accelerometer.noise_m_s2", "Sensor noise", tk("accel noise")},
+               {"gyro.rate_hz", "Sensor noise", tk("gyro rate")},
+               {"magnetometer.rate_hz", "Sensor noise", tk("mag rate")},
+               {"filter.propagation", "Filter", tk("propagation")},
+               {"filter.r_uT", "Filter", tk("R (sigma)")},
+               {"filter.q_uT2", "Filter", tk("Q (q)")},
+               {"filter.p0_range_uT", "Filter", tk("P0 range")},
+               {"filter.field_aid.enabled", "Filter", tk("|T| = B aid")},
+               {"filter.field_aid.sigma_uT", "Filter", tk("aid sigma")},
+               {"filter.field_aid.map_error_uT", "Filter", tk("map error")},
+               {"filter.observable_update", "Filter", tk("observable update")},
+               {"filter.bounded_prior", "Filter", tk("bounded prior")},
+               {"magnetometer.hard_iron_uT", "Hard and soft iron", tk("hard iron x")}};
   for (const auto& row : table)
     if (key == row.key) return in(row.section, row.label);
   if (section) section->clear();

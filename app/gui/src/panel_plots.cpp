@@ -86,7 +86,7 @@ struct ConsistencyLabels {
 };
 
 PlotSpec nees_spec(const ConsistencyLabels& labels) {
-  PlotSpec p = make_spec("NEES", "6 dof", {});
+  PlotSpec p = make_spec("NEES", tk("6 dof"), {});
   p.log_y = true;
   const lab::Band95 one = lab::chi_square_band95(6.0);
   p.bands.push_back(constant_band(static_cast<float>(one.lo), static_cast<float>(one.hi), with_alpha(colour::kTruth, 50),
@@ -108,7 +108,7 @@ PlotSpec nees_spec(const ConsistencyLabels& labels) {
 }
 
 PlotSpec nis_spec(const ConsistencyLabels& labels) {
-  PlotSpec p = make_spec("NIS", "3 dof", {});
+  PlotSpec p = make_spec("NIS", tk("3 dof"), {});
   p.log_y = true;
   const lab::Band95 one = lab::chi_square_band95(3.0);
   p.bands.push_back(constant_band(static_cast<float>(one.lo), static_cast<float>(one.hi), with_alpha(colour::kTruth, 40),

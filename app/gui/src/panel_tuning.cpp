@@ -118,7 +118,7 @@ void r_section(lab::Lab& lab, UiState& ui) {
   spec.gauss_label = "N(0, R)";
   if (r) spec.lines = {-3.0 * r->r_uT, 3.0 * r->r_uT};
   spec.line_colour = colour::kWarn;
-  spec.line_label = "+-3 sigma";
+  spec.line_label = tk("+-3 sigma");
   draw_histogram(t.histogram(TuneKind::kR), spec, ui, ImVec2(ImGui::GetContentRegionAvail().x, 120.0f * ui.scale()));
   ImGui::BeginDisabled(t.state(TuneKind::kR) != TuneState::kDone || lab.replaying());
   if (ImGui::Button(tl("Apply R"))) lab.apply_tuned(TuneKind::kR);
