@@ -37,10 +37,11 @@ set(MAGCONE_PRESET_ORDER static spin-z-level spin-x spin-x-field-aid tumble rest
 # The guided lessons (assets/lessons), in the order a student takes them (README "Lessons").
 set(MAGCONE_LESSON_ORDER cone-one-reading cone-pitch-gravity hard-iron-moves-cone rest-rank-3 one-axis-rank-5
     level-turn field-aid changing-axis-rank-6 paper-tuning exact-vs-first-order constant-q-overconfident broad-magnet)
-# The UI's message catalogues (assets/i18n): English is the code's own text.
-set(MAGCONE_I18N_ORDER uk)
-# The rule that builds the lists' files into the binaries (no file system needed).
+# The rule that builds both lists' files into the binaries (no file system needed).
 include(core/io/cmake/magcone_embed_json.cmake)
+# The UI's message catalogues (assets/i18n), embedded by the same rule: English is the
+# code's own text.
+set(MAGCONE_I18N_ORDER uk)
 
 add_subdirectory(core)
 if(MAGCONE_BUILD_FUZZ)
