@@ -40,6 +40,9 @@ set(MAGCONE_LESSON_ORDER cone-one-reading cone-pitch-gravity hard-iron-moves-con
     beyond-the-paper)
 # The rule that builds both lists' files into the binaries (no file system needed).
 include(core/io/cmake/magcone_embed_json.cmake)
+# The UI's message catalogues (assets/i18n), embedded by the same rule: English is the
+# code's own text.
+set(MAGCONE_I18N_ORDER uk)
 
 add_subdirectory(core)
 if(MAGCONE_BUILD_FUZZ)

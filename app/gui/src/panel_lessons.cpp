@@ -3,7 +3,7 @@
 // the prediction (locked once the run moves), the verdict of the check when the run has
 // covered its span, with the explanations, and Back / Restart step / Next. Everything it
 // shows comes from the Lab (the step, the answer, the trackers' verdict); the texts' language
-// is UiState::lesson_language.
+// is UiState::language.
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -34,12 +34,12 @@ const Words& words(Language l) {
                         "set", "wait until t =", "done", "to do", "Predict before you run:",
                         "(locked: the run has started)", "Check:", "measuring", "Check passed", "Not shown yet",
                         "Skipped", "measured", "bound", "You chose:", "The right answer:", "Back", "Restart step",
-                        "Next", "Lesson texts:", "Choose an answer, then run."};
-  static const Words uk{"Уроки", "крок %zu з %zu", "Усі уроки", "Дія:", "натисніть Play", "перетягніть", "у межі",
+                        "Next", "Language:", "Choose an answer, then run."};
+  static const Words uk{"Уроки", "крок %zu з %zu", "Усі уроки", "Дія:", "натисніть Пуск", "перетягніть", "у межі",
                         "встановіть", "зачекайте до t =", "виконано", "ще ні", "Передбачте до запуску:",
                         "(зафіксовано: запуск почався)", "Перевірка:", "вимірюємо", "Перевірку пройдено",
                         "Поки що не видно", "Пропущено", "виміряно", "межа", "Ваш вибір:", "Правильна відповідь:",
-                        "Назад", "Крок спочатку", "Далі", "Мова уроків:", "Виберіть відповідь, тоді запускайте."};
+                        "Назад", "Крок спочатку", "Далі", "Мова:", "Виберіть відповідь, тоді запускайте."};
   return l == Language::kUk ? uk : en;
 }
 
@@ -49,7 +49,7 @@ void draw_list(lab::Lab& lab, UiState& ui, const Words& w) {
   for (const Lesson& l : lab.lessons()) {
     const std::size_t done = lab.progress().steps_passed(l.name), total = l.steps.size();
     char line[512];
-    std::snprintf(line, sizeof line, "%s %s  (%zu/%zu)##%s", done >= total ? "\u2713" : "  ", l.title.in(ui.lesson_language).c_str(),
+    std::snprintf(line, sizeof line, "%s %s  (%zu/%zu)##%s", done >= total ? "\u2713" : "  ", l.title.in(ui.language).c_str(),
                   done, total, l.name.c_str());
     if (ImGui::Selectable(line, lab.lesson() == &l)) {
       lab.close_lesson();  // a fresh run of the first step, not a move inside the current one
@@ -57,7 +57,7 @@ void draw_list(lab::Lab& lab, UiState& ui, const Words& w) {
       ui.lesson_list = false;
     }
     record_item(ui, ("lesson " + l.name).c_str());
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", l.summary.in(ui.lesson_language).c_str());
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", l.summary.in(ui.language).c_str());
   }
 }
 
@@ -71,12 +71,12 @@ std::string action_text(const LessonAction& a, const Words& w, const Scenario& s
       return std::string(w.wait_until) + " " + fmt_value(a.until_s) + " s";
     case ActionKind::kSlider: {
       const std::string label = widget_for_setting(a.key, s);
-      return std::string(w.drag) + " '" + (label.empty() ? a.key : label) + "' " + w.into + " [" + fmt_value(a.range_lo) +
+      return std::string(w.drag) + " '" + (label.empty() ? a.key : tr_shown(label.c_str())) + "' " + w.into + " [" + fmt_value(a.range_lo) +
              ", " + fmt_value(a.range_hi) + "]";
     }
     case ActionKind::kToggle: {
       const std::string label = widget_for_setting(a.key, s);
-      return std::string(w.set_toggle) + " '" + (label.empty() ? a.key : label) + "' = " + a.value_json;
+      return std::string(w.set_toggle) + " '" + (label.empty() ? a.key : tr_shown(label.c_str())) + "' = " + a.value_json;
     }
   }
   return "";
@@ -86,7 +86,7 @@ void draw_step(lab::Lab& lab, UiState& ui, const Words& w) {
   const Lesson& l = *lab.lesson();
   const std::size_t k = lab.lesson_step();
   const LessonStep& step = l.steps[k];
-  const Language lang = ui.lesson_language;
+  const Language lang = ui.language;
   if (ImGui::SmallButton(w.back_list)) ui.lesson_list = true;
   record_item(ui, "lessons list");
   ImGui::SameLine();
@@ -185,30 +185,30 @@ std::string widget_for_setting(const std::string& key, const Scenario& s, std::s
     const std::string field = close == std::string::npos ? "" : key.substr(close + 2);
     const std::size_t n = close == std::string::npos ? 0 : static_cast<std::size_t>(std::atoi(key.c_str() + 16));
     const bool tumble = n < s.motion.segments.size() && s.motion.segments[n].type == SegmentType::kTumble;
-    if (field == "rate_deg_s") return in("Motion", tumble ? "rate 1" : "spin rate");
-    if (field == "rate2_deg_s") return in("Motion", "rate 2");
-    if (field == "duration_s") return in("Motion", "duration");
-    return in("Motion", "type");
+    if (field == "rate_deg_s") return in("Motion", tumble ? tk("rate 1") : tk("spin rate"));
+    if (field == "rate2_deg_s") return in("Motion", tk("rate 2"));
+    if (field == "duration_s") return in("Motion", tk("duration"));
+    return in("Motion", tk("type"));
   }
   static const struct {
     const char *key, *section, *label;
-  } table[] = {{"duration_s", "Run", "duration"},
-               {"seed", "Run", "seed"},
-               {"magnetometer.noise_uT", "Sensor noise", "mag noise"},
-               {"gyro.noise_deg_s", "Sensor noise", "gyro noise"},
-               {"accelerometer.noise_m_s2", "Sensor noise", "accel noise"},
-               {"gyro.rate_hz", "Sensor noise", "gyro rate"},
-               {"magnetometer.rate_hz", "Sensor noise", "mag rate"},
-               {"filter.propagation", "Filter", "propagation"},
-               {"filter.r_uT", "Filter", "R (sigma)"},
-               {"filter.q_uT2", "Filter", "Q (q)"},
-               {"filter.p0_range_uT", "Filter", "P0 range"},
-               {"filter.field_aid.enabled", "Filter", "|T| = B aid"},
-               {"filter.field_aid.sigma_uT", "Filter", "aid sigma"},
-               {"filter.field_aid.map_error_uT", "Filter", "map error"},
-               {"filter.observable_update", "Filter", "observable update"},
-               {"filter.bounded_prior", "Filter", "bounded prior"},
-               {"magnetometer.hard_iron_uT", "Hard and soft iron", "hard iron x"}};
+  } table[] = {{"duration_s", "Run", tk("duration")},
+               {"seed", "Run", tk("seed")},
+               {"magnetometer.noise_uT", "Sensor noise", tk("mag noise")},
+               {"gyro.noise_deg_s", "Sensor noise", tk("gyro noise")},
+               {"accelerometer.noise_m_s2", "Sensor noise", tk("accel noise")},
+               {"gyro.rate_hz", "Sensor noise", tk("gyro rate")},
+               {"magnetometer.rate_hz", "Sensor noise", tk("mag rate")},
+               {"filter.propagation", "Filter", tk("propagation")},
+               {"filter.r_uT", "Filter", tk("R (sigma)")},
+               {"filter.q_uT2", "Filter", tk("Q (q)")},
+               {"filter.p0_range_uT", "Filter", tk("P0 range")},
+               {"filter.field_aid.enabled", "Filter", tk("|T| = B aid")},
+               {"filter.field_aid.sigma_uT", "Filter", tk("aid sigma")},
+               {"filter.field_aid.map_error_uT", "Filter", tk("map error")},
+               {"filter.observable_update", "Filter", tk("observable update")},
+               {"filter.bounded_prior", "Filter", tk("bounded prior")},
+               {"magnetometer.hard_iron_uT", "Hard and soft iron", tk("hard iron x")}};
   for (const auto& row : table)
     if (key == row.key) return in(row.section, row.label);
   if (section) section->clear();
@@ -231,15 +231,15 @@ void update_lesson_highlight(const lab::Lab& lab, UiState& ui) {
 }
 
 void draw_lessons(lab::Lab& lab, UiState& ui) {
-  const Words& w = words(ui.lesson_language);
-  int lang = ui.lesson_language == Language::kUk ? 1 : 0;
+  const Words& w = words(ui.language);
+  int lang = ui.language == Language::kUk ? 1 : 0;
   ImGui::AlignTextToFramePadding();
   ImGui::TextDisabled("%s", w.language);
   ImGui::SameLine();
-  if (radio(ui, "English", lang, 0)) ui.lesson_language = Language::kEn;
+  if (radio(ui, "English", lang, 0)) ui.language = Language::kEn;
   ImGui::SameLine();
-  if (radio(ui, "Українська", lang, 1)) ui.lesson_language = Language::kUk;
-  lab.set_lesson_language(ui.lesson_language);
+  if (radio(ui, "Українська", lang, 1)) ui.language = Language::kUk;
+  lab.set_lesson_language(ui.language);
   ImGui::Separator();
   if (ui.lesson_list || !lab.lesson_active()) draw_list(lab, ui, w);
   else draw_step(lab, ui, w);
