@@ -332,6 +332,9 @@ void replay_section(lab::Lab& lab, UiState& ui) {
                         tr("re-estimate the gyro bias whenever the last 2 s are at rest (gyro, accelerometer and "
                         "magnetometer steady), not only at the first rest: a small Kalman update per rest window, "
                         "so a long recording with breaks does not drift"));
+    changed |= checkbox(ui, "gyro noise from the rest", rs.noise_from_rest, Apply::kRestart,
+                        tr("the filter's gyro noise (its Q and the observability floor) is the one measured over the "
+                        "rest the bias comes from, not the setting's"));
     ImGui::EndDisabled();
     changed |= checkbox(ui, "|T| = B aid", rs.filter.field_aid.enabled, Apply::kRestart,
                         tr("the filter also knows the field magnitude B of the place below"));
@@ -388,6 +391,18 @@ void replay_section(lab::Lab& lab, UiState& ui) {
     if (lowpass)
       changed |= slider(ui, "low-pass tau", g.accel_lowpass_s, 0.05, 10.0, "%.2f s", Apply::kRestart, true,
                         tr("time constant of the low-pass in the nav frame: longer removes slower accelerations and lets "
+                        "more of the gyro's drift in"));
+    bool tilt_apart = g.tilt_lowpass_s > 0.0;
+    if (checkbox(ui, "report the low-passed tilt", tilt_apart, Apply::kRestart,
+                 tr("the tilt shown and scored is that of the accelerometer low-passed (second order) in the gyro "
+                 "frame, as VQF's; G still levels the field, and the attitude is tilted onto that down direction "
+                 "about a horizontal axis, so the heading is kept. Off: the tilt is G's."))) {
+      g.tilt_lowpass_s = tilt_apart ? 2.5 : 0.0;
+      changed = true;
+    }
+    if (tilt_apart)
+      changed |= slider(ui, "tilt low-pass tau", g.tilt_lowpass_s, 0.1, 20.0, "%.2f s", Apply::kRestart, true,
+                        tr("time constant of the reported tilt's low-pass: longer removes slower accelerations and lets "
                         "more of the gyro's drift in"));
     changed |= checkbox(ui, "R grows with linear acceleration", g.accel_adaptive, Apply::kRestart,
                         tr("the reading is gravity plus the body's own acceleration: R grows by what the reading shows "
