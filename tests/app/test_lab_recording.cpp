@@ -176,9 +176,12 @@ TEST(LabRecording, ALoadStartsFromTheDevicesDefaultsAndKeepsTheUsersChoices) {
   EXPECT_NE(lab::with_device_defaults(user, "broad").filter.gyro_model.bias_deg_s, d.filter.gyro_model.bias_deg_s);
 
   // Through the Lab: a load takes the generic defaults, a reload keeps the panel's edits,
-  // and a load that fails leaves the settings as they were.
+  // and a load that fails leaves the settings as they were. The choices a first load keeps
+  // are the replay's defaults (as the CLI's), not a default-constructed ReplaySettings.
   const fs::path csv = write_generic("tumble", "defaults.csv", true, 10.0);
   Lab lab;
+  EXPECT_TRUE(lab.replay_settings().gyro_bias.track_rest);
+  EXPECT_TRUE(lab.replay_settings().noise_from_rest);
   lab.replay_settings().earth_field.magnitude_uT = 47.0;
   lab.replay_settings().filter.gyro_model.bias_deg_s = 0.7;
   ASSERT_TRUE(lab.load_recording(csv.string())) << lab.message();

@@ -201,7 +201,7 @@ class Lab {
   Scenario edited_;
   std::unique_ptr<Simulation> sim_;
   std::unique_ptr<RecordingRun> recording_;
-  ReplaySettings replay_settings_;
+  ReplaySettings replay_settings_ = replay_defaults("generic");  // a first load keeps these as the user's choices
   History history_;
   std::string preset_name_;
   bool playing_ = false;
