@@ -58,8 +58,7 @@ Lab::Lab(const Scenario& scenario, const LabSettings& settings)
       edited_(scenario),
       sim_(std::make_unique<Simulation>(scenario)),
       history_(sim_->scenario().gyro.rate_hz, settings.history),
-      tuner_(settings.tuner),
-      lessons_(io::builtin_lessons()) {
+      tuner_(settings.tuner) {
   edited_ = sim_->scenario();
   do_step();  // t = 0: the first sample, so every view has something to show
 }
@@ -383,8 +382,17 @@ void Lab::restart() {
 
 // --- Lessons ---------------------------------------------------------------------------
 
+// Parsed on first use, not at start: the page's first frame does not wait for them.
+const std::vector<Lesson>& Lab::lessons() const {
+  if (!lessons_parsed_) {
+    lessons_ = io::builtin_lessons();
+    lessons_parsed_ = true;
+  }
+  return lessons_;
+}
+
 const Lesson* Lab::find_lesson(const std::string& name) const {
-  for (const Lesson& l : lessons_)
+  for (const Lesson& l : lessons())
     if (l.name == name) return &l;
   return nullptr;
 }

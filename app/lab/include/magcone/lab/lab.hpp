@@ -136,7 +136,7 @@ class Lab {
   // have watched from t = 0 (one CheckTracker per step of the chain, fed by do_step).
   // apply_action: the step's slider or toggle at its headless value (the screenshot and
   // the tests); the student otherwise does it. step counts from 0.
-  const std::vector<Lesson>& lessons() const { return lessons_; }
+  const std::vector<Lesson>& lessons() const;
   const Lesson* find_lesson(const std::string& name) const;
   bool open_lesson(const std::string& name, std::size_t step, bool apply_action = false);
   void close_lesson();
@@ -214,7 +214,8 @@ class Lab {
 
   Tuner tuner_;
 
-  std::vector<Lesson> lessons_;
+  mutable std::vector<Lesson> lessons_;  // lessons(): parsed on first use
+  mutable bool lessons_parsed_ = false;
   const Lesson* lesson_ = nullptr;
   std::size_t step_ = 0, chain_begin_ = 0;
   std::vector<CheckTracker> trackers_;  // steps chain_begin_ ... of the kept run
