@@ -57,25 +57,11 @@ void GravityFilter::tilt_lowpass(const Vec3& a, double dt_s) {
   // Butterworth by the bilinear transform (VQF's filterCoeffs), for this interval; recomputed
   // only when the interval moves by more than 0.1 %.
   if (std::abs(dt_s - tilt_dt_s_) > 1e-3 * tilt_dt_s_ || tilt_dt_s_ == 0.0) {
-    const double fc = (std::sqrt(2.0) / (2.0 * kPi)) / tau;
-    const double C = std::tan(kPi * fc * dt_s);
-    const double D = C * C + std::sqrt(2.0) * C + 1.0;
-    tb0_ = C * C / D;
-    tb1_ = 2.0 * tb0_;
-    tb2_ = tb0_;
-    ta1_ = 2.0 * (C * C - 1.0) / D;
-    ta2_ = (1.0 - std::sqrt(2.0) * C + C * C) / D;
-    if (tilt_dt_s_ == 0.0) {
-      // Steady state for a constant input equal to the mean (scipy's lfilter_zi).
-      tilt_z0_ = tilt_L_ * (1.0 - tb0_);
-      tilt_z1_ = tilt_L_ * (tb2_ - ta2_);
-    }
+    tilt_filter_ = Butterworth2(tau, dt_s);
+    if (tilt_dt_s_ == 0.0) tilt_filter_.steady_state(tilt_L_, tilt_z0_, tilt_z1_);
     tilt_dt_s_ = dt_s;
   }
-  const Vec3 y = tb0_ * a + tilt_z0_;
-  tilt_z0_ = tb1_ * a - ta1_ * y + tilt_z1_;
-  tilt_z1_ = tb2_ * a - ta2_ * y;
-  tilt_L_ = y;
+  tilt_L_ = tilt_filter_.step(a, tilt_z0_, tilt_z1_);
 }
 
 void GravityFilter::predict(const Mat3& A, const Vec3& gyro_body_rad_s, double dt_s) {

@@ -52,17 +52,9 @@ Mat3 nav_from_enu_flu(const Eigen::Quaterniond& q_enu_flu, double cos_d, double 
 
 }  // namespace
 
-// Butterworth coefficients by the bilinear transform (VQF's filterCoeffs), a0 = 1.
+// Butterworth coefficients by the bilinear transform (VQF's filterCoeffs, butterworth.hpp).
 template <int N>
-VqfLowPass<N>::VqfLowPass(double tau_s, double dt_s) : tau_s_(tau_s), dt_s_(dt_s) {
-  const double fc = (std::sqrt(2.0) / (2.0 * kPi)) / tau_s;
-  const double C = std::tan(kPi * fc * dt_s);
-  const double D = C * C + std::sqrt(2.0) * C + 1.0;
-  b0_ = C * C / D;
-  b1_ = 2.0 * b0_;
-  b2_ = b0_;
-  a1_ = 2.0 * (C * C - 1.0) / D;
-  a2_ = (1.0 - std::sqrt(2.0) * C + C * C) / D;
+VqfLowPass<N>::VqfLowPass(double tau_s, double dt_s) : filter_(tau_s, dt_s), tau_s_(tau_s), dt_s_(dt_s) {
   reset();
 }
 
@@ -84,22 +76,13 @@ inline void VqfLowPass<N>::step(const double* x, double* out) {
     }
     if (count_ * dt_s_ >= tau_s_) {
       // Steady state for a constant input equal to the mean (scipy's lfilter_zi).
-      for (int i = 0; i < N; ++i) {
-        z0_[i] = out[i] * (1.0 - b0_);
-        z1_[i] = out[i] * (b2_ - a2_);
-      }
+      for (int i = 0; i < N; ++i) filter_.steady_state(out[i], z0_[i], z1_[i]);
       running_ = true;
     }
     return;
   }
   // Transposed direct form II (scipy.signal.lfilter).
-  for (int i = 0; i < N; ++i) {
-    const double xi = x[i];
-    const double y = b0_ * xi + z0_[i];
-    z0_[i] = b1_ * xi - a1_ * y + z1_[i];
-    z1_[i] = b2_ * xi - a2_ * y;
-    out[i] = y;
-  }
+  for (int i = 0; i < N; ++i) out[i] = filter_.step(x[i], z0_[i], z1_[i]);
 }
 
 template class VqfLowPass<2>;

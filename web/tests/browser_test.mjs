@@ -125,14 +125,16 @@ async function frames(page, n = 2) {
   const f0 = (await state(page)).frames;
   await until(page, (s) => s.frames >= f0 + n, `${n} frames`);
 }
-async function click(page, label) {
-  const r = await scrollTo(page, label);
+async function clickAt(page, r) {
   await page.mouse.move(r.cx, r.cy);
   await frames(page);
   await page.mouse.down();
   await frames(page);
   await page.mouse.up();
   await frames(page);
+}
+async function click(page, label) {
+  await clickAt(page, await scrollTo(page, label));
 }
 
 // Pixels of a PNG screenshot of the canvas: distinct colours and the share of pixels that
@@ -390,15 +392,7 @@ const tests = {
     check(hash === "#lesson=rest-rank-3&step=1&lang=uk", `the address keeps the language: ${hash}`);
     await page.locator("#canvas").screenshot({ path: path.join(artifactDir, "magcone-web-lesson-uk.png") });
     // Back to English with the combo (the status bar, below the controls' scrolling region).
-    for (const label of ["language", "language en"]) {
-      const r = await cssRect(page, label);
-      await page.mouse.move(r.cx, r.cy);
-      await frames(page);
-      await page.mouse.down();
-      await frames(page);
-      await page.mouse.up();
-      await frames(page);
-    }
+    for (const label of ["language", "language en"]) await clickAt(page, await cssRect(page, label));
     s = await until(page, (x) => x.language === "en", "English after the combo");
     check(s.lesson_language === "en" && !/[\u0400-\u04FF]/.test(s.lesson.title), `the lesson follows: "${s.lesson.title}"`);
     for (const w of ["Controls", "3D view", "Plots", "Status"])
@@ -450,12 +444,7 @@ const tests = {
     check(s.lesson.highlight === "play" && s.items["highlight"], `the Play button is highlighted (${s.lesson.highlight})`);
     const press = async (label, fx = 0.5) => {
       const r = await cssRect(page, label);
-      await page.mouse.move(r.x0 + fx * (r.x1 - r.x0), r.cy);
-      await frames(page);
-      await page.mouse.down();
-      await frames(page);
-      await page.mouse.up();
-      await frames(page);
+      await clickAt(page, { cx: r.x0 + fx * (r.x1 - r.x0), cy: r.cy });
     };
     await press("choice 2");
     s = await until(page, (x) => x.lesson.answer === 1, "the answer chosen by a click", 5000);

@@ -1,6 +1,7 @@
 // A first visit to the page as scripts/serve serves it (web/tools/serve.py: gzip where the
 // browser accepts it), in Debian's chromium through playwright-core: the bytes that cross
-// the network (every response's headers and body as sent) and the time to the first frame.
+// the network (every response's headers and body as sent) and the time to the first frame,
+// beside the same browser's floor (a page that draws one WebGL 2 triangle).
 //
 // usage: node first_visit.mjs WEB_DIR MAX_BYTES
 // Exits 1 when the page does not draw, a response fails, the module is not sent compressed,
@@ -41,12 +42,31 @@ function startServer() {
   });
 }
 
+const FLOOR_PAGE = `<!doctype html><canvas id="c" width="1280" height="720"></canvas><script>
+const gl = document.getElementById("c").getContext("webgl2");
+const sh = (type, src) => { const s = gl.createShader(type); gl.shaderSource(s, src); gl.compileShader(s); return s; };
+const pr = gl.createProgram();
+gl.attachShader(pr, sh(gl.VERTEX_SHADER, "#version 300 es\\nin vec2 p; void main() { gl_Position = vec4(p, 0, 1); }"));
+gl.attachShader(pr, sh(gl.FRAGMENT_SHADER, "#version 300 es\\nprecision mediump float; out vec4 o; void main() { o = vec4(1); }"));
+gl.linkProgram(pr);
+gl.useProgram(pr);
+gl.bindBuffer(gl.ARRAY_BUFFER, gl.createBuffer());
+gl.bufferData(gl.ARRAY_BUFFER, new Float32Array([-1, -1, 1, -1, 0, 1]), gl.STATIC_DRAW);
+gl.enableVertexAttribArray(0);
+gl.vertexAttribPointer(0, 2, gl.FLOAT, false, 0, 0);
+requestAnimationFrame(() => {
+  gl.clear(gl.COLOR_BUFFER_BIT);
+  gl.drawArrays(gl.TRIANGLES, 0, 3);
+  requestAnimationFrame(() => { window.firstFrameMs = performance.now(); });
+});
+</script>`;
 const server = await startServer();
-const browser = await chromium.launch({
+const launch = () => chromium.launch({
   executablePath: "/usr/bin/chromium",
   args: ["--headless", "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader", "--disable-quic", "--no-first-run",
          "--disable-background-networking", "--disable-component-update", "--disable-sync"],
 });
+const browser = await launch();
 let failed = false;
 const fail = (what) => { console.error("FAILED: " + what); failed = true; };
 try {
@@ -75,6 +95,29 @@ try {
   console.log(`time to first frame: ${t.toFixed(0)} ms after navigation start`);
   if (total > maxBytes) fail(`${total} bytes is above ${maxBytes}`);
   if (errors.length) fail("console errors: " + errors.join(" | "));
+  // The browser's floor: a page that only creates a WebGL 2 context, compiles one program
+  // and draws one triangle, in turn with three more first visits, each in a browser of its
+  // own (a browser that has drawn before starts the next page slower).
+  const load = async (url, ready, value) => {
+    const b = await launch();
+    try {
+      const p = await (await b.newContext({ viewport: { width: 1280, height: 720 } })).newPage();
+      await p.goto(url);
+      await p.waitForFunction(ready, null, { timeout: 60000 });
+      return (await p.evaluate(value)).toFixed(0);
+    } finally {
+      await b.close();
+    }
+  };
+  const lab = [], floor = [];
+  for (let i = 0; i < 3; ++i) {
+    lab.push(await load(server.url, () => window.magconeTiming && window.magconeTiming.firstFrameMs !== null,
+                        () => window.magconeTiming.start + window.magconeTiming.firstFrameMs));
+    floor.push(await load("data:text/html," + encodeURIComponent(FLOOR_PAGE), () => window.firstFrameMs !== undefined,
+                          () => window.firstFrameMs));
+  }
+  console.log(`time to first frame, three more first visits: ${lab.join(", ")} ms`);
+  console.log(`the floor, a one-triangle WebGL 2 page, three loads: ${floor.join(", ")} ms`);
 } finally {
   await browser.close();
   server.stop();

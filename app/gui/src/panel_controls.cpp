@@ -258,6 +258,19 @@ bool filter_model_section(UiState& ui, MagFilterSettings& f, bool live, double r
   return changed;
 }
 
+// A time constant that 0 switches off (restart to apply): a checkbox, which sets on_s, and
+// while it is on the constant's slider.
+bool time_constant_toggle(UiState& ui, const char* toggle, const char* toggle_tip, const char* slider_label,
+                          double& tau_s, double on_s, double lo_s, double hi_s, const char* slider_tip) {
+  bool on = tau_s > 0.0, changed = false;
+  if (checkbox(ui, toggle, on, Apply::kRestart, toggle_tip)) {
+    tau_s = on ? on_s : 0.0;
+    changed = true;
+  }
+  if (on) changed |= slider(ui, slider_label, tau_s, lo_s, hi_s, "%.2f s", Apply::kRestart, true, slider_tip);
+  return changed;
+}
+
 const char* const kFormats[] = {"auto", "broad", "sunsided", "xio", "generic"};
 
 // Loading a recording: its format (or auto) and, natively, a path; in the browser a file
@@ -379,31 +392,23 @@ void replay_section(lab::Lab& lab, UiState& ui) {
     GravityFilterSettings& g = rs.gravity_filter;
     changed |= slider(ui, "accel sigma", g.r_m_s2, 0.01, 5.0, "%.2f m/s2", Apply::kRestart, true,
                       tr("R = r^2 E: the accelerometer's noise and the small manoeuvres the filter takes as noise"));
-    bool lowpass = g.accel_lowpass_s > 0.0;
-    if (checkbox(ui, "low-pass the accelerometer in nav", lowpass, Apply::kRestart,
-                 tr("the reading is gravity plus the body's own acceleration; low-passed in the gyro-propagated "
-                 "(nearly inertial) frame, gravity passes and the acceleration of a held or carried device, whose "
-                 "velocity stays bounded, averages out (with the update's own smoothing: a second-order low-pass, "
-                 "as VQF's). Off: every reading is taken as gravity plus noise."))) {
-      g.accel_lowpass_s = lowpass ? 1.0 : 0.0;
-      changed = true;
-    }
-    if (lowpass)
-      changed |= slider(ui, "low-pass tau", g.accel_lowpass_s, 0.05, 10.0, "%.2f s", Apply::kRestart, true,
-                        tr("time constant of the low-pass in the nav frame: longer removes slower accelerations and lets "
-                        "more of the gyro's drift in"));
-    bool tilt_apart = g.tilt_lowpass_s > 0.0;
-    if (checkbox(ui, "report the low-passed tilt", tilt_apart, Apply::kRestart,
-                 tr("the tilt shown and scored is that of the accelerometer low-passed (second order) in the gyro "
-                 "frame, as VQF's; G still levels the field, and the attitude is tilted onto that down direction "
-                 "about a horizontal axis, so the heading is kept. Off: the tilt is G's."))) {
-      g.tilt_lowpass_s = tilt_apart ? 2.5 : 0.0;
-      changed = true;
-    }
-    if (tilt_apart)
-      changed |= slider(ui, "tilt low-pass tau", g.tilt_lowpass_s, 0.1, 20.0, "%.2f s", Apply::kRestart, true,
-                        tr("time constant of the reported tilt's low-pass: longer removes slower accelerations and lets "
-                        "more of the gyro's drift in"));
+    changed |= time_constant_toggle(
+        ui, tk("low-pass the accelerometer in nav"),
+        tr("the reading is gravity plus the body's own acceleration; low-passed in the gyro-propagated "
+           "(nearly inertial) frame, gravity passes and the acceleration of a held or carried device, whose "
+           "velocity stays bounded, averages out (with the update's own smoothing: a second-order low-pass, "
+           "as VQF's). Off: every reading is taken as gravity plus noise."),
+        tk("low-pass tau"), g.accel_lowpass_s, 1.0, 0.05, 10.0,
+        tr("time constant of the low-pass in the nav frame: longer removes slower accelerations and lets "
+           "more of the gyro's drift in"));
+    changed |= time_constant_toggle(
+        ui, tk("report the low-passed tilt"),
+        tr("the tilt shown and scored is that of the accelerometer low-passed (second order) in the gyro "
+           "frame, as VQF's; G still levels the field, and the attitude is tilted onto that down direction "
+           "about a horizontal axis, so the heading is kept. Off: the tilt is G's."),
+        tk("tilt low-pass tau"), g.tilt_lowpass_s, 2.5, 0.1, 20.0,
+        tr("time constant of the reported tilt's low-pass: longer removes slower accelerations and lets "
+           "more of the gyro's drift in"));
     changed |= checkbox(ui, "R grows with linear acceleration", g.accel_adaptive, Apply::kRestart,
                         tr("the reading is gravity plus the body's own acceleration: R grows by what the reading shows "
                         "of it beyond 3 r (| |a| - g | and the innovation across gravity), held and decaying, so pushes, "

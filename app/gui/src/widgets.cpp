@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -48,15 +47,6 @@ std::string tr_shown(const char* label) {
   if (shown == key.c_str() && n > 2 && key[n - 2] == ' ' && (key[n - 1] == 'x' || key[n - 1] == 'y' || key[n - 1] == 'z'))
     return std::string(tr(key.substr(0, n - 2).c_str())) + key.substr(n - 2);
   return shown;
-}
-
-std::string format(const char* fmt, ...) {
-  char buf[1024];
-  va_list args;
-  va_start(args, fmt);
-  std::vsnprintf(buf, sizeof buf, fmt, args);
-  va_end(args);
-  return buf;
 }
 
 namespace {

@@ -5,6 +5,7 @@
 #include <imgui.h>
 
 #include "magcone/gui/ui_state.hpp"
+#include "magcone/lab/i18n.hpp"
 
 namespace magcone::gui {
 
@@ -24,8 +25,7 @@ std::string tr_shown(const char* label);
 // Marks an English text kept as a key (a record label, a plot title) and translated where it
 // is shown; the catalogue test collects these as it does tr() and tl().
 constexpr const char* tk(const char* en) { return en; }
-// printf into a string (for a translated format whose pieces are put together).
-std::string format(const char* fmt, ...) IM_FMTARGS(1);
+using lab::format;  // printf into a string (a translated format whose pieces are put together)
 
 // kAtReset: taken on the fly but only used when the run starts again (Reset, or any
 // restart), like the filter's initial covariance: the run goes on meanwhile.

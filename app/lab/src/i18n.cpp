@@ -1,6 +1,8 @@
 // The message catalogue (i18n.hpp): parsed once from the embedded assets/i18n/uk.json.
 #include "magcone/lab/i18n.hpp"
 
+#include <cstdarg>
+#include <cstdio>
 #include <cstring>
 #include <unordered_map>
 
@@ -52,6 +54,15 @@ const PresetTexts* ukrainian_preset(const std::string& preset) {
 }
 
 const std::map<std::string, PresetTexts>& ukrainian_presets() { return catalogue().presets; }
+
+std::string format(const char* fmt, ...) {
+  char buf[1024];
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(buf, sizeof buf, fmt, args);
+  va_end(args);
+  return buf;
+}
 
 std::vector<std::string> printf_conversions(const std::string& format) {
   // A '%' followed by anything else is text ("95 % of", "1 % reads"): the code's formats use

@@ -2,7 +2,6 @@
 #include "magcone/lab/lab.hpp"
 
 #include <algorithm>
-#include <cstdarg>
 #include <cstdio>
 #include <cmath>
 #include <stdexcept>
@@ -21,19 +20,6 @@
 namespace magcone::lab {
 
 namespace {
-
-// printf into a string: the status messages are translated formats (i18n.hpp).
-#if defined(__GNUC__)
-__attribute__((format(printf, 1, 2)))
-#endif
-std::string printf_string(const char* fmt, ...) {
-  char buf[1024];
-  va_list args;
-  va_start(args, fmt);
-  std::vsnprintf(buf, sizeof buf, fmt, args);
-  va_end(args);
-  return buf;
-}
 
 const EmbeddedPreset* find_preset(const std::string& name) {
   for (const auto& p : embedded_presets())
@@ -81,7 +67,7 @@ bool Lab::apply_tuned(TuneKind kind, bool use_constant_model) {
     }
     edited_.filter.q_uT2 = q->q_uT2;
     if (use_constant_model) edited_.filter.process_model = ProcessModel::kConstant;
-    text = [v = q->q_uT2](Language l) { return printf_string(tr(l, "applied q = %.3g uT^2 from the Fig. 3 Monte Carlo"), v); };
+    text = [v = q->q_uT2](Language l) { return format(tr(l, "applied q = %.3g uT^2 from the Fig. 3 Monte Carlo"), v); };
   } else {
     const std::optional<RTuneResult> r = tuner_.r_result();
     if (!r || tuner_.state(kind) != TuneState::kDone) {
@@ -89,7 +75,7 @@ bool Lab::apply_tuned(TuneKind kind, bool use_constant_model) {
       return false;
     }
     edited_.filter.r_uT = r->r_uT;
-    text = [v = r->r_uT](Language l) { return printf_string(tr(l, "applied R sigma = %.3g uT from the three-sigma rule"), v); };
+    text = [v = r->r_uT](Language l) { return format(tr(l, "applied R sigma = %.3g uT from the three-sigma rule"), v); };
   }
   if (!validate(edited_).empty()) {
     edited_changed();  // names what does not validate
@@ -118,7 +104,7 @@ ChangeKind Lab::edited_changed() {
       sim_->apply_live(edited_);
       set_message(
           [t = sim_->time_s(), prior_changed](Language l) {
-            return printf_string(tr(l, "applied on the fly at t = %.3f s%s"), t,
+            return format(tr(l, "applied on the fly at t = %.3f s%s"), t,
                                  prior_changed ? tr(l, "; the bounded prior acts from the next Reset") : "");
           },
           false);
@@ -171,7 +157,7 @@ bool Lab::load_preset(const std::string& name) {
   }
   if (!start(s, "preset " + name)) return false;
   preset_name_ = name;
-  set_message([name](Language l) { return printf_string(tr(l, "loaded preset %s"), name.c_str()); }, false);
+  set_message([name](Language l) { return format(tr(l, "loaded preset %s"), name.c_str()); }, false);
   return true;
 }
 
@@ -185,7 +171,7 @@ bool Lab::load_json(const std::string& text, const std::string& source) {
   }
   if (!start(s, source)) return false;
   preset_name_.clear();
-  set_message([source](Language l) { return printf_string(tr(l, "loaded %s"), source.c_str()); }, false);
+  set_message([source](Language l) { return format(tr(l, "loaded %s"), source.c_str()); }, false);
   return true;
 }
 
@@ -199,7 +185,7 @@ bool Lab::load_file(const std::string& path) {
   }
   if (!start(s, path)) return false;
   preset_name_.clear();
-  set_message([path](Language l) { return printf_string(tr(l, "loaded %s"), path.c_str()); }, false);
+  set_message([path](Language l) { return format(tr(l, "loaded %s"), path.c_str()); }, false);
   return true;
 }
 
@@ -210,7 +196,7 @@ bool Lab::save_file(const std::string& path) {
     set_message(e.what(), true);
     return false;
   }
-  set_message([path](Language l) { return printf_string(tr(l, "saved %s"), path.c_str()); }, false);
+  set_message([path](Language l) { return format(tr(l, "saved %s"), path.c_str()); }, false);
   return true;
 }
 
@@ -277,8 +263,8 @@ bool Lab::start_recording(Recording rec, const std::string& source, const Replay
   const std::size_t slash = source.find_last_of('/');
   const std::string name = slash == std::string::npos || slash + 1 == source.size() ? source : source.substr(slash + 1);
   set_message(
-      [name, format = r.format, imu = r.imu.size(), mag = r.mag.size(), truth = !r.truth.empty()](Language l) {
-        return printf_string(tr(l, "replaying %s (%s: %zu gyro, %zu magnetometer, %s)"), name.c_str(), format.c_str(), imu,
+      [name, rec_format = r.format, imu = r.imu.size(), mag = r.mag.size(), truth = !r.truth.empty()](Language l) {
+        return format(tr(l, "replaying %s (%s: %zu gyro, %zu magnetometer, %s)"), name.c_str(), rec_format.c_str(), imu,
                              mag, truth ? tr(l, "reference") : tr(l, "no reference"));
       },
       false);
@@ -443,9 +429,9 @@ bool Lab::open_lesson(const std::string& name, std::size_t step, bool apply_acti
     const std::filesystem::path path = std::filesystem::path(settings_.data_dir) / r.file;
     std::error_code ec;
     if (settings_.data_dir.empty() || !std::filesystem::is_regular_file(path, ec)) {
-      step_note_ = printf_string(tr(language_, "%s is not here."), path.string().c_str()) + " " + r.missing.in(language_);
+      step_note_ = format(tr(language_, "%s is not here."), path.string().c_str()) + " " + r.missing.in(language_);
       reset_trackers();
-      set_message([name](Language lang) { return printf_string(tr(lang, "lesson %s: the recording is not at hand"), name.c_str()); }, false);
+      set_message([name](Language lang) { return format(tr(lang, "lesson %s: the recording is not at hand"), name.c_str()); }, false);
       return true;
     }
     try {
@@ -474,7 +460,7 @@ bool Lab::open_lesson(const std::string& name, std::size_t step, bool apply_acti
     if (!start(sc, source)) return false;
     preset_name_ = base.setup.preset;
   }
-  set_message([name, step](Language lang) { return printf_string(tr(lang, "lesson %s, step %zu"), name.c_str(), step + 1); }, false);
+  set_message([name, step](Language lang) { return format(tr(lang, "lesson %s, step %zu"), name.c_str(), step + 1); }, false);
   return true;
 }
 
@@ -586,7 +572,7 @@ void Lab::update_verdict() {
     CheckResult r;
     r.skipped = true;
     r.unit = check_unit(c);
-    r.note = printf_string(tr(language_, "skipped: %s"), step_note_.c_str());
+    r.note = format(tr(language_, "skipped: %s"), step_note_.c_str());
     verdict_ = r;
     return;
   }
@@ -618,7 +604,7 @@ void Lab::update_verdict() {
       }
       std::string other_note;
       const double w = measure_simulated(c, other, other_note);
-      if (!other_note.empty()) note += (note.empty() ? "" : "; ") + printf_string(tr(language_, "compared run: %s"), other_note.c_str());
+      if (!other_note.empty()) note += (note.empty() ? "" : "; ") + format(tr(language_, "compared run: %s"), other_note.c_str());
       v = c.compare_as == "ratio" ? v / w : v - w;
     }
   }

@@ -52,6 +52,7 @@
 // heading; the low-passed tilt, corrected within tau_t, is the better absolute tilt.
 #pragma once
 
+#include "magcone/butterworth.hpp"
 #include "magcone/conventions.hpp"
 #include "magcone/settings.hpp"
 
@@ -95,7 +96,8 @@ class GravityFilter {
   Vec3 tilt_L_ = Vec3::Zero(), tilt_z0_ = Vec3::Zero(), tilt_z1_ = Vec3::Zero(), tilt_sum_ = Vec3::Zero();
   double tilt_count_ = 0.0, tilt_mean_s_ = 0.0;
   bool tilt_running_ = false, tilt_seen_ = false;
-  double tilt_dt_s_ = 0.0, tb0_ = 0.0, tb1_ = 0.0, tb2_ = 0.0, ta1_ = 0.0, ta2_ = 0.0;
+  double tilt_dt_s_ = 0.0;
+  Butterworth2 tilt_filter_;
   void tilt_lowpass(const Vec3& accel_body_m_s2, double dt_s);
   Vec3 w_ = Vec3::Zero(), wdot_ = Vec3::Zero();      // sqrt of the last update's R per axis
 };

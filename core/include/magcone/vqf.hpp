@@ -53,6 +53,7 @@
 
 #include <Eigen/Geometry>
 
+#include "magcone/butterworth.hpp"
 #include "magcone/conventions.hpp"
 #include "magcone/settings.hpp"
 
@@ -128,7 +129,7 @@ class VqfLowPass {
   void step(const double* x, double* out);  // out may be x
 
  private:
-  double b0_ = 0.0, b1_ = 0.0, b2_ = 0.0, a1_ = 0.0, a2_ = 0.0;
+  Butterworth2 filter_;
   double tau_s_ = 0.0, dt_s_ = 0.0;
   bool running_ = false;
   double count_ = 0.0;

@@ -40,4 +40,11 @@ const std::map<std::string, PresetTexts>& ukrainian_presets();
 // translation takes the same arguments as its English.
 std::vector<std::string> printf_conversions(const std::string& format);
 
+// printf into a string: the Lab's status messages and the panels' texts are translated
+// formats whose pieces are put together.
+#if defined(__GNUC__)
+__attribute__((format(printf, 1, 2)))
+#endif
+std::string format(const char* fmt, ...);
+
 }  // namespace magcone::lab
