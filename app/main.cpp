@@ -286,7 +286,8 @@ int main(int argc, char** argv) {
   // The first scenario is the preset as it is: the Lab runs it already (no second start).
   if (opt.preset.empty() && opt.scenario_file.empty() && opt.sets.empty()) lab.adopt_preset(lab::LabSettings{}.default_preset);
   else if (!opt.preset.empty() && opt.sets.empty()) lab.adopt_preset(opt.preset);
-  if (!lab.set_device(opt.device)) {
+  // The Lab starts with the default profile: only another one is looked up (a faster start).
+  if (opt.device != lab.device() && !lab.set_device(opt.device)) {
     std::cerr << "magcone: --device: " << lab.message() << "\n";
     return 1;
   }

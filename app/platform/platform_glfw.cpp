@@ -190,9 +190,11 @@ void Platform::set_fonts(float scale, bool cyrillic) {
   ImFont* font = nullptr;
   if (have_ui_font()) {
     ImFontConfig cfg;
-    // Horizontal oversampling places glyphs at sub-pixel positions, which a screen of two or
-    // more device pixels per CSS pixel does not need (and it halves the atlas's work there).
-    cfg.OversampleH = scale >= 2.0f ? 1 : 2;
+    // Glyphs on whole pixels (no horizontal oversampling for sub-pixel positions): UI text is
+    // laid out on whole pixels anyway, and the atlas, rasterised before the first frame, takes
+    // half the work of two-fold oversampling (a third of ImGui's default three-fold).
+    cfg.OversampleH = 1;
+    cfg.PixelSnapH = true;
     font = io.Fonts->AddFontFromFileTTF(kFontPath, std::round(kBaseFontPx * scale), &cfg, cyrillic ? with_cyrillic : latin.Data);
   }
   if (!font) {

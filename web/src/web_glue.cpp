@@ -236,7 +236,7 @@ void after_frame() {
     return;
   }
   g.hash_lesson.clear();
-  if (g.hash_pending) {
+  if (g.hash_pending && g.frames > 1) {  // not in the first frame's time
     g.hash_json = g.lab->scenario_json();
     g.hash_pending = false;
   }

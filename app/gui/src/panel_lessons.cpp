@@ -26,7 +26,7 @@ std::string fmt_value(double v) {
 struct Words {
   const char *lessons, *step_of, *back_list, *action, *press_play, *drag, *into, *set_toggle, *wait_until, *done, *todo,
       *predict, *locked, *check, *measuring, *passed, *failed, *skipped, *measured, *bound, *you_chose, *right,
-      *back, *restart, *next, *language, *answer_first;
+      *back, *restart, *next, *language, *answer_first, *seconds;
 };
 
 const Words& words(Language l) {
@@ -34,12 +34,12 @@ const Words& words(Language l) {
                         "set", "wait until t =", "done", "to do", "Predict before you run:",
                         "(locked: the run has started)", "Check:", "measuring", "Check passed", "Not shown yet",
                         "Skipped", "measured", "bound", "You chose:", "The right answer:", "Back", "Restart step",
-                        "Next", "Language:", "Choose an answer, then run."};
+                        "Next", "Language:", "Choose an answer, then run.", "s"};
   static const Words uk{"Уроки", "крок %zu з %zu", "Усі уроки", "Дія:", "натисніть Пуск", "перетягніть", "у межі",
                         "встановіть", "зачекайте до t =", "виконано", "ще ні", "Передбачте до запуску:",
                         "(зафіксовано: запуск почався)", "Перевірка:", "вимірюємо", "Перевірку пройдено",
                         "Поки що не видно", "Пропущено", "виміряно", "межа", "Ваш вибір:", "Правильна відповідь:",
-                        "Назад", "Крок спочатку", "Далі", "Мова:", "Виберіть відповідь, тоді запускайте."};
+                        "Назад", "Крок спочатку", "Далі", "Мова:", "Виберіть відповідь, тоді запускайте.", "с"};
   return l == Language::kUk ? uk : en;
 }
 
@@ -154,7 +154,7 @@ void draw_step(lab::Lab& lab, UiState& ui, const Words& w) {
     if (ui.site.fetching.empty()) ImGui::TextWrapped(tr("Fetching %s from this site..."), lab.awaited_recording().c_str());
     fetch_progress(ui);
   } else if (!v.ready) {
-    ImGui::Text("%s: t %.1f / %.1f s, %s %s%s%s", w.measuring, lab.time_s(), v.span_end_s, w.measured,
+    ImGui::Text("%s: t %.1f / %.1f %s, %s %s%s%s", w.measuring, lab.time_s(), v.span_end_s, w.seconds, w.measured,
                 fmt_value(v.value_so_far).c_str(), unit.empty() ? "" : " ", unit.c_str());
     const float frac = v.span_end_s > 0 ? static_cast<float>(std::min(1.0, lab.time_s() / v.span_end_s)) : 0.0f;
     ImGui::ProgressBar(frac, ImVec2(-1.0f, 0), "");
