@@ -80,14 +80,16 @@ std::unique_ptr<io::DecodingSource> open_source(const std::string& port, int bau
   if (!p) throw std::runtime_error(error);
   return std::make_unique<io::DecodingSource>(std::move(p), s);
 }
-#endif
 
+// The serial commands' summary of skipped lines (the Wasm build has no serial commands).
 std::string skipped_text(const io::LineStats& s) {
   std::string out;
   for (std::size_t r = 0; r < io::kSkipReasonCount; ++r)
     if (s.skipped[r]) out += std::string(out.empty() ? "" : ", ") + io::skip_reason_name(static_cast<io::SkipReason>(r)) + " " + std::to_string(s.skipped[r]);
   return out.empty() ? "none" : out;
 }
+
+#endif
 
 }  // namespace
 

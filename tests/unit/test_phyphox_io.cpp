@@ -26,8 +26,6 @@ namespace fs = std::filesystem;
 namespace magcone {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
 // Java's DecimalFormat("0.000000000E0"), phyphox Android's number format.
 std::string java_sci(double v) {
   if (v == 0.0) return "0.000000000E0";
