@@ -38,18 +38,15 @@ struct SimRun {
   Vec3 field_nav_uT = Vec3::Zero();
 };
 
-// Sensors and truth of every step into a Recording (as tests/bench/bench_main.cpp does).
+// Sensors and truth of every step into a Recording, with the simulation's own estimates.
 SimRun simulate(const Scenario& sc) {
   SimRun r;
-  r.rec.source = "simulated " + sc.name;
-  r.rec.format = "generic";
+  r.rec = test::empty_recording(sc);
   Simulation sim(sc);
   while (sim.step()) {
     const Snapshot& s = sim.snapshot();
     EXPECT_TRUE(s.sensors.has_accel) << "accelerometer slower than the gyro at t = " << s.t_s;
-    r.rec.imu.push_back({s.t_s, s.sensors.gyro_body_rad_s, s.sensors.accel_body_m_s2});
-    if (s.sensors.has_mag) r.rec.mag.push_back({s.t_s, s.sensors.mag_body_uT});
-    r.rec.truth.push_back({s.t_s, s.C_nav_body_true, true});
+    test::record_step(s, r.rec, true);
     r.hard_iron_est.push_back(s.hard_iron_body_est_uT);
     r.euler_est.push_back(s.euler_est);
   }

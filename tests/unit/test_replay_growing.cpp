@@ -28,16 +28,7 @@ Recording simulated_recording() {
   sc.motion.segments[1].duration_s = 8.0;  // the tumble from 18 s: the fits need its directions
   sc.magnetometer.rate_hz = sc.gyro.rate_hz / 2.0;
   sc.gyro.bias_deg_s = Vec3(0.3, -0.2, 0.1);
-  Recording rec;
-  rec.source = "simulated";
-  rec.format = "generic";
-  Simulation sim(sc);
-  while (sim.step()) {
-    const Snapshot& s = sim.snapshot();
-    rec.imu.push_back({s.t_s, s.sensors.gyro_body_rad_s, s.sensors.accel_body_m_s2});
-    if (s.sensors.has_mag) rec.mag.push_back({s.t_s, s.sensors.mag_body_uT});
-  }
-  return rec;
+  return test::record(sc, false);
 }
 
 struct Event {

@@ -191,21 +191,8 @@ TEST(Vqf, RejectsSampleIntervalsThatAreNotPositive) {
 // ---------------------------------------------------------------------------------------
 // The replay's "vqf" baseline.
 
-Recording record(const Scenario& sc) {
-  Recording rec;
-  rec.source = "simulated " + sc.name;
-  rec.format = "generic";
-  Simulation sim(sc);
-  while (sim.step()) {
-    const Snapshot& s = sim.snapshot();
-    rec.imu.push_back({s.t_s, s.sensors.gyro_body_rad_s, s.sensors.accel_body_m_s2});
-    if (s.sensors.has_mag) rec.mag.push_back({s.t_s, s.sensors.mag_body_uT});
-    rec.truth.push_back({s.t_s, s.C_nav_body_true, true});
-  }
-  return rec;
-}
-
 using test::baseline;
+using test::record;
 using test::replay;
 
 TEST(VqfBaseline, TumbleKeepsTheHeadingErrorSmall) {
