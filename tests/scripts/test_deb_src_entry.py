@@ -8,8 +8,9 @@ import subprocess
 import sys
 import tempfile
 
+from checks import check, finish
+
 script = sys.argv[1]
-failures = []
 
 
 def run(files, codename="bookworm"):
@@ -21,10 +22,6 @@ def run(files, codename="bookworm"):
         return subprocess.run([sys.executable, script, "--etc", etc, "--codename", codename],
                               capture_output=True, text=True)
 
-
-def check(what, cond, detail=""):
-    if not cond:
-        failures.append(f"{what}: {detail}")
 
 
 DEBIAN_822 = """Types: deb
@@ -94,7 +91,4 @@ inline = ("Types: deb\nURIs: http://mirror.invalid/debian\nSuites: bookworm\nCom
 r = run({"sources.list.d/d.sources": inline})
 check("inline key", r.returncode == 1 and r.stdout == "", r.stdout)
 
-for f in failures:
-    print("FAIL", f)
-print(f"deb-src-entry: {'ok' if not failures else str(len(failures)) + ' failures'}")
-sys.exit(1 if failures else 0)
+finish("deb-src-entry")

@@ -14,13 +14,10 @@ import sys
 import tempfile
 import time
 
+from checks import check, finish
+
 tools = sys.argv[1]
-failures = []
 
-
-def check(what, cond, detail=""):
-    if not cond:
-        failures.append(f"{what}: {detail}")
 
 
 def get(port, path, accept=None):
@@ -104,7 +101,4 @@ with tempfile.TemporaryDirectory() as d:
     r = subprocess.run([sys.executable, os.path.join(tools, "font_glyphs.py"), out, src], capture_output=True, text=True)
     check("malformed JSON: refused by name", r.returncode != 0 and "bad.json" in r.stderr, r.stderr)
 
-if failures:
-    print("\n".join("FAILED " + f for f in failures))
-    sys.exit(1)
-print("serve.py and font_glyphs.py: all checks passed")
+finish("serve.py and font_glyphs.py")

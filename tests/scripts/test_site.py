@@ -14,13 +14,10 @@ import subprocess
 import sys
 import tempfile
 
+from checks import check, finish
+
 site_py = sys.argv[1]
-failures = []
 
-
-def check(what, cond, detail=""):
-    if not cond:
-        failures.append(f"{what}: {detail}")
 
 
 def write(path, text):
@@ -112,7 +109,4 @@ with tempfile.TemporaryDirectory() as d:
     r = run(os.path.join(d, "nothing"), out, "--data", data, "--lessons", lessons, "--picker", picker)
     check("a missing page is refused by name", r.returncode != 0 and "index.html is missing" in r.stderr, r.stderr)
 
-for f in failures:
-    print("FAIL", f)
-print("site.py:", "all checks passed" if not failures else f"{len(failures)} failed")
-sys.exit(1 if failures else 0)
+finish("site.py")
