@@ -127,6 +127,12 @@ add_test(NAME scripts.serve COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE
                                     ${PROJECT_SOURCE_DIR}/web/tools)
 set_tests_properties(scripts.serve PROPERTIES LABELS scripts TIMEOUT 60)
 
+# scripts/site's writer (web/tools/site.py) on a made-up page, lessons and data folder (it was
+# in the tree without being run).
+add_test(NAME scripts.site COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_site.py
+                                   ${PROJECT_SOURCE_DIR}/web/tools/site.py)
+set_tests_properties(scripts.site PROPERTIES LABELS scripts TIMEOUT 120)
+
 # The phyphox experiment's QR code (scripts/phyphox-qr, docs/phyphox-qr.png).
 add_test(NAME scripts.phyphox_qr
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_phyphox_qr.py ${PROJECT_SOURCE_DIR}
