@@ -95,8 +95,11 @@ class SharedTiltHeadingError {
   double operator()(const Vec3& T) const {
     const double X_h = T.x() * t_.cos_pitch + T.y() * t_.sin_roll * t_.sin_pitch + T.z() * t_.cos_roll * t_.sin_pitch;
     const double Y_h = T.y() * t_.cos_roll - T.z() * t_.sin_roll;
-    const double h = std::sqrt(X_h * X_h + Y_h * Y_h);  // a field in uT: no overflow to guard
-    const double cm = h > 0.0 ? X_h / h : 1.0, sm = h > 0.0 ? -Y_h / h : 0.0;  // magnetic heading
+    // (cm, sm): the magnetic heading's direction at the horizontal field's length (atan2
+    // needs no unit vector: no square root or division per estimate). A field in uT: no
+    // overflow to guard.
+    const bool level = X_h * X_h + Y_h * Y_h > 0.0;
+    const double cm = level ? X_h : 1.0, sm = level ? -Y_h : 0.0;
     const double c = cm * cd_ - sm * sd_, s = sm * cd_ + cm * sd_;
     return fast_atan2(s * a_ + c * b_, c * a_ - s * b_);
   }
@@ -459,6 +462,8 @@ Replay::Replay(const Recording& recording, const Prepared& prepared)
   next_mag_vqf_ = lower_index(rec_.mag, rec_.imu[imu_begin_].t_s);
   mag_end_vqf_ = upper_index(rec_.mag, settings_.t_to_s);
   next_truth_ = 0;
+  cos_declination_ = std::cos(rad(settings_.earth_field.declination_deg));
+  sin_declination_ = std::sin(rad(settings_.earth_field.declination_deg));
 }
 
 void Replay::fit_baselines() {
@@ -658,8 +663,7 @@ void Replay::track_bias(std::size_t i) {
 void Replay::score(const Mat3& C_true, bool movement) {
   const AttitudeEstimate& att = estimator_.attitude();
   const Tilt& tilt = att.tilt;  // levels every field-based estimate
-  const double d = rad(settings_.earth_field.declination_deg);
-  const double cd = std::cos(d), sd = std::sin(d);
+  const double cd = cos_declination_, sd = sin_declination_;
   const Vec3& m = snapshot_.mag_body_uT;
   // Every field-based estimate shares the gravity channel's tilt, hence its inclination.
   const Vec3 down_true = C_true.row(2).transpose();

@@ -397,6 +397,7 @@ class Replay {
   std::size_t imu_begin_ = 0, imu_end_ = 0, mag_begin_ = 0, mag_end_ = 0;
   std::size_t next_imu_ = 0, next_mag_ = 0, next_truth_ = 0;
   std::size_t next_mag_vqf_ = 0, mag_end_vqf_ = 0;  // VQF's readings, at their own time stamps
+  double cos_declination_ = 1.0, sin_declination_ = 0.0;  // the site's, for the scoring: once, not per sample
   Estimator estimator_;
   ComplementaryFilter complementary_;
   Vqf vqf_;
