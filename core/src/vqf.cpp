@@ -1,7 +1,7 @@
 // VQF (Laidig and Seel 2023), ported from github.com/dlaidig/vqf (vqf.hpp: the model, the
 // MIT licence of the original). Step by step it does what VQF::updateGyr, updateAcc and
 // updateMag do, in the same order and with the same constants, on Eigen's fixed-size types:
-// nothing is allocated per sample.
+// nothing is allocated per sample. Its atan2 and asin are fast_atan2 (within 4e-16 rad).
 #include "magcone/vqf.hpp"
 
 #include <algorithm>
@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+
+#include "magcone/fast_atan2.hpp"
 
 namespace magcone {
 
@@ -242,8 +244,10 @@ void Vqf::update_mag(const Vec3& mag_body) {
 
   if (p.mag_disturbance_rejection) {
     double norm_dip[2];
-    norm_dip[0] = m_earth6.norm();
-    norm_dip[1] = -std::asin(m_earth6.z() / norm_dip[0]);
+    // dip = -asin(z / |m|), as the angle of (h, z) with h the horizontal part's length.
+    const double h2 = m_earth6.x() * m_earth6.x() + m_earth6.y() * m_earth6.y();
+    norm_dip[0] = std::sqrt(h2 + m_earth6.z() * m_earth6.z());
+    norm_dip[1] = -fast_atan2(m_earth6.z(), std::sqrt(h2));
     if (p.mag_current_tau_s > 0.0) mag_norm_dip_lp_.step(norm_dip, norm_dip);
     const double dip_th_rad = rad(p.mag_dip_th_deg);
 
@@ -284,7 +288,7 @@ void Vqf::update_mag(const Vec3& mag_body) {
   }
 
   // Heading the reading gives (the angle that turns its horizontal part onto +y) minus delta.
-  const double disagreement = wrap_once(std::atan2(m_earth6.x(), m_earth6.y()) - delta_rad_);
+  const double disagreement = wrap_once(fast_atan2(m_earth6.x(), m_earth6.y()) - delta_rad_);
   double k = k_mag_;
   if (p.mag_disturbance_rejection) {
     if (mag_disturbed_) {
