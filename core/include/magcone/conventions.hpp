@@ -63,22 +63,27 @@ inline Mat3 symmetric_inverse3(const Mat3& S) {
   const double c12 = S(0, 1) * S(0, 2) - S(0, 0) * S(1, 2);
   const double c22 = S(0, 0) * S(1, 1) - S(0, 1) * S(0, 1);
   const double inv_det = 1.0 / (S(0, 0) * c00 + S(0, 1) * c01 + S(0, 2) * c02);
+  // Entry by entry: scalar stores read back as one vector stall the pipeline's store
+  // forwarding (the same products as scaling the adjugate as a whole).
+  const double i00 = c00 * inv_det, i01 = c01 * inv_det, i02 = c02 * inv_det;
+  const double i11 = c11 * inv_det, i12 = c12 * inv_det, i22 = c22 * inv_det;
   Mat3 inv;
-  inv << c00, c01, c02, c01, c11, c12, c02, c12, c22;
-  return inv * inv_det;
+  inv << i00, i01, i02, i01, i11, i12, i02, i12, i22;
+  return inv;
 }
 
 // Rotation by angle |rotvec| about rotvec (Rodrigues), exact for any angle:
 //   R = E + a [v x] + b [v x]^2,  a = sin(t)/t, b = (1 - cos(t))/t^2,  t = |v|,
 // with [v x]^2 = v v^T - t^2 E. Below t = 0.05 rad (every step of a gyro at 100 Hz under
 // 2.9 rad/s) a and b come from their Taylor series, whose truncation error there is under
-// 1e-20: no sin/cos on the hot path.
+// 1e-20: no sin/cos on the hot path, and no division (each series term's constant is a
+// product by its reciprocal, a few cycles where a division takes fifteen).
 inline Mat3 rotation_from_rotvec(const Vec3& rotvec) {
   const double t2 = rotvec.squaredNorm();
   double a, b;
   if (t2 < 0.05 * 0.05) {
-    a = 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0)));
-    b = 0.5 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0 * (1.0 - t2 / 90.0))));
+    a = 1.0 - t2 * (1.0 / 6.0) * (1.0 - t2 * (1.0 / 20.0) * (1.0 - t2 * (1.0 / 42.0) * (1.0 - t2 * (1.0 / 72.0))));
+    b = 0.5 * (1.0 - t2 * (1.0 / 12.0) * (1.0 - t2 * (1.0 / 30.0) * (1.0 - t2 * (1.0 / 56.0) * (1.0 - t2 * (1.0 / 90.0)))));
   } else {
     const double t = std::sqrt(t2);
     a = std::sin(t) / t;
@@ -98,8 +103,8 @@ inline Eigen::Quaterniond quaternion_from_rotvec(const Vec3& v) {
   const double t2 = v.squaredNorm();
   double c, s;  // cos(t/2), sin(t/2) / t
   if (t2 < 0.05 * 0.05) {
-    c = 1.0 - t2 / 8.0 * (1.0 - t2 / 48.0 * (1.0 - t2 / 120.0));
-    s = 0.5 * (1.0 - t2 / 24.0 * (1.0 - t2 / 80.0 * (1.0 - t2 / 168.0)));
+    c = 1.0 - t2 * 0.125 * (1.0 - t2 * (1.0 / 48.0) * (1.0 - t2 * (1.0 / 120.0)));
+    s = 0.5 * (1.0 - t2 * (1.0 / 24.0) * (1.0 - t2 * (1.0 / 80.0) * (1.0 - t2 * (1.0 / 168.0))));
   } else {
     const double t = std::sqrt(t2);
     c = std::cos(0.5 * t);
