@@ -10,8 +10,16 @@ namespace magcone {
 
 namespace {
 
-// Fraction of the error removed over one sensor interval: exact for de/dt = -k e.
-double gain_fraction(double k_1_s, double dt_s) { return -std::expm1(-k_1_s * dt_s); }
+// Fraction of the error removed over one sensor interval: exact for de/dt = -k e. Kept for
+// the last interval: a steady rate computes it once.
+template <class Fraction>
+double gain_fraction(double k_1_s, double dt_s, Fraction& last) {
+  if (!(dt_s == last.dt_s)) {
+    last.dt_s = dt_s;
+    last.value = -std::expm1(-k_1_s * dt_s);
+  }
+  return last.value;
+}
 
 }  // namespace
 
@@ -61,7 +69,7 @@ Vec3 ComplementaryFilter::correct_tilt(const Vec3& accel_body_m_s2, double dt_se
   if (angle == 0.0) return Vec3::Zero();
   const Vec3 axis = s > 0.0 ? Vec3(cross / s) : g.unitOrthogonal();  // upside down: any horizontal axis
   // C exp([e x]) turns g_hat = C^T e_z by -angle about g x g_hat, i.e. onto g.
-  const Vec3 delta = gain_fraction(settings_.k_acc_1_s, dt_sensor_s) * angle * axis;
+  const Vec3 delta = gain_fraction(settings_.k_acc_1_s, dt_sensor_s, acc_fraction_) * angle * axis;
   q_ = q_ * quaternion_from_rotvec(delta);  // unit times unit: normalised once a step, in predict
   return delta;
 }
@@ -73,7 +81,7 @@ Vec3 ComplementaryFilter::correct_heading(const Vec3& mag_body_uT, double dt_sen
   if (!(hx * hx + hy * hy > 1e-12 * m_nav.squaredNorm())) return Vec3::Zero();
   const double cD = cos_declination_, sD = sin_declination_;
   const double error = fast_atan2(hx * sD - hy * cD, hx * cD + hy * sD);  // from h to north, about e_z
-  const double angle = gain_fraction(settings_.k_mag_1_s, dt_sensor_s) * error;
+  const double angle = gain_fraction(settings_.k_mag_1_s, dt_sensor_s, mag_fraction_) * error;
   // Left factor: about nav down only, so C^T e_z (the tilt) is untouched.
   q_ = quaternion_from_rotvec(Vec3(0.0, 0.0, angle)) * q_;
   if (!(settings_.k_bias_1_s > 0.0)) return Vec3::Zero();  // only the bias integrator uses it

@@ -18,6 +18,8 @@
 // and magnetometer readings (each carried forward by the gyro until the other arrives).
 #pragma once
 
+#include <limits>
+
 #include <Eigen/Geometry>
 
 #include "magcone/conventions.hpp"
@@ -79,6 +81,12 @@ class ComplementaryFilter {
   // Time since each sensor's previous correction: the interval its gain acts over.
   double since_accel_s_ = 0.0;
   double since_mag_s_ = 0.0;
+  // The gains' fractions 1 - exp(-k dt) for the interval each was last computed for (a
+  // steady rate: once), NaN before the first.
+  struct Fraction {
+    double dt_s = std::numeric_limits<double>::quiet_NaN(), value = 0.0;
+  };
+  Fraction acc_fraction_, mag_fraction_;
 };
 
 }  // namespace magcone
