@@ -85,7 +85,6 @@ void MagFilter::reset() {
   rejected_count_ = change_count_ = 0;
   unresolved_.clear();
   split_floors_.clear();
-  P_last_update_ = P_;
   P0_ = P_;
 }
 
@@ -101,7 +100,6 @@ void MagFilter::forget_field() {
   P_.block<3, 3>(kEarthField, kEarthField) = P0_.block<3, 3>(kEarthField, kEarthField);
   P_.block<3, 3>(kEarthField, kHardIron).setZero();
   P_.block<3, 3>(kHardIron, kEarthField).setZero();
-  P_last_update_ = P_;
 }
 
 void MagFilter::set_split_floors(const std::vector<std::pair<StateVec, double>>& floors) { split_floors_ = floors; }
@@ -158,7 +156,10 @@ void MagFilter::update(const Vec3& mag_body_uT) {
   Mat3 S_inv;
   auto innovation_covariance = [&] {
     M = P_.leftCols<3>() + P_.rightCols<3>();
-    S_ = M.topRows<3>() + M.bottomRows<3>();
+    // Entry by entry: M's bottom rows start between its vector stores, and a vector load
+    // across two stores waits for both to retire.
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 3; ++r) S_(r, c) = M(r, c) + M(r + 3, c);
     S_.diagonal().array() += measurement_variance_uT2();
     S_inv = symmetric_inverse3(S_);
   };
@@ -189,7 +190,6 @@ void MagFilter::update(const Vec3& mag_body_uT) {
       innovation_covariance();
     }
   }
-  const StateMat P_pre = P_;
   K_ = M * S_inv;
   projected_last_ = settings_.observable_update && first_update_done_ && !unresolved_.empty() && !changed_last_;
   first_update_done_ = true;
@@ -204,7 +204,6 @@ void MagFilter::update(const Vec3& mag_body_uT) {
       }
     }
     if (!split_floors_.empty() && !changed_last_) raise_to_floors(P_, split_floors_);
-    P_last_update_ = P_;
     return;
   }
   // (1) Schmidt update that leaves the splits alone: K' = (E - N N^T) K,
@@ -247,12 +246,11 @@ void MagFilter::update(const Vec3& mag_body_uT) {
     // pd)): a calibrated dT's variance stays within its prior however long the motion leaves
     // it unresolved.
     const double prior = settings_.unresolved_change_to_field ? split_given_sum(P0_, n) : n.dot(P0_ * n);
-    const double lost = std::min(split_given_sum(P_pre, n), prior) - c;
+    const double lost = std::min(split_given_sum(P_, n), prior) - c;  // P_: still the prior of this update
     if (lost > 0.0) P += lost * (n * n.transpose());
   }
   raise_to_floors(P, split_floors_);
   P_ = 0.5 * (P + P.transpose());
-  P_last_update_ = P_;
 }
 
 double MagFilter::measurement_variance_uT2() const {

@@ -162,7 +162,6 @@ class MagFilter {
   std::size_t rejected_count_ = 0, change_count_ = 0;
   std::vector<StateVec> unresolved_;  // n_j, orthonormal
   std::vector<std::pair<StateVec, double>> split_floors_;
-  StateMat P_last_update_ = StateMat::Zero();
   StateMat P0_ = StateMat::Zero();
 };
 
