@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "magcone/small_products.hpp"
+
 namespace magcone {
 
 double field_aid_weight(const MagFilterSettings& f, double r_uT) { return f.field_aid.enabled ? r_uT / f.field_aid.sigma_uT : 0.0; }
@@ -181,7 +183,7 @@ void Estimator::step(const SensorSample& s, bool evaluate_now) {
     // A gap: the turn over it was not measured, so A is a guess and T in body axes unknown.
     if (mag_.settings().gap_s > 0.0 && s.dt_s > mag_.settings().gap_s) mag_.forget_field();
     gravity_.predict(A, s.gyro_body_rad_s, s.dt_s);
-    if (fallback_on_) fallback_F_uT_ = (A * fallback_F_uT_).eval();
+    if (fallback_on_) fallback_F_uT_ = mul3(A, fallback_F_uT_);
     // The exact transition is the monitor's rotation transposed (bit for bit: Rodrigues'
     // terms of -theta are those of theta, their signs flipped).
     if (mag_.settings().propagation == Propagation::kExact)

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "magcone/process_noise.hpp"
+#include "magcone/small_products.hpp"
 
 namespace magcone {
 
@@ -80,19 +81,18 @@ void GravityFilter::predict(const Mat3& A, const Vec3& gyro_body_rad_s, double d
                                              kMaxCorrelationHorizon_s, tau_root_);
     Q = vector_process_noise(G_, P_, rotation_error_variance(rates, dt_s, tau));
   }
-  G_ = (A * G_).eval();
-  if (settings_.accel_lowpass_s > 0.0) F_ = (A * F_).eval();
+  G_ = mul3(A, G_);
+  if (settings_.accel_lowpass_s > 0.0) F_ = mul3(A, F_);
   if (settings_.tilt_lowpass_s > 0.0) {
-    tilt_L_ = (A * tilt_L_).eval();
+    tilt_L_ = mul3(A, tilt_L_);
     if (tilt_running_) {
-      tilt_z0_ = (A * tilt_z0_).eval();
-      tilt_z1_ = (A * tilt_z1_).eval();
+      tilt_z0_ = mul3(A, tilt_z0_);
+      tilt_z1_ = mul3(A, tilt_z1_);
     } else {
-      tilt_sum_ = (A * tilt_sum_).eval();
+      tilt_sum_ = mul3(A, tilt_sum_);
     }
   }
-  const Mat3 P = A * P_ * A.transpose();
-  P_ = 0.5 * (P + P.transpose()) + Q;
+  P_ = symmetrised_plus(mul3_a_p_at(A, P_), Q);
 }
 
 void GravityFilter::update(const Vec3& accel_body_m_s2) {

@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "magcone/process_noise.hpp"
+#include "magcone/small_products.hpp"
 
 namespace magcone {
 
@@ -132,12 +133,12 @@ void MagFilter::predict(const Mat3& A, const Vec3& gyro_body_rad_s, double dt_s)
                                             dt_meas, dt_s, kMaxCorrelationHorizon_s, tau_root_);
     Q_T_ = vector_process_noise(Vec3(T), P_TT_prior, rotation_error_variance(rates, dt_s, tau_s_));
   }
-  T = (A * T).eval();
+  T = mul3(A, Vec3(T));
   // P = Phi P Phi^T + Q with Phi = diag(A, E):
   //   P_TT <- A P_TT A^T + Q_T,  P_Td <- A P_Td,  P_dT <- P_Td^T,  P_dd <- P_dd + q_d dt E.
-  const Mat3 P_TT = A * P_TT_prior * A.transpose();
-  const Mat3 P_Td = A * P_.block<3, 3>(kEarthField, kHardIron);
-  P_.block<3, 3>(kEarthField, kEarthField) = 0.5 * (P_TT + P_TT.transpose()) + Q_T_;
+  const Mat3 P_TT = mul3_a_p_at(A, P_TT_prior);
+  const Mat3 P_Td = mul3(A, Mat3(P_.block<3, 3>(kEarthField, kHardIron)));
+  P_.block<3, 3>(kEarthField, kEarthField) = symmetrised_plus(P_TT, Q_T_);
   P_.block<3, 3>(kEarthField, kHardIron) = P_Td;
   P_.block<3, 3>(kHardIron, kEarthField) = P_Td.transpose();
   const double field_walk = settings_.field_walk_uT_sqrt_s;

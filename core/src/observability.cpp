@@ -3,6 +3,8 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "magcone/small_products.hpp"
+
 #include <algorithm>
 #include <limits>
 #include <cstdio>
@@ -89,7 +91,7 @@ void ObservabilityMonitor::reset() {
 }
 
 void ObservabilityMonitor::Accumulation::turn(const Mat3& At, double dt_s, double angle_rad) {
-  M = (M * At).eval();
+  M = mul3(M, At);
   mean_steps += 1.0;
   mean_age_s += dt_s;
   mean_turn_rad += angle_rad;
@@ -97,7 +99,10 @@ void ObservabilityMonitor::Accumulation::turn(const Mat3& At, double dt_s, doubl
 
 void ObservabilityMonitor::Accumulation::join(double fade) {
   const double older = fade * weight;
-  M = fade * M + Mat3::Identity();
+  // Entry by entry, as the products read it (small_products.hpp); the same sums as
+  // fade * M + E.
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) M(r, c) = fade * M(r, c) + (r == c ? 1.0 : 0.0);
   weight = older + 1.0;
   // The new instant has seen nothing since itself: the weighted means take a zero.
   const double keep = older / weight;
@@ -121,14 +126,16 @@ void ObservabilityMonitor::push_gyro(const Vec3& gyro_body_rad_s, double dt_s, c
 void ObservabilityMonitor::push_measurement() {
   const double since = t_s_ - t_last_instant_s_;
   t_last_instant_s_ = t_s_;
-  // The same interval at every instant of a steady rate: its fade is computed once.
-  if (since != fade_since_s_ || settings_.window_s != fade_window_s_) {
+  // The same interval at every instant of a steady rate: its fades are computed once.
+  if (since != fade_since_s_ || settings_.window_s != fade_window_s_ || settings_.memory_s != fade_memory_s_) {
     fade_since_s_ = since;
     fade_window_s_ = settings_.window_s;
+    fade_memory_s_ = settings_.memory_s;
     fade_recent_ = settings_.window_s > 0.0 ? std::exp(-since / settings_.window_s) : 0.0;
+    fade_total_ = settings_.memory_s > 0.0 ? std::exp(-since / settings_.memory_s) : 1.0;
   }
   recent_.join(fade_recent_);
-  total_.join(settings_.memory_s > 0.0 ? std::exp(-since / settings_.memory_s) : 1.0);
+  total_.join(fade_total_);
 }
 
 namespace {

@@ -1,10 +1,12 @@
-// Frame conventions: Euler ZYX <-> C_nav_body, Rodrigues rotations, skew, wrap_pi, twist, field angles.
+// Frame conventions: Euler ZYX <-> C_nav_body, Rodrigues rotations, skew, wrap_pi, twist, field angles;
+// the written-out 3x3 products (small_products.hpp) against Eigen's.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "magcone/conventions.hpp"
 #include "magcone/rng.hpp"
+#include "magcone/small_products.hpp"
 
 namespace magcone {
 namespace {
@@ -211,6 +213,31 @@ TEST(Conventions, AngleBetween) {
   EXPECT_NEAR(angle_between(Vec3(1, 1, 0), Vec3(3, 0, 0)), kPi / 4.0, 1e-15);
   EXPECT_NEAR(angle_between(Vec3(1, 0, 0), Vec3(1, 1e-9, 0)), 1e-9, 1e-22);
 }
+
+// The filters' predictions use the written-out products; they must give Eigen's results
+// bit for bit (the goldens were made with Eigen's). Their order of summation is that of
+// Eigen 3.4 on SSE2; a build without it (Wasm: no vector unit) sums Eigen's way only
+// coefficient-wise, and there the two may differ in the last bit.
+#if defined(__SSE2__) && !defined(EIGEN_DONT_VECTORIZE)
+TEST(Conventions, WrittenOutProductsAreEigensBitForBit) {
+  Rng rng(7);
+  for (int i = 0; i < 20000; ++i) {
+    Mat3 a, p;
+    for (int k = 0; k < 9; ++k) {
+      a.data()[k] = rng.normal();
+      p.data()[k] = 1e3 * rng.normal();
+    }
+    const Vec3 v = rng.normal3(50.0);
+    const Mat3 ab = a * p, apat = a * p * a.transpose();
+    const Vec3 av = a * v;
+    ASSERT_TRUE(mul3(a, p) == ab) << i;
+    ASSERT_TRUE(mul3_a_p_at(a, p) == apat) << i;
+    ASSERT_TRUE(mul3(a, v) == av) << i;
+    const Mat3 sym = 0.5 * (p + p.transpose()) + a;
+    ASSERT_TRUE(symmetrised_plus(p, a) == sym) << i;
+  }
+}
+#endif
 
 }  // namespace
 }  // namespace magcone

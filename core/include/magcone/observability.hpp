@@ -171,8 +171,10 @@ class ObservabilityMonitor {
   SpreadFloor floor_of(const Accumulation& a) const;
   Accumulation recent_, total_;
   double t_s_ = 0.0, t_last_instant_s_ = 0.0;  // elapsed gyro time, and at the last instant
-  // exp(-since / window_s) of the last instant, and what it was computed from.
+  // exp(-since / window_s) and exp(-since / memory_s) of the last instant, and what they
+  // were computed from.
   double fade_since_s_ = std::numeric_limits<double>::quiet_NaN(), fade_window_s_ = 0.0, fade_recent_ = 0.0;
+  double fade_memory_s_ = 0.0, fade_total_ = 1.0;
   double next_eval_s_ = 0.0;
 };
 
