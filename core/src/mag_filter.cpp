@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "magcone/process_noise.hpp"
+#include "magcone/small_products.hpp"
 
 namespace magcone {
 
@@ -85,7 +86,6 @@ void MagFilter::reset() {
   rejected_count_ = change_count_ = 0;
   unresolved_.clear();
   split_floors_.clear();
-  P_last_update_ = P_;
   P0_ = P_;
 }
 
@@ -101,7 +101,6 @@ void MagFilter::forget_field() {
   P_.block<3, 3>(kEarthField, kEarthField) = P0_.block<3, 3>(kEarthField, kEarthField);
   P_.block<3, 3>(kEarthField, kHardIron).setZero();
   P_.block<3, 3>(kHardIron, kEarthField).setZero();
-  P_last_update_ = P_;
 }
 
 void MagFilter::set_split_floors(const std::vector<std::pair<StateVec, double>>& floors) { split_floors_ = floors; }
@@ -134,12 +133,12 @@ void MagFilter::predict(const Mat3& A, const Vec3& gyro_body_rad_s, double dt_s)
                                             dt_meas, dt_s, kMaxCorrelationHorizon_s, tau_root_);
     Q_T_ = vector_process_noise(Vec3(T), P_TT_prior, rotation_error_variance(rates, dt_s, tau_s_));
   }
-  T = (A * T).eval();
+  T = mul3(A, Vec3(T));
   // P = Phi P Phi^T + Q with Phi = diag(A, E):
   //   P_TT <- A P_TT A^T + Q_T,  P_Td <- A P_Td,  P_dT <- P_Td^T,  P_dd <- P_dd + q_d dt E.
-  const Mat3 P_TT = A * P_TT_prior * A.transpose();
-  const Mat3 P_Td = A * P_.block<3, 3>(kEarthField, kHardIron);
-  P_.block<3, 3>(kEarthField, kEarthField) = 0.5 * (P_TT + P_TT.transpose()) + Q_T_;
+  const Mat3 P_TT = mul3_a_p_at(A, P_TT_prior);
+  const Mat3 P_Td = mul3(A, Mat3(P_.block<3, 3>(kEarthField, kHardIron)));
+  P_.block<3, 3>(kEarthField, kEarthField) = symmetrised_plus(P_TT, Q_T_);
   P_.block<3, 3>(kEarthField, kHardIron) = P_Td;
   P_.block<3, 3>(kHardIron, kEarthField) = P_Td.transpose();
   const double field_walk = settings_.field_walk_uT_sqrt_s;
@@ -158,7 +157,10 @@ void MagFilter::update(const Vec3& mag_body_uT) {
   Mat3 S_inv;
   auto innovation_covariance = [&] {
     M = P_.leftCols<3>() + P_.rightCols<3>();
-    S_ = M.topRows<3>() + M.bottomRows<3>();
+    // Entry by entry: M's bottom rows start between its vector stores, and a vector load
+    // across two stores waits for both to retire.
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 3; ++r) S_(r, c) = M(r, c) + M(r + 3, c);
     S_.diagonal().array() += measurement_variance_uT2();
     S_inv = symmetric_inverse3(S_);
   };
@@ -189,7 +191,6 @@ void MagFilter::update(const Vec3& mag_body_uT) {
       innovation_covariance();
     }
   }
-  const StateMat P_pre = P_;
   K_ = M * S_inv;
   projected_last_ = settings_.observable_update && first_update_done_ && !unresolved_.empty() && !changed_last_;
   first_update_done_ = true;
@@ -204,7 +205,6 @@ void MagFilter::update(const Vec3& mag_body_uT) {
       }
     }
     if (!split_floors_.empty() && !changed_last_) raise_to_floors(P_, split_floors_);
-    P_last_update_ = P_;
     return;
   }
   // (1) Schmidt update that leaves the splits alone: K' = (E - N N^T) K,
@@ -247,12 +247,11 @@ void MagFilter::update(const Vec3& mag_body_uT) {
     // pd)): a calibrated dT's variance stays within its prior however long the motion leaves
     // it unresolved.
     const double prior = settings_.unresolved_change_to_field ? split_given_sum(P0_, n) : n.dot(P0_ * n);
-    const double lost = std::min(split_given_sum(P_pre, n), prior) - c;
+    const double lost = std::min(split_given_sum(P_, n), prior) - c;  // P_: still the prior of this update
     if (lost > 0.0) P += lost * (n * n.transpose());
   }
   raise_to_floors(P, split_floors_);
   P_ = 0.5 * (P + P.transpose());
-  P_last_update_ = P_;
 }
 
 double MagFilter::measurement_variance_uT2() const {
