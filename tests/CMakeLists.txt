@@ -38,7 +38,7 @@ if(EMSCRIPTEN)
   set_tests_properties(wasm.native_agreement PROPERTIES LABELS wasm TIMEOUT 300)
   add_test(NAME bench.wasm_cli_ratio
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/cli_speed_ratio.py
-                   ${MAGCONE_NATIVE_CLI} $<TARGET_FILE:magcone-cli> 2.0)
+                   ${MAGCONE_NATIVE_CLI} $<TARGET_FILE:magcone-cli> 1.25)
   set_tests_properties(bench.wasm_cli_ratio PROPERTIES LABELS bench RUN_SERIAL TRUE TIMEOUT 600)
   add_test(NAME smoke.wasm_cli_ratio
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/cli_speed_ratio.py
