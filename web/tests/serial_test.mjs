@@ -125,14 +125,14 @@ function standIn({ bytes, bytesPerMs = 4, pauseAt = null, pauseMs = 2000, lineEn
       this.baudRate = options.baudRate;
       this.opened = true;
       let at = 0, start = null, pauseAt = null;
+      // By lines: the line after the pause point is the first the board prints after it.
+      const pauseLine = lineEnds === null ? -1 : lineEnds.findIndex((e) => (EXACT_PAUSE ? e > PAUSE_AT : e > data.length / 2));
       this.readable = new ReadableStream({
         pull: async (controller) => {
           for (;;) {  // a pull must enqueue, or the stream asks no more
             await sleep(5);
             const now = performance.now();
             if (start === null) start = now;
-            if (pauseAt === null && (EXACT_PAUSE ? at >= PAUSE_AT : at > PAUSE_AT)) pauseAt = now;
-            if (pauseAt !== null && now < pauseAt + PAUSE_MS) continue;
             if (at >= data.length) {
               await sleep(50);
               navigator.serial.dispatchEvent(Object.assign(new Event("disconnect"), { port: this }));
@@ -140,18 +140,27 @@ function standIn({ bytes, bytesPerMs = 4, pauseAt = null, pauseMs = 2000, lineEn
               controller.error(new DOMException("The device has been lost.", "NetworkError"));
               return;
             }
-            const elapsed = now - start - (pauseAt !== null ? PAUSE_MS : 0);
-            // By lines when their ends are given (a board prints a sample line every msPerLine
-            // whatever its length, the lines between samples with the next one), else by bytes.
-            const due = lineEnds === null ? elapsed * BYTES_PER_MS
-              : (Math.floor(elapsed / msPerLine) < lineEnds.length ? lineEnds[Math.floor(elapsed / msPerLine)] : data.length);
-            let sent = false;
-            while (at < data.length && (!sent || at < due)) {
-              let n = 1 + (next() % 97);
-              if (EXACT_PAUSE && pauseAt === null && at < PAUSE_AT) n = Math.min(n, PAUSE_AT - at);  // the pause between lines
+            // What the board has printed by now, by its own clock however late the page
+            // reads (a late read gets the backlog at once, never a byte not yet printed).
+            let due;
+            if (lineEnds === null) {
+              if (pauseAt === null && (EXACT_PAUSE ? at >= PAUSE_AT : at > PAUSE_AT)) pauseAt = now;
+              if (pauseAt !== null && now < pauseAt + PAUSE_MS) continue;
+              due = (now - start - (pauseAt !== null ? PAUSE_MS : 0)) * BYTES_PER_MS;
+              if (EXACT_PAUSE && pauseAt === null) due = Math.min(due, PAUSE_AT);  // the pause between lines
+            } else {
+              // A board prints sample line k at k x msPerLine whatever its length (the lines
+              // between samples with the next one), the lines after the pause PAUSE_MS later.
+              const elapsed = now - start;
+              let k = Math.floor(elapsed / msPerLine);
+              if (pauseLine >= 0 && k >= pauseLine) k = Math.max(pauseLine - 1, Math.floor((elapsed - PAUSE_MS) / msPerLine));
+              due = k < lineEnds.length ? lineEnds[k] : data.length;
+            }
+            if (at >= due) continue;  // nothing new printed: wait
+            while (at < due) {
+              const n = Math.min(1 + (next() % 97), due - at);
               controller.enqueue(data.slice(at, at + n));
               at += n;
-              sent = true;
             }
             return;
           }
