@@ -265,6 +265,40 @@ TEST(LineProtocol, ClockKeepsTheSpacingOfLinesReadInLongBursts) {
   for (unsigned seed : {1u, 2u, 3u, 4u, 5u}) expect_clock_keeps_the_device_time(100.0, 0.2, seed);
 }
 
+TEST(LineProtocol, ClockKeepsTheDevicesRateOverASilence) {
+  // A sketch at 90 Hz read every 0-25 ms; it stops for 1 s (the board paused) and the page,
+  // busy when it resumes, reads its first 20 lines at once. The rate measured before the
+  // silence is the device's after it, and the backlog keeps its spacing: every step after
+  // the silence is the device's period within 1 % (0.35 % here; measuring the rate again
+  // from the new segment's start and pulling the stamps back to that late first read
+  // squeezed steps to a quarter period).
+  io::SampleClock clock;
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> wait(0.0, 0.025);
+  const double rate_hz = 90.0;
+  double read_at = 0.0;
+  int next = 0;
+  for (; next < 600; ++next) {
+    while (next / rate_hz > read_at) read_at += wait(rng);
+    bool gap = false;
+    clock.stamp(read_at, gap);
+    ASSERT_FALSE(gap);
+  }
+  const int resume = next + 90;  // the lines of the silence were never sent
+  read_at = (resume + 19) / rate_hz + 0.004;
+  std::vector<double> stamps;
+  for (int k = resume; k < resume + 600; ++k) {
+    if (k >= resume + 20)
+      while (k / rate_hz > read_at) read_at += wait(rng);
+    bool gap = false;
+    stamps.push_back(clock.stamp(read_at, gap));
+    EXPECT_EQ(gap, k == resume) << k;
+  }
+  EXPECT_NEAR(clock.period_s() * rate_hz, 1.0, 0.002);
+  for (std::size_t i = 1; i < stamps.size(); ++i)
+    ASSERT_NEAR((stamps[i] - stamps[i - 1]) * rate_hz, 1.0, 0.01) << "step " << i << " after the silence";
+}
+
 TEST(LineProtocol, SilenceLongerThanTheGapStartsANewSegment) {
   LineDecoder d;
   std::vector<LiveSample> out;

@@ -131,34 +131,56 @@ SampleClock::SampleClock(const SampleClockSettings& s) : s_(s), period_s_(1.0 / 
 double SampleClock::stamp(double arrival_t_s, bool& after_gap) {
   after_gap = false;
   const double nominal = 1.0 / s_.nominal_rate_hz;
-  if (started_ && arrival_t_s - (t_s_ + period_s_) > s_.max_gap_s) after_gap = true;
+  // The silence since the last line: from its stamp or its arrival, whichever was earlier
+  // (the floor of a quarter period lets the stamps of a long burst pass their arrival).
+  if (started_ && arrival_t_s - (std::min(t_s_, last_arrival_s_) + period_s_) > s_.max_gap_s) after_gap = true;
+  samples_ += 1.0;
   if (!started_ || after_gap) {
-    started_ = true;
+    // The ended segment's centred sums join the pooled slope: the device's rate is the same
+    // on both sides of a silence, only the count of the samples missed in it is unknown.
+    if (started_) {
+      const double n = segment_n_ + 1.0;
+      past_sxx_ += sum_kk_ - sum_k_ * sum_k_ / n;
+      past_sxy_ += sum_ka_ - sum_k_ * sum_a_ / n;
+    }
     segment_t0_s_ = arrival_t_s;
     segment_n_ = sum_k_ = sum_a_ = sum_kk_ = sum_ka_ = 0.0;
-    period_s_ = nominal;
-    t_s_ = arrival_t_s;
+    if (!started_) period_s_ = nominal;
+    segment_rate_measured_ = samples_ > s_.prior_samples;
+    t_s_ = started_ ? std::max(arrival_t_s, t_s_ + period_s_) : arrival_t_s;
+    started_ = true;
+    last_arrival_s_ = arrival_t_s;
     return t_s_;
   }
+  last_arrival_s_ = arrival_t_s;
   segment_n_ += 1.0;
   // The least-squares slope of the arrivals over the sample count (k, a_k - a_0 from the
-  // segment's start), its error shrinking as k^-1.5; the first guess until n0 samples.
+  // segment's start), its error shrinking as k^-1.5, pooled with the ended segments'; the
+  // first guess until n0 samples.
   const double k = segment_n_, a = arrival_t_s - segment_t0_s_;
   sum_k_ += k;
   sum_a_ += a;
   sum_kk_ += k * k;
   sum_ka_ += k * a;
   const double n = k + 1.0;  // with the segment's first sample (k = 0, a = 0)
-  const double den = n * sum_kk_ - sum_k_ * sum_k_;
-  const double slope = den > 0.0 ? (n * sum_ka_ - sum_k_ * sum_a_) / den : nominal;
+  const double sxx = past_sxx_ + sum_kk_ - sum_k_ * sum_k_ / n, sxy = past_sxy_ + sum_ka_ - sum_k_ * sum_a_ / n;
+  const double slope = sxx > 0.0 ? sxy / sxx : nominal;
   // Within a factor of ten of the nominal rate (a burst after a stall must not drive it to zero).
-  period_s_ = k < s_.prior_samples ? nominal : std::clamp(slope, 0.1 * nominal, 10.0 * nominal);
-  // Never after the arrival; later than the prediction by at most kCreep of a period, so
-  // that stamps that fell behind the arrivals' lower envelope (a rate first guessed too
-  // high) return to it.
-  constexpr double kCreep = 0.02;
+  period_s_ = samples_ <= s_.prior_samples ? nominal : std::clamp(slope, 0.1 * nominal, 10.0 * nominal);
+  // Later than the prediction by at most kCreep of a period, so that stamps that fell
+  // behind the arrivals' lower envelope (a rate first guessed too high) return to it. Ahead
+  // of the arrival: while the rate is a guess, that guess was too low (never after the
+  // arrival, a quarter period at least). In a segment that began with the rate measured,
+  // its first read was late (a backlog read at once after the silence): the stamps keep
+  // the backlog's spacing and return to the arrivals by kCreepBack of a period a step, a
+  // tenth of kCreep (a constant lead costs the gyro nothing, a shortened step costs it
+  // that step's share of the turn).
+  constexpr double kCreep = 0.02, kCreepBack = 0.1 * kCreep;
   const double predicted = t_s_ + period_s_;
-  t_s_ = std::max(predicted + std::min(arrival_t_s - predicted, kCreep * period_s_), t_s_ + 0.25 * period_s_);
+  if (segment_rate_measured_)
+    t_s_ = predicted + std::clamp(arrival_t_s - predicted, -kCreepBack * period_s_, kCreep * period_s_);
+  else
+    t_s_ = std::max(predicted + std::min(arrival_t_s - predicted, kCreep * period_s_), t_s_ + 0.25 * period_s_);
   return t_s_;
 }
 

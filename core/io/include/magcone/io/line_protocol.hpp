@@ -60,11 +60,15 @@ inline const Choices<LineProtocol>& line_protocol_choices() {
 // envelope of the arrivals at the device's own period T (a sketch with delay(10) runs near
 // 90 Hz, not MotionCal's assumed 100 Hz):
 //   t_k = max(p_k + min(a_k - p_k, 0.02 T), t_(k-1) + T / 4),   p_k = t_(k-1) + T,
-//   T   = the least-squares slope of a_k over k since the segment began (T_nominal for the
-//         first n0 samples),
+//         in a segment that began with T measured: t_k = p_k + clamp(a_k - p_k, -0.002 T, 0.02 T),
+//   T   = the least-squares slope of a_k over k, one slope over every segment so far, each
+//         with its own intercept (T_nominal for the first n0 samples),
 // so a burst of lines read together keeps its spacing instead of the reads' jitter (which
 // would be the gyro's integration time, step by step). A silence longer than max_gap_s
-// starts a new segment at the arrival time.
+// starts a new segment at the arrival time; the device's rate carries over it (a rate
+// measured again from the new segment's first reads, often a backlog read at once, would
+// be a fraction of the device's for seconds), and the backlog keeps its spacing: stamps
+// ahead of their arrivals there say the segment's first read was late, not that T is long.
 struct SampleClockSettings {
   double nominal_rate_hz = 100.0;  // the first guess of the rate: MotionCal's SENSORFS
   double prior_samples = 20.0;     // n0: samples on the first guess before the rate is measured
@@ -141,10 +145,13 @@ class SampleClock {
  private:
   SampleClockSettings s_;
   bool started_ = false;
-  double t_s_ = 0.0, period_s_ = 0.01;
+  double t_s_ = 0.0, period_s_ = 0.01, last_arrival_s_ = 0.0;
   double segment_t0_s_ = 0.0;  // a_0: the segment's first arrival
   double segment_n_ = 0.0;     // k: samples since it
-  double sum_k_ = 0.0, sum_a_ = 0.0, sum_kk_ = 0.0, sum_ka_ = 0.0;  // the slope's running sums
+  double sum_k_ = 0.0, sum_a_ = 0.0, sum_kk_ = 0.0, sum_ka_ = 0.0;  // the segment's running sums
+  double samples_ = 0.0;                   // in every segment
+  bool segment_rate_measured_ = false;     // the segment began with the rate measured
+  double past_sxx_ = 0.0, past_sxy_ = 0.0;  // the ended segments' centred sums (the pooled slope)
 };
 
 class LineDecoder {
