@@ -65,11 +65,17 @@ if(EMSCRIPTEN)
     set_tests_properties(web.serial_${t} PROPERTIES LABELS web TIMEOUT 180 RESOURCE_LOCK chromium
                          ENVIRONMENT "NODE_PATH=${MAGCONE_NPM_DIR}")
   endforeach()
-  # Known to fail (issue 21, open): the page's live run of the pseudo-terminal's board does not
-  # reach a resolved split where the native one does: its verdict falls back to no rotation
-  # and single axis during the tumble, the hard iron's 3-sigma stays near 8 uT (with a pace in
-  # bytes instead of lines it once resolved and sent a hard iron 3.9 uT off under a 1 uT
-  # bound). ctest lists it as disabled on every run until it passes; by hand:
+  # Known to fail (issue 21, open). The page's live run now converges as the native one does
+  # (rank 6, changing_axis through the tumble, no hard-iron change, resolved near 11 s; it
+  # fell back to no rotation with a 3-sigma near 8 uT while the stand-in sent lines of after
+  # its pause before it and the clock squeezed the backlog read after the pause). What still
+  # fails is the estimate's accuracy against the filter's own 3-sigma: the packet sent when
+  # the split is first resolved (3-sigma 0.88-0.92 uT) is 0.80-1.11 uT off in four runs
+  # (bound 0.5), and the end's estimate 0.55 uT off with a 3-sigma of 0.14 uT in one; the
+  # same bytes at their ideal times give 0.89 uT at the first resolution, 4-6 sigma on an
+  # axis (the filter is over-confident there, with or without the board's soft iron; its
+  # error growing late in a run is the soft iron taken as white noise). Disabled until it
+  # passes; by hand:
   # node web/tests/serial_test.mjs build/wasm/web build/wasm/artifacts live
   set_tests_properties(web.serial_live PROPERTIES DISABLED TRUE)
   # The page as scripts/site and scripts/serve make it (web/tools/site.py, with the recordings
