@@ -350,7 +350,7 @@ TEST(RealData, SunsidedFullSphereFindsTheHardIron) {
   // is outside the filter's model of a rigidly turning field and biases both by a few uT,
   // as it does in the simulator (12 % soft iron: about 1 uT), and the filter learns the
   // split only where a turn pins it despite the 5 % its profile states (eps B / s_i). The
-  // filter's own 3-sigma there is smaller: a known limit (README, "Consistency").
+  // filter's own 3-sigma there is smaller: a known limit (docs/measured-figures.md, "Consistency").
   EXPECT_EQ(s.observability_rank_max, 6);
   const BaselineResult& sphere = baseline(s, "sphere_fit");
   ASSERT_TRUE(sphere.available) << sphere.note;
