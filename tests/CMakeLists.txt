@@ -74,8 +74,10 @@ if(EMSCRIPTEN)
   # (bound 0.5), and the end's estimate 0.55 uT off with a 3-sigma of 0.14 uT in one; the
   # same bytes at their ideal times give 0.89 uT at the first resolution, 4-6 sigma on an
   # axis (the filter is over-confident there, with or without the board's soft iron; its
-  # error growing late in a run is the soft iron taken as white noise). Disabled until it
-  # passes; by hand:
+  # error growing late in a run is the soft iron taken as white noise). The soft iron taken
+  # as a constant (filter.soft_iron_consider) owns up to it, but its 3-sigma then stays near
+  # 2 uT, so the split is never resolved (docs/soft-iron.md, tests/live/board_trust.py).
+  # Disabled until it passes; by hand:
   # node web/tests/serial_test.mjs build/wasm/web build/wasm/artifacts live
   set_tests_properties(web.serial_live PROPERTIES DISABLED TRUE)
   # The page as scripts/site and scripts/serve make it (web/tools/site.py, with the recordings
@@ -313,6 +315,12 @@ if(TARGET magcone)
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/live/test_live_pty.py $<TARGET_FILE:magcone>
                      $<TARGET_FILE:magcone-cli> ${CMAKE_CURRENT_BINARY_DIR}/live-run)
     set_tests_properties(live.run_pty PROPERTIES LABELS app TIMEOUT 120)
+    # Whether the hard iron's 3-sigma holds on that board (docs/soft-iron.md): the soft iron as
+    # white noise ends over-confident, considered as one constant matrix it owns up to it.
+    add_test(NAME live.board_trust
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/live/board_trust.py $<TARGET_FILE:magcone-cli>
+                     30 7,1,2 --check)
+    set_tests_properties(live.board_trust PROPERTIES LABELS app TIMEOUT 120)
   endif()
   # Xvfb servers are cheap but share the display numbers xvfb-run probes: one at a time.
   # Under the sanitizers (debug preset), Mesa's driver leaks a few bytes at exit from code

@@ -45,6 +45,23 @@ void raise_to_floors(StateMat& P, const std::vector<std::pair<StateVec, double>>
   }
 }
 
+using CrossMat = Eigen::Matrix<double, state::kSize, 9>;
+
+// D = C H_s^T with H_s = E_3 (x) T^T: D(r, i) = sum_j C(r, 3 i + j) T_j.
+GainMat soft_iron_d(const CrossMat& C, const Vec3& T) {
+  GainMat D;
+  for (int i = 0; i < 3; ++i) D.col(i) = C.middleCols<3>(3 * i) * T;
+  return D;
+}
+
+// C <- C - K (H C + s^2 H_s), H = [E E]: the considered entries are not corrected, and the
+// gain carries their share of each reading into [T; dT].
+void update_cross(CrossMat& C, const GainMat& K, const Vec3& T, double s2) {
+  const Eigen::Matrix<double, 3, 9> HC = C.topRows<3>() + C.bottomRows<3>();
+  C -= K * HC;
+  for (int i = 0; i < 3; ++i) C.middleCols<3>(3 * i) -= (s2 * K.col(i)) * T.transpose();
+}
+
 }  // namespace
 
 Mat3 body_vector_transition(const Vec3& gyro_body_rad_s, double dt_s, Propagation form) {
@@ -61,10 +78,12 @@ MagFilter::MagFilter(const MagFilterSettings& settings, double field_aid_magnitu
 void MagFilter::set_settings(const MagFilterSettings& settings, double field_aid_magnitude_uT) {
   settings_ = settings;
   aid_B_uT_ = field_aid_magnitude_uT;
+  if (!considers_soft_iron()) C_.setZero();  // a soft iron considered again starts uncorrelated
 }
 
 void MagFilter::reset() {
   x_.setZero();
+  C_.setZero();
   P_ = StateMat::Identity() * (settings_.p0_range_uT * settings_.p0_range_uT);
   if (settings_.bounded_prior)
     P_.block<3, 3>(kEarthField, kEarthField) =
@@ -101,6 +120,7 @@ void MagFilter::forget_field() {
   P_.block<3, 3>(kEarthField, kEarthField) = P0_.block<3, 3>(kEarthField, kEarthField);
   P_.block<3, 3>(kEarthField, kHardIron).setZero();
   P_.block<3, 3>(kHardIron, kEarthField).setZero();
+  C_.topRows<3>().setZero();
 }
 
 void MagFilter::set_split_floors(const std::vector<std::pair<StateVec, double>>& floors) { split_floors_ = floors; }
@@ -145,6 +165,7 @@ void MagFilter::predict(const Mat3& A, const Vec3& gyro_body_rad_s, double dt_s)
   if (field_walk > 0.0) P_.diagonal().segment<3>(kEarthField).array() += field_walk * field_walk * dt_s;
   const double walk = settings_.hard_iron_walk_uT_sqrt_s;
   if (walk > 0.0) P_.diagonal().segment<3>(kHardIron).array() += walk * walk * dt_s;
+  if (considers_soft_iron()) C_.topRows<3>() = A * C_.topRows<3>();
 }
 
 void MagFilter::update(const Vec3& mag_body_uT) {
@@ -155,13 +176,26 @@ void MagFilter::update(const Vec3& mag_body_uT) {
   // With H = [E E]:  M = P H^T = P_left + P_right (6x3),  H P H^T = M_top + M_bottom.
   GainMat M;
   Mat3 S_inv;
+  const bool consider = considers_soft_iron();
+  const Vec3 T_lin = x_.segment<3>(kEarthField);  // where H_s is taken
+  const double s2 = settings_.soft_iron_sigma * settings_.soft_iron_sigma;
   auto innovation_covariance = [&] {
     M = P_.leftCols<3>() + P_.rightCols<3>();
     // Entry by entry: M's bottom rows start between its vector stores, and a vector load
     // across two stores waits for both to retire.
     for (int c = 0; c < 3; ++c)
       for (int r = 0; r < 3; ++r) S_(r, c) = M(r, c) + M(r + 3, c);
-    S_.diagonal().array() += measurement_variance_uT2();
+    if (consider) {
+      // M += D, S = H M + (H D)^T + R: the reading's covariance with [T; dT] through S_soft.
+      const GainMat D = soft_iron_d(C_, T_lin);
+      M += D;
+      const Mat3 HD = D.topRows<3>() + D.bottomRows<3>();
+      S_ += HD + HD.transpose();
+    }
+    // Considered, the soft iron's own variance s^2 |T|^2 is taken at no less than the map's
+    // B: never below what the joint covariance with sigma implies, so it stays positive.
+    S_.diagonal().array() += consider ? settings_.r_uT * settings_.r_uT + s2 * std::max(aid_B_uT_ * aid_B_uT_, T_lin.squaredNorm())
+                                      : measurement_variance_uT2();
     S_inv = symmetric_inverse3(S_);
   };
   innovation_covariance();
@@ -196,6 +230,7 @@ void MagFilter::update(const Vec3& mag_body_uT) {
   first_update_done_ = true;
   if (!projected_last_) {
     x_ += K_ * innovation_uT_;
+    if (consider) update_cross(C_, K_, T_lin, s2);
     // P -= K M^T (= M S^-1 M^T): one triangle computed and mirrored, so P stays symmetric.
     for (int c = 0; c < state::kSize; ++c) {
       for (int r = c; r < state::kSize; ++r) {
@@ -230,13 +265,20 @@ void MagFilter::update(const Vec3& mag_body_uT) {
       K += n * (sum_of(n).transpose() * K_);
     }
     K_ = K;
-    // (E - K H) P (E - K H)^T + K R K^T with H = [E E].
-    Eigen::Matrix<double, state::kSize, state::kSize> IKH = StateMat::Identity();
-    IKH.leftCols<3>() -= K_;
-    IKH.rightCols<3>() -= K_;
-    P = IKH * P_ * IKH.transpose() + measurement_variance_uT2() * (K_ * K_.transpose());
+    if (consider) {
+      // P - K M^T - M K^T + K S K^T: Joseph's form with the considered soft iron in M and S.
+      const StateMat KMt = K_ * M.transpose();
+      P = P_ - KMt - KMt.transpose() + K_ * S_ * K_.transpose();
+    } else {
+      // (E - K H) P (E - K H)^T + K R K^T with H = [E E].
+      Eigen::Matrix<double, state::kSize, state::kSize> IKH = StateMat::Identity();
+      IKH.leftCols<3>() -= K_;
+      IKH.rightCols<3>() -= K_;
+      P = IKH * P_ * IKH.transpose() + measurement_variance_uT2() * (K_ * K_.transpose());
+    }
   }
   x_ += K_ * innovation_uT_;
+  if (consider) update_cross(C_, K_, T_lin, s2);
   // (2) No information kept about the split n_j = [v; -u] / sqrt 2 beyond what its own
   // sum s_j = [v; u] / sqrt 2 says: c = P_nn - P_ns^2 / P_ss does not fall below its value
   // before this update (refining the sum leaves c alone).
@@ -311,6 +353,8 @@ bool MagFilter::update_field_magnitude() {
   const StateVec k = m / s;
   aid_innovation_uT_ = aid_B_uT_ - norm;
   x_ += k * aid_innovation_uT_;
+  // |T| = B holds for the field itself: no soft iron in it, C <- C - k H_B C.
+  if (considers_soft_iron()) C_ -= k * (t.transpose() * C_.topRows<3>());
   // Joseph form for a scalar measurement: P - k m^T - m k^T + s k k^T.
   StateMat P = P_ - k * m.transpose() - m * k.transpose() + s * (k * k.transpose());
   P_ = 0.5 * (P + P.transpose());

@@ -5,16 +5,20 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 
 #include "magcone/io/device_io.hpp"
 #include "magcone/monte_carlo.hpp"
 #include "magcone/replay.hpp"
+#include "magcone/rng.hpp"
 #include "test_support.hpp"
 
 namespace magcone {
 namespace {
 
 using test::load_preset;
+using test::run_to_end;
 
 // The paper's filter: constant Q (its tune-q value), full updates, P0 = range^2, dT fixed.
 void make_paper(Scenario& s) {
@@ -70,6 +74,53 @@ TEST(Consistency, ThePapersConstantQIsOverConfidentAndTheFusedHeadingFollowsIt) 
   // The filter claims a heading sigma far under the fallback threshold, so the fused
   // heading is the filter's: it inherits the error the filter does not own up to.
   for (const Summary& r : m.summaries) EXPECT_EQ(r.fused_filter_share, 1.0);
+}
+
+// A soft iron the filter does not estimate (soft_iron_sigma per entry, a different matrix
+// for every seed): taken as white noise on each reading it averages out in P but not in
+// dT, so the hard iron's 3-sigma shrinks below its error; considered (soft_iron_consider),
+// its correlation with [T; dT] is carried and the 3-sigma owns up to it, with no loss of
+// accuracy here (measured: white z2 70, 58 % of axes outside 3-sigma, 1.48 uT RMS;
+// considered z2 0.77, none outside, 1.18 uT).
+struct SoftIronRuns {
+  double z2_mean = 0.0;       // (dT error / sigma)^2, mean over axes and runs (1 when honest)
+  double outside_share = 0.0; // axes outside 3-sigma
+  double err_rms_uT = 0.0;
+};
+
+SoftIronRuns soft_iron_runs(bool consider, int runs) {
+  Scenario s = load_preset("tumble");
+  s.filter.soft_iron_sigma = 0.03;
+  s.filter.soft_iron_consider = consider;
+  SoftIronRuns out;
+  for (int k = 0; k < runs; ++k) {
+    Rng draw(100 + k);
+    Mat3 S;
+    for (int i = 0; i < 9; ++i) S(i / 3, i % 3) = 0.03 * draw.normal();
+    s.magnetometer.soft_iron = Mat3::Identity() + S;
+    s.seed = 1 + k;
+    const Summary r = run_to_end(s);
+    for (int i = 0; i < 3; ++i) {
+      const double e = r.hard_iron_est_uT[i] - r.hard_iron_true_uT[i], sigma = r.hard_iron_3sigma_uT[i] / 3.0;
+      out.z2_mean += e * e / (sigma * sigma) / (3.0 * runs);
+      out.outside_share += (std::abs(e) > 3.0 * sigma ? 1.0 : 0.0) / (3.0 * runs);
+      out.err_rms_uT += e * e / runs;
+    }
+  }
+  out.err_rms_uT = std::sqrt(out.err_rms_uT);
+  return out;
+}
+
+TEST(Consistency, AnUnknownSoftIronIsOwnedUpToWhenConsidered) {
+  const SoftIronRuns white = soft_iron_runs(false, 12), considered = soft_iron_runs(true, 12);
+  std::printf("soft iron 3 %%, 12 runs: white z2 %.2f outside %.2f err %.3f uT; considered z2 %.2f outside %.2f err %.3f uT\n",
+              white.z2_mean, white.outside_share, white.err_rms_uT, considered.z2_mean, considered.outside_share,
+              considered.err_rms_uT);
+  EXPECT_GT(white.z2_mean, 10.0);
+  EXPECT_GT(white.outside_share, 0.3);
+  EXPECT_LT(considered.z2_mean, 2.0);
+  EXPECT_LE(considered.outside_share, 0.1);
+  EXPECT_LT(considered.err_rms_uT, 1.5 * white.err_rms_uT);
 }
 
 TEST(Consistency, RestNeitherWandersNorLearnsTheSplit) {

@@ -131,6 +131,69 @@ TEST(MagFilter, BlockFilterEqualsDenseReference) {
   }
 }
 
+// The soft iron considered (soft_iron_consider): a dense 15-state filter over [T; dT; vec S]
+// whose gain rows for S are zeroed (Schmidt), P in Joseph form for that gain, is the reference
+// for the block filter's P and its cross-covariance C with S. Its R leaves out the part of
+// the filter's s^2 max(B^2, |T|^2) that H_s P_ss H_s^T = s^2 |T|^2 already holds.
+TEST(MagFilter, ConsideredSoftIronEqualsDenseSchmidtReference) {
+  using Vec15 = Eigen::Matrix<double, 15, 1>;
+  using Mat15 = Eigen::Matrix<double, 15, 15>;
+  MagFilterSettings s = paper_settings();
+  s.q_uT2 = 2e-4;
+  s.r_uT = 0.3;
+  s.p0_range_uT = 60.0;
+  s.soft_iron_sigma = 0.03;
+  s.soft_iron_consider = true;
+  const double B_uT = 50.0, s2 = s.soft_iron_sigma * s.soft_iron_sigma;
+  MagFilter filter(s, B_uT);
+  Vec15 x = Vec15::Zero();
+  Mat15 P = Mat15::Zero();
+  P.topLeftCorner<6, 6>() = StateMat::Identity() * (s.p0_range_uT * s.p0_range_uT);
+  P.bottomRightCorner<9, 9>() = Eigen::Matrix<double, 9, 9>::Identity() * s2;
+  Mat3 W = Mat3::Identity();
+  W << 1.03, 0.02, -0.01, 0.01, 0.97, 0.015, -0.02, 0.01, 1.01;
+  Rng rng(409);
+  Vec3 T_true_uT = Vec3(20.0, -5.0, 45.0);
+  const Vec3 hard_iron_uT = Vec3(15.0, -10.0, 25.0);
+  double worst_x = 0.0, worst_P = 0.0, worst_C = 0.0;
+  for (int i = 0; i < 400; ++i) {
+    const Vec3 gyro_body_rad_s = rng.normal3(1.5);
+    const Mat3 A = body_vector_transition(gyro_body_rad_s, 0.01, Propagation::kExact);
+    T_true_uT = rotation_from_rotvec(-gyro_body_rad_s * 0.01) * T_true_uT;
+    filter.predict(A, gyro_body_rad_s, 0.01);
+    Mat15 Phi = Mat15::Identity();
+    Phi.topLeftCorner<3, 3>() = A;
+    x = Phi * x;
+    P = Phi * P * Phi.transpose();
+    P.topLeftCorner<3, 3>() += s.q_uT2 * Mat3::Identity();
+    if (rng.uniform() < 0.75) {
+      const Vec3 y = W * T_true_uT + hard_iron_uT + rng.normal3(0.3);
+      filter.update(y);
+      const Vec3 T = x.head<3>();
+      Eigen::Matrix<double, 3, 15> H = Eigen::Matrix<double, 3, 15>::Zero();
+      H.leftCols<3>().setIdentity();
+      H.middleCols<3>(3).setIdentity();
+      for (int r = 0; r < 3; ++r) H.block<1, 3>(r, 6 + 3 * r) = T.transpose();
+      const Mat3 R = Mat3::Identity() * (s.r_uT * s.r_uT + s2 * (std::max(B_uT * B_uT, T.squaredNorm()) - T.squaredNorm()));
+      const Mat3 S = H * P * H.transpose() + R;
+      Eigen::Matrix<double, 15, 3> K = P * H.transpose() * S.inverse();
+      K.bottomRows<9>().setZero();
+      x += K * (y - H.leftCols<6>() * x.head<6>());
+      const Mat15 IKH = Mat15::Identity() - K * H;
+      P = IKH * P * IKH.transpose() + K * R * K.transpose();
+    }
+    worst_x = std::max(worst_x, rel(filter.x(), x.head<6>()));
+    worst_P = std::max(worst_P, rel(filter.P(), P.topLeftCorner<6, 6>()));
+    const Eigen::MatrixXd C = P.topRightCorner<6, 9>();
+    if (C.norm() > 0.0) worst_C = std::max(worst_C, rel(filter.soft_iron_cross_cov(), C));
+  }
+  EXPECT_LT(worst_x, 1e-9);
+  EXPECT_LT(worst_P, 1e-9);
+  EXPECT_LT(worst_C, 1e-9);
+  EXPECT_GT(filter.soft_iron_cross_cov().norm(), 1e-3);  // it carried something: not two zeros compared
+  EXPECT_LT((filter.hard_iron_body_uT() - hard_iron_uT).norm(), 3.0);
+}
+
 TEST(MagFilter, BlockFilterEqualsLongDoubleReferenceWithDefaultPrior) {
   // With the default P0 = (800 uT)^2 the first rotation collapses P from ~6e5 to ~1e4 and
   // any double implementation loses digits to cancellation there: a double dense Joseph
@@ -319,21 +382,30 @@ struct HealthReport {
   int checks = 0;
   int llt_failures = 0;
   double min_eigenvalue = 1e300;
+  double min_joint_eigenvalue = 1e300;  // with the considered soft iron, over the largest
   double worst_asymmetry = 0.0;  // |P - P^T|_max / |P|_max
   double final_hard_iron_error_uT = 0.0;
   bool aid_started = false;
 };
 
-HealthReport long_run(bool field_aid) {
+HealthReport long_run(bool field_aid, bool consider_soft_iron = false) {
   const int cycles = 20;
   const double segment_s = 25.0;  // 20 cycles x 4 segments x 25 s = 2000 s = 200000 steps
   const MotionProfile motion(rest_spin_tumble_cycle(cycles, segment_s));
   const Vec3 T_nav = field_nav_uT();
   GyroSettings gyro;  // default noise, 100 Hz
   MagnetometerSettings mag;
-  SensorSimulator sensors(gyro, AccelerometerSettings{}, mag, T_nav);
   MagFilterSettings fs = paper_settings();
   fs.field_aid.enabled = field_aid;
+  if (consider_soft_iron) {
+    // The default filter (projected updates, gate, walks) with a 3 % soft iron considered.
+    fs = MagFilterSettings{};
+    fs.field_aid.enabled = field_aid;
+    fs.soft_iron_sigma = 0.03;
+    fs.soft_iron_consider = true;
+    mag.soft_iron << 1.03, 0.02, -0.01, 0.02, 0.97, 0.015, -0.01, 0.015, 1.01;
+  }
+  SensorSimulator sensors(gyro, AccelerometerSettings{}, mag, T_nav);
   EstimatorSetup setup;
   setup.declination_rad = rad(4.0);
   setup.field_aid_inclination_rad = rad(66.0);
@@ -354,6 +426,14 @@ HealthReport long_run(bool field_aid) {
     h.worst_asymmetry = std::max(h.worst_asymmetry, (P - P.transpose()).cwiseAbs().maxCoeff() / P.cwiseAbs().maxCoeff());
     if (Eigen::LLT<StateMat>(P).info() != Eigen::Success) ++h.llt_failures;
     h.min_eigenvalue = std::min(h.min_eigenvalue, Eigen::SelfAdjointEigenSolver<StateMat>(P, Eigen::EigenvaluesOnly).eigenvalues()[0]);
+    if (consider_soft_iron) {
+      // The joint covariance of [T; dT] and the considered vec S, relative to its largest.
+      Eigen::Matrix<double, 15, 15> J;
+      J << P, est.mag().soft_iron_cross_cov(), est.mag().soft_iron_cross_cov().transpose(),
+          Eigen::Matrix<double, 9, 9>::Identity() * (fs.soft_iron_sigma * fs.soft_iron_sigma);
+      const auto ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 15, 15>>(J, Eigen::EigenvaluesOnly).eigenvalues();
+      h.min_joint_eigenvalue = std::min(h.min_joint_eigenvalue, ev[0] / ev[14]);
+    }
   }
   h.final_hard_iron_error_uT = (est.mag().hard_iron_body_uT() - mag.hard_iron_uT).norm();
   h.aid_started = est.field_aid_started();
@@ -368,6 +448,17 @@ TEST(MagFilter, CovarianceStaysSymmetricPositiveDefiniteOverLongMixedRun) {
   EXPECT_LE(h.worst_asymmetry, 1e-12);
   EXPECT_LT(h.final_hard_iron_error_uT, 0.5);  // ends on a tumble: observable
   EXPECT_FALSE(h.aid_started);
+}
+
+TEST(MagFilter, JointCovarianceWithAConsideredSoftIronStaysPositive) {
+  for (bool aid : {false, true}) {
+    const HealthReport h = long_run(aid, true);
+    EXPECT_EQ(h.llt_failures, 0) << aid;
+    EXPECT_GT(h.min_eigenvalue, 0.0) << aid;
+    EXPECT_GT(h.min_joint_eigenvalue, -1e-12) << aid;
+    EXPECT_LE(h.worst_asymmetry, 1e-12) << aid;
+    EXPECT_LT(h.final_hard_iron_error_uT, 3.0) << aid;
+  }
 }
 
 TEST(MagFilter, CovarianceStaysSymmetricPositiveDefiniteWithFieldAid) {

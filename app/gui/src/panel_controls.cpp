@@ -230,6 +230,10 @@ bool filter_model_section(UiState& ui, MagFilterSettings& f, bool live, double r
                     tr("random walk of the hard iron, so a changed dT is relearnt (0: the paper's constant dT)"));
   changed |= scaled_slider(ui, "soft-iron sigma", f.soft_iron_sigma, 100.0, 0.0, 20.0, "%.1f %%", now, false,
                            tr("soft iron the filter does not model, per matrix entry: R grows by (sigma B)^2"));
+  changed |= checkbox(ui, "soft iron as a constant", f.soft_iron_consider, now,
+                      tr("the soft iron is one matrix, the same in every reading: the filter carries its correlation with T "
+                         "and dT (a consider filter), so it does not average out and the 3-sigma owns up to it (off: white "
+                         "noise on each reading)"));
   changed |= slider(ui, "decl. sigma", f.declination_sigma_deg, 0.0, 20.0, "%.1f deg", now, false,
                     tr("how well the field's direction at the site is known (local anomaly, indoors): added to the heading "
                     "sigma, not to the fallback test"));

@@ -5,11 +5,20 @@
 //             Q_T = q E (process_model constant: the paper) or the Q that the gyro error
 //             model implies for T (gyro_errors, process_noise.hpp: perpendicular to T,
 //             growing with |T| and the turn); q_d = hard_iron_walk^2 (0 in the paper);
-//   update:   y_i = mag_body_uT = H x_i + v_i,  H = [E E],  R = (r^2 + (s B)^2) E
-//             (s = soft_iron_sigma, B = the map's field: unmodelled soft iron as noise),
+//   update:   y_i = mag_body_uT = H x_i + S_soft T_i + v_i,  H = [E E],  R = (r^2 + (s B)^2) E
+//             (s = soft_iron_sigma, B = the map's field: the soft iron's own variance
+//             H_s P_ss H_s^T = s^2 |T|^2 E at |T| = B),
 //             S = H P H^T + R,  K = P H^T S^-1,  x += K (y - H x),
 //             P -= K (P H^T)^T, one triangle computed and mirrored so P stays exactly
 //             symmetric (positive definiteness over long runs is tested);
+//   soft iron (soft_iron_consider, s > 0): S_soft is one constant matrix, its entries
+//             sigma = vec(S_soft) (row by row, P_ss = s^2 E_9) considered, not estimated
+//             (Schmidt): C = cov([T; dT], sigma) (6x9) is carried, H_s = E_3 (x) T^T at the
+//             predicted T, D = C H_s^T: predict C_T <- A C_T; update M = P H^T + D,
+//             S = H M + (H D)^T + R, any gain K: P <- P - K M^T - M K^T + K S K^T
+//             (= P - K M^T at K = M S^-1), C <- C - K (H C + s^2 H_s); the |T| = B aid
+//             C <- C - k t^T C_T; a gap C_T = 0. Without C, readings that share the same
+//             S_soft T would average it out, and P would shrink below the error it leaves;
 //             NIS = nu^T S^-1 nu with nu = y - H x (chi-square, 3 dof, when consistent);
 //   observable_update: after the first reading, nothing is learnt along the directions
 //             n_j = [v_j; -u_j] / sqrt 2 the motion has not excited (the observability
@@ -109,6 +118,9 @@ class MagFilter {
 
   const StateVec& x() const { return x_; }
   const StateMat& P() const { return P_; }
+  // cov([T; dT], vec(S_soft)) of the considered soft iron (zero unless it is considered).
+  const Eigen::Matrix<double, state::kSize, 9>& soft_iron_cross_cov() const { return C_; }
+  bool considers_soft_iron() const { return settings_.soft_iron_consider && settings_.soft_iron_sigma > 0.0; }
   Vec3 earth_field_body_uT() const { return x_.segment<3>(state::kEarthField); }
   Vec3 hard_iron_body_uT() const { return x_.segment<3>(state::kHardIron); }
   // 3-sigma bounds from the diagonal of P.
@@ -146,6 +158,7 @@ class MagFilter {
   double aid_B_uT_;
   StateVec x_;
   StateMat P_;
+  Eigen::Matrix<double, state::kSize, 9> C_;
   Mat3 A_ = Mat3::Identity();
   GainMat K_ = GainMat::Zero();
   Vec3 innovation_uT_ = Vec3::Zero();

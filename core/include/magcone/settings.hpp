@@ -349,9 +349,17 @@ struct MagFilterSettings {
   bool bounded_prior = true;
   double field_bound_uT = 70.0;
   double r_uT = 0.3;          // sigma_M: magnetometer noise, R = r^2 E
-  // Soft iron the filter does not model (W_soft - E, per entry) reads as an error of about
-  // sigma B on each axis: R = (r^2 + (sigma B)^2) E, B = the site's field magnitude.
+  // Soft iron the filter does not estimate (S = W_soft^-1 - E, each entry of 1-sigma sigma):
+  // the reading is y = T + dT + S T + v, an error of about sigma B on each axis, B the
+  // site's field magnitude: R = (r^2 + (sigma B)^2) E.
   double soft_iron_sigma = 0.0;
+  // That S is one constant matrix, the same in every reading: true, the filter carries the
+  // correlation of [T; dT] with its nine entries (a Schmidt "consider" filter, mag_filter.hpp),
+  // so readings that share it do not average it out; false, S is white noise on each reading
+  // (R alone), which lets P shrink below the error S leaves in dT (over-confident: test
+  // Consistency.AnUnknownSoftIronIsOwnedUpToWhenConsidered). Off by default while it costs
+  // accuracy on real recordings (docs/soft-iron.md: BROAD's heading 1.88 -> 2.44 deg).
+  bool soft_iron_consider = false;
   // The field differs between the places the device moves through (indoors: steel, wiring),
   // 1 sigma. With the soft iron it is the magnetometer's model error, a fraction eps =
   // sqrt(soft_iron_sigma^2 + (field_variation / B)^2) of the field, which bends the reading
@@ -401,6 +409,7 @@ void describe(V& v, MagFilterSettings& s) {
   v.field("field_bound_uT", s.field_bound_uT, Meta{"uT", 1.0, 1e4, "no Earth field exceeds this: P0_TT = bound^2 / 3 E (bounded_prior)"});
   v.field("r_uT", s.r_uT, Meta{"uT", 1e-4, 1e3, "R = r^2 E: magnetometer noise sigma (tune-r)"});
   v.field("soft_iron_sigma", s.soft_iron_sigma, Meta{"1", 0.0, 1.0, "1-sigma of the unmodelled soft iron per matrix entry: R grows by (sigma B)^2, B the site's field"});
+  v.field("soft_iron_consider", s.soft_iron_consider, Meta{"", 0, 0, "the unmodelled soft iron is one constant matrix: carry the correlation of [T; dT] with its entries (Schmidt consider filter), so it does not average out (false: white noise on each reading)"});
   v.field("field_variation_uT", s.field_variation_uT, Meta{"uT", 0.0, 1e3, "1-sigma of the field's variation over the places the device moves through (indoors): with the soft iron, the magnetometer's model error that the observability floor counts as a turn it could fake"});
   v.field("p0_range_uT", s.p0_range_uT, Meta{"uT", 1e-3, 1e5, "P0 = range^2 E (x0 = 0): we know almost nothing (dT always, T without bounded_prior)"});
   v.field("hard_iron_prior_uT", s.hard_iron_prior_uT, Meta{"uT", 0.0, 1e5, "1-sigma of dT at the start for a calibrated magnetometer (0: p0_range_uT)"});
