@@ -76,9 +76,12 @@ MagFilter::MagFilter(const MagFilterSettings& settings, double field_aid_magnitu
 }
 
 void MagFilter::set_settings(const MagFilterSettings& settings, double field_aid_magnitude_uT) {
+  const double sigma_before = settings_.soft_iron_sigma;
   settings_ = settings;
   aid_B_uT_ = field_aid_magnitude_uT;
-  if (!considers_soft_iron()) C_.setZero();  // a soft iron considered again starts uncorrelated
+  // C belongs to P_ss = sigma^2 E: a soft iron considered again, or with another sigma,
+  // starts uncorrelated (a C of the old sigma could leave the joint covariance indefinite).
+  if (!considers_soft_iron() || settings_.soft_iron_sigma != sigma_before) C_.setZero();
 }
 
 void MagFilter::reset() {
