@@ -24,7 +24,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   io::LineDecoder whole(s), cut(s);
   std::vector<io::LiveSample> a, b;
   whole.feed(bytes, 0.0, a);
-  whole.finish();
+  whole.finish(a);
   std::mt19937 rng(static_cast<unsigned>(size * 2654435761u));
   double t = 0.0;
   for (std::size_t at = 0; at < bytes.size();) {
@@ -33,7 +33,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     cut.feed(bytes.data() + at, n, t, b);
     at += n;
   }
-  cut.finish();
+  cut.finish(b);
 
   fuzz::require(a.size() == b.size(), "chunking changed the sample count");
   const io::LineStats &sa = whole.stats(), &sb = cut.stats();

@@ -157,7 +157,7 @@ TEST(LineProtocol, EveryBrokenLineIsSkippedAndCountedByReason) {
   EXPECT_EQ(skipped(d, SkipReason::kGarbled), 1u);
   EXPECT_EQ(skipped(d, SkipReason::kTooLong), 1u);
   EXPECT_EQ(skipped(d, SkipReason::kIncomplete), 0u);
-  d.finish();  // the stream ends inside the last line
+  d.finish(out);  // the stream ends inside the last line
   EXPECT_EQ(skipped(d, SkipReason::kIncomplete), 1u);
   EXPECT_EQ(d.stats().skipped_total(), 12u);
   EXPECT_EQ(d.stats().calibration_echoes, 2u);
@@ -311,6 +311,70 @@ TEST(LineProtocol, SilenceLongerThanTheGapStartsANewSegment) {
   EXPECT_NEAR(out[199].t_s - out[100].t_s, 0.99, 0.01);
 }
 
+// A board at 100 Hz read every 10 ms, then for stall_s nothing is read: a host that stopped
+// reading (the lines wait in the port's buffer and arrive at once) or a board that paused
+// (its lines of that time never sent). Returns the samples out of the decoder, the stream
+// ended after 2 s more.
+std::vector<LiveSample> around_a_silence(LineDecoder& d, double stall_s, bool host_stalled) {
+  std::vector<LiveSample> out;
+  const std::string line = "Raw:0,0,8192,0,0,0,200,0,-400\n";
+  const int before = 300, silence = static_cast<int>(std::lround(stall_s * 100.0)), after = 200;
+  for (int k = 0; k < before; ++k) d.feed(line, k * 0.01 + 0.002, out);
+  const double resume_s = (before + silence) * 0.01 + 0.002;
+  if (host_stalled) {  // the backlog, in 64-line reads a millisecond apart
+    for (int k = 0; k < silence; k += 64) {
+      std::string burst;
+      for (int j = k; j < std::min(silence, k + 64); ++j) burst += line;
+      d.feed(burst, resume_s + 0.001 * (k / 64), out);
+    }
+  }
+  for (int k = 0; k < after; ++k) d.feed(line, resume_s + 0.01 + k * 0.01, out);
+  d.finish(out);
+  return out;
+}
+
+TEST(LineProtocol, AHostsStallIsNoGapAndADevicesPauseIs) {
+  for (double stall_s : {0.6, 1.5, 4.0}) {
+    SCOPED_TRACE(testing::Message() << stall_s << " s");
+    LineDecoder host;
+    const std::vector<LiveSample> read_late = around_a_silence(host, stall_s, true);
+    // Every line comes out, none after a gap, and the backlog keeps the device's spacing.
+    ASSERT_EQ(read_late.size(), static_cast<std::size_t>(500 + std::lround(stall_s * 100.0)));
+    EXPECT_EQ(host.stats().gaps, 0u);
+    double worst_step = 0.0;
+    for (std::size_t i = 1; i < read_late.size(); ++i) {
+      EXPECT_FALSE(read_late[i].after_gap) << i;
+      worst_step = std::max(worst_step, read_late[i].t_s - read_late[i - 1].t_s);
+      ASSERT_GT(read_late[i].t_s, read_late[i - 1].t_s) << i;
+    }
+    EXPECT_LT(worst_step, 0.0125);
+    EXPECT_NEAR(read_late.back().t_s - read_late.front().t_s, (read_late.size() - 1) * 0.01, 0.05);
+
+    LineDecoder board;
+    const std::vector<LiveSample> paused = around_a_silence(board, stall_s, false);
+    ASSERT_EQ(paused.size(), 500u);
+    EXPECT_EQ(board.stats().gaps, 1u);
+    EXPECT_TRUE(paused[300].after_gap);
+    EXPECT_NEAR(paused[300].t_s - paused[299].t_s, stall_s + 0.01, 0.02);  // the turn of the silence is unmeasured
+    expect_balanced(board.stats());
+  }
+}
+
+TEST(LineProtocol, HeldLinesComeOutWhenTheStreamEnds) {
+  // The board pauses and is unplugged 0.1 s after it resumed: the lines held to tell a pause
+  // from a stall are not lost.
+  LineDecoder d;
+  std::vector<LiveSample> out;
+  const std::string line = "Raw:0,0,8192,0,0,0,200,0,-400\n";
+  for (int k = 0; k < 100; ++k) d.feed(line, k * 0.01, out);
+  for (int k = 0; k < 10; ++k) d.feed(line, 2.0 + k * 0.01, out);
+  EXPECT_EQ(out.size(), 100u);  // held: ten lines after a 1 s silence could still be a backlog's start
+  d.finish(out);
+  ASSERT_EQ(out.size(), 110u);
+  EXPECT_TRUE(out[100].after_gap);
+  EXPECT_EQ(d.stats().samples, 110u);
+}
+
 TEST(LineProtocol, RandomBytesNeverStallTheDecoder) {
   std::mt19937 rng(11);
   const std::string pieces[] = {"Raw:", "Uni:", "Cal1:", ",", "-", "12", "nan", "\r", "\n", "t_s", "gyr_x_rad_s", "\xff", "\0",
@@ -322,7 +386,7 @@ TEST(LineProtocol, RandomBytesNeverStallTheDecoder) {
     std::vector<LiveSample> out;
     d.feed(junk, 0.0, out);
     d.feed("\nRaw:0,0,8192,0,0,0,200,0,-400\n", 1.0, out);  // and it still reads a good line after
-    d.finish();
+    d.finish(out);
     for (const LiveSample& s : out) {
       ASSERT_TRUE(s.gyro_body_rad_s.allFinite() && s.accel_body_m_s2.allFinite() && s.mag_body_uT.allFinite());
     }

@@ -139,12 +139,13 @@ double SampleClock::stamp(double arrival_t_s, bool& after_gap) {
     // The ended segment's centred sums join the pooled slope: the device's rate is the same
     // on both sides of a silence, only the count of the samples missed in it is unknown.
     if (started_) {
-      const double n = segment_n_ + 1.0;
+      const double n = segment_points_;
       past_sxx_ += sum_kk_ - sum_k_ * sum_k_ / n;
       past_sxy_ += sum_ka_ - sum_k_ * sum_a_ / n;
     }
     segment_t0_s_ = arrival_t_s;
     segment_n_ = sum_k_ = sum_a_ = sum_kk_ = sum_ka_ = 0.0;
+    segment_points_ = 1.0;
     if (!started_) period_s_ = nominal;
     segment_rate_measured_ = samples_ > s_.prior_samples;
     t_s_ = started_ ? std::max(arrival_t_s, t_s_ + period_s_) : arrival_t_s;
@@ -162,7 +163,8 @@ double SampleClock::stamp(double arrival_t_s, bool& after_gap) {
   sum_a_ += a;
   sum_kk_ += k * k;
   sum_ka_ += k * a;
-  const double n = k + 1.0;  // with the segment's first sample (k = 0, a = 0)
+  segment_points_ += 1.0;
+  const double n = segment_points_;  // with the segment's first sample (k = 0, a = 0)
   const double sxx = past_sxx_ + sum_kk_ - sum_k_ * sum_k_ / n, sxy = past_sxy_ + sum_ka_ - sum_k_ * sum_a_ / n;
   const double slope = sxx > 0.0 ? sxy / sxx : nominal;
   // Within a factor of ten of the nominal rate (a burst after a stall must not drive it to zero).
@@ -184,11 +186,24 @@ double SampleClock::stamp(double arrival_t_s, bool& after_gap) {
   return t_s_;
 }
 
+double SampleClock::silence_s(double arrival_t_s) const {
+  return started_ ? arrival_t_s - (std::min(t_s_, last_arrival_s_) + period_s_) : 0.0;
+}
+
+double SampleClock::continue_backlog(double arrival_t_s) {
+  samples_ += 1.0;
+  segment_n_ += 1.0;
+  last_arrival_s_ = arrival_t_s;
+  t_s_ += period_s_;
+  return t_s_;
+}
+
 LineDecoder::LineDecoder(const LineDecoderSettings& s)
     : s_(s), clock_(s.clock), locked_(s.protocol) {}
 
 void LineDecoder::feed(const char* data, std::size_t n, double arrival_t_s, std::vector<LiveSample>& out) {
   stats_.bytes += n;
+  if (!held_.empty() && arrival_t_s - hold_from_s_ > s_.clock.hold_s) release_held(false, out);
   const std::size_t max_line = static_cast<std::size_t>(std::max(1, s_.max_line_bytes));
   for (std::size_t i = 0; i < n; ++i) {
     const char c = data[i];
@@ -217,7 +232,8 @@ void LineDecoder::feed(const char* data, std::size_t n, double arrival_t_s, std:
   }
 }
 
-void LineDecoder::finish() {
+void LineDecoder::finish(std::vector<LiveSample>& out) {
+  if (!held_.empty()) release_held(false, out);
   if (dropping_ || !trim(pending_).empty()) {
     ++stats_.lines;
     skip(dropping_ ? SkipReason::kTooLong : SkipReason::kIncomplete);
@@ -330,7 +346,7 @@ void LineDecoder::line(std::string_view raw, double arrival_t_s, std::vector<Liv
     s.gyro_body_rad_s = frd_from_z_up(w);
     s.mag_body_uT = frd_from_z_up(m);
     s.has_mag = true;
-    s.t_s = clock_.stamp(arrival_t_s, s.after_gap);
+    return timeless(s, arrival_t_s, out);
   } else {
     const Columns& c = columns_;
     if (c.count < 0 ? (f.size() != 7 && f.size() != 10) : static_cast<int>(f.size()) != c.count)
@@ -381,8 +397,44 @@ void LineDecoder::line(std::string_view raw, double arrival_t_s, std::vector<Liv
     if (has_mag) s.mag_body_uT = m;
   }
   ++stats_.samples;
+  push(s, out);
+}
+
+void LineDecoder::push(const LiveSample& s, std::vector<LiveSample>& out) {
   stats_.gaps += s.after_gap ? 1 : 0;
   out.push_back(s);
+}
+
+// A host's backlog holds about one line per period of the silence; a device that paused
+// sent none of those. Most of them, counted, is a stall.
+constexpr double kBacklogShare = 0.8;
+
+void LineDecoder::timeless(LiveSample s, double arrival_t_s, std::vector<LiveSample>& out) {
+  ++stats_.samples;
+  if (held_.empty()) {
+    const double silence = clock_.silence_s(arrival_t_s);
+    if (!(silence > s_.clock.max_gap_s && s_.clock.hold_s > 0.0)) {
+      s.t_s = clock_.stamp(arrival_t_s, s.after_gap);
+      return push(s, out);
+    }
+    hold_from_s_ = arrival_t_s;
+    hold_expected_ = silence / clock_.period_s();
+  }
+  held_.push_back({s, arrival_t_s});
+  if (static_cast<double>(held_.size()) >= kBacklogShare * hold_expected_) release_held(true, out);
+}
+
+void LineDecoder::release_held(bool stall, std::vector<LiveSample>& out) {
+  for (Held& h : held_) {
+    if (stall) {
+      h.sample.t_s = clock_.continue_backlog(h.arrival_t_s);
+      h.sample.after_gap = false;
+    } else {
+      h.sample.t_s = clock_.stamp(h.arrival_t_s, h.sample.after_gap);
+    }
+    push(h.sample, out);
+  }
+  held_.clear();
 }
 
 }  // namespace magcone::io

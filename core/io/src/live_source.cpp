@@ -34,7 +34,7 @@ bool DecodingSource::poll(std::vector<LiveSample>& out) {
   if (!chunk_.empty()) decoder_.feed(chunk_.data(), chunk_.size(), now_s_(), out);
   if (!open) {
     ended_ = true;
-    decoder_.finish();
+    decoder_.finish(out);
     end_message_ = stream_->error().empty() ? "the stream ended" : stream_->error();
   }
   return true;  // this call's samples are handed out; the next one reports the end

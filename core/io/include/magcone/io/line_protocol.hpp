@@ -73,6 +73,11 @@ struct SampleClockSettings {
   double nominal_rate_hz = 100.0;  // the first guess of the rate: MotionCal's SENSORFS
   double prior_samples = 20.0;     // n0: samples on the first guess before the rate is measured
   double max_gap_s = 0.5;
+  // After such a silence the lines are held up to this long before they are stamped: a
+  // host that stopped reading (a busy page, a stalled process) gets the device's backlog at
+  // once, as many lines as the silence lasted, and they continue the stream; a device that
+  // paused sends fewer, and the first starts a new segment.
+  double hold_s = 0.25;
 };
 
 template <class V>
@@ -80,6 +85,7 @@ void describe(V& v, SampleClockSettings& s) {
   v.field("nominal_rate_hz", s.nominal_rate_hz, Meta{"Hz", 1.0, 10000.0, "first guess of the sample rate of lines without time (MotionCal assumes 100)"});
   v.field("prior_samples", s.prior_samples, Meta{"samples", 1.0, 1e6, "samples stamped at the first guess before the rate is measured from the arrivals"});
   v.field("max_gap_s", s.max_gap_s, Meta{"s", 0.01, 3600.0, "a silence longer than this starts a new segment (a gap)"});
+  v.field("hold_s", s.hold_s, Meta{"s", 0.0, 10.0, "after such a silence, lines are held this long to tell a host's stall (the backlog arrives at once: no gap) from the device's pause"});
 }
 
 struct LineDecoderSettings {
@@ -140,6 +146,13 @@ class SampleClock {
   // The stamp of the next sample, which arrived at arrival_t_s (non-decreasing); after_gap
   // tells whether it starts a new segment.
   double stamp(double arrival_t_s, bool& after_gap);
+  // How long the stream has been silent when a line arrives at arrival_t_s (0 before the
+  // first): stamp() starts a new segment when this exceeds max_gap_s.
+  double silence_s(double arrival_t_s) const;
+  // The stamp of a sample of a host's backlog (read late, at arrival_t_s, with the lines of
+  // the silence before it): one period after the last stamp, in the segment's count but not
+  // in its rate fit (its arrival says when the host read, not when the device sent).
+  double continue_backlog(double arrival_t_s);
   double period_s() const { return period_s_; }
 
  private:
@@ -148,6 +161,7 @@ class SampleClock {
   double t_s_ = 0.0, period_s_ = 0.01, last_arrival_s_ = 0.0;
   double segment_t0_s_ = 0.0;  // a_0: the segment's first arrival
   double segment_n_ = 0.0;     // k: samples since it
+  double segment_points_ = 0.0;  // of them in the rate fit, with the first
   double sum_k_ = 0.0, sum_a_ = 0.0, sum_kk_ = 0.0, sum_ka_ = 0.0;  // the segment's running sums
   double samples_ = 0.0;                   // in every segment
   bool segment_rate_measured_ = false;     // the segment began with the rate measured
@@ -163,8 +177,9 @@ class LineDecoder {
   void feed(const std::string& bytes, double arrival_t_s, std::vector<LiveSample>& out) {
     feed(bytes.data(), bytes.size(), arrival_t_s, out);
   }
-  // The stream has ended: a line without its end is counted as kIncomplete.
-  void finish();
+  // The stream has ended: the lines held after a silence are stamped (SampleClockSettings::
+  // hold_s) and appended to out; a line without its end is counted as kIncomplete.
+  void finish(std::vector<LiveSample>& out);
 
   const LineStats& stats() const { return stats_; }
   const CalibrationEcho& calibration_echo() const { return echo_; }
@@ -174,6 +189,11 @@ class LineDecoder {
  private:
   void line(std::string_view text, double arrival_t_s, std::vector<LiveSample>& out);
   void skip(SkipReason r) { ++stats_.skipped[static_cast<std::size_t>(r)]; }
+  // A sample without time: stamped now, or held after a silence until the backlog's count or
+  // hold_s tells a host's stall from the device's pause.
+  void timeless(LiveSample s, double arrival_t_s, std::vector<LiveSample>& out);
+  void push(const LiveSample& s, std::vector<LiveSample>& out);
+  void release_held(bool stall, std::vector<LiveSample>& out);
 
   LineDecoderSettings s_;
   SampleClock clock_;
@@ -192,6 +212,12 @@ class LineDecoder {
   double last_t_s_ = 0.0;
   CalibrationEcho echo_;
   LineStats stats_;
+  struct Held {
+    LiveSample sample;
+    double arrival_t_s;
+  };
+  std::vector<Held> held_;
+  double hold_from_s_ = 0.0, hold_expected_ = 0.0;  // the first held line's arrival; the silence in periods
 };
 
 }  // namespace magcone::io
