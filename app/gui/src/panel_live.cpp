@@ -91,6 +91,12 @@ void calibration_section(lab::Lab& lab, UiState& ui, const lab::LiveRun& live) {
   if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
     ImGui::SetTooltip("%s", tr("MotionCal's calibration packet (68 bytes, CRC-16) in the board's axes: a MotionCal sketch "
                                "stores it and echoes it in Cal1:/Cal2: lines"));
+  const MagFilterSettings& fs = m.settings();
+  if (fs.soft_iron_sigma > 0.0 && !fs.soft_iron_consider)
+    ImGui::TextWrapped(tr("The device's soft iron (%.1f %% per entry, its profile) is taken as white noise: the 3-sigma "
+                          "leaves out that it repeats in every reading and can be several times too small "
+                          "(docs/soft-iron.md). Controls, \"soft iron as a constant\", owns up to it."),
+                       100.0 * fs.soft_iron_sigma);
   if (const auto& sent = live.sent_calibration()) {
     if (sent->confirmed)
       wrapped_coloured(colour::kLive, format(tr("sent at %.1f s: the device's echo confirms it"), sent->t_s).c_str());
