@@ -7,8 +7,8 @@
 namespace magcone {
 
 Vec3 euler_rates_to_body_rate(const EulerZYX& e, const EulerZYX& r) {
-  const double sp = std::sin(e.pitch_rad), cp = std::cos(e.pitch_rad);
-  const double sr = std::sin(e.roll_rad), cr = std::cos(e.roll_rad);
+  const SinCos pitch = sin_cos(e.pitch_rad), roll = sin_cos(e.roll_rad);
+  const double sp = pitch.sin, cp = pitch.cos, sr = roll.sin, cr = roll.cos;
   return Vec3(r.roll_rad - r.yaw_rad * sp,
               r.pitch_rad * cr + r.yaw_rad * cp * sr,
               -r.pitch_rad * sr + r.yaw_rad * cp * cr);
@@ -24,8 +24,8 @@ AngleLaw harmonic(const HarmonicAngle& h, double start_rad, double tau) {
   const double w = 2.0 * kPi * h.frequency_hz;
   const double ph = rad(h.phase_deg);
   const double amp = rad(h.amplitude_deg);
-  return {start_rad + rad(h.rate_deg_s) * tau + amp * (std::sin(w * tau + ph) - std::sin(ph)),
-          rad(h.rate_deg_s) + amp * w * std::cos(w * tau + ph)};
+  const SinCos now = sin_cos(w * tau + ph);
+  return {start_rad + rad(h.rate_deg_s) * tau + amp * (now.sin - std::sin(ph)), rad(h.rate_deg_s) + amp * w * now.cos};
 }
 
 }  // namespace

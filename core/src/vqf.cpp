@@ -312,7 +312,8 @@ void Vqf::update_mag(const Vec3& mag_body) {
 }
 
 Eigen::Quaterniond Vqf::q_enu_flu() const {
-  const Eigen::Quaterniond turn(std::cos(0.5 * delta_rad_), 0.0, 0.0, std::sin(0.5 * delta_rad_));
+  const SinCos half = sin_cos(0.5 * delta_rad_);
+  const Eigen::Quaterniond turn(half.cos, 0.0, 0.0, half.sin);
   return turn * q_earth6_flu();
 }
 

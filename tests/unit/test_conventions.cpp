@@ -1,8 +1,11 @@
-// Frame conventions: Euler ZYX <-> C_nav_body, Rodrigues rotations, skew, wrap_pi, twist, field angles;
+// Frame conventions: Euler ZYX <-> C_nav_body, Rodrigues rotations, skew, wrap_pi, twist, field angles, sin_cos;
 // the written-out 3x3 products (small_products.hpp) against Eigen's.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
+#include <vector>
 
 #include "magcone/conventions.hpp"
 #include "magcone/rng.hpp"
@@ -167,6 +170,27 @@ TEST(Conventions, WrapPi) {
     const double turns = (a - w) / (2.0 * kPi);
     EXPECT_NEAR(turns, std::round(turns), 1e-12);
   }
+}
+
+// sin_cos is std::sin and std::cos bit for bit (under Emscripten musl's sincos): the series
+// the simulation draws and every attitude built from angles stay what they were.
+TEST(Conventions, SinCosIsTheLibrarysSinAndCos) {
+  auto same = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  std::vector<double> angles = {0.0, -0.0, 1e-300, 0.7853981633974483, 0.7853981633974484, kPi / 2.0, kPi, 2.0 * kPi,
+                                -kPi, 1e6, -1e22, 1e300, std::numeric_limits<double>::denorm_min(),
+                                std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                                std::numeric_limits<double>::quiet_NaN()};
+  Rng rng(23);
+  for (int i = 0; i < 20000; ++i) angles.push_back(rng.uniform(-10.0, 10.0));
+  for (int i = 0; i < 20000; ++i) angles.push_back(rng.uniform(-1e6, 1e6));
+  for (int i = 0; i < 2000; ++i) angles.push_back(std::ldexp(rng.uniform(-1.0, 1.0), static_cast<int>(rng.uniform(-60.0, 1000.0))));
+  int differ = 0;
+  for (const double a : angles) {
+    const SinCos sc = sin_cos(a);
+    const double s = std::sin(a), c = std::cos(a);
+    if (std::isnan(a) ? !(std::isnan(sc.sin) && std::isnan(sc.cos)) : !(same(sc.sin, s) && same(sc.cos, c))) ++differ;
+  }
+  EXPECT_EQ(differ, 0) << "of " << angles.size() << " angles";
 }
 
 TEST(Conventions, TwistAboutNavDownIsTheYawDifference) {

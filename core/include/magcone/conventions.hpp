@@ -28,6 +28,22 @@ constexpr double kStandardGravity_m_s2 = 9.80665;
 inline double deg(double rad) { return rad * kDegPerRad; }
 inline double rad(double deg_value) { return deg_value * kRadPerDeg; }
 
+// sin and cos of one angle. GCC turns std::sin and std::cos of one argument into one sincos
+// call by itself; Clang for Wasm does not, and there musl's sincos (bit for bit its sin and
+// cos) reduces the argument once for both.
+struct SinCos {
+  double sin, cos;
+};
+inline SinCos sin_cos(double angle_rad) {
+#ifdef __EMSCRIPTEN__
+  SinCos r;
+  ::sincos(angle_rad, &r.sin, &r.cos);
+  return r;
+#else
+  return {std::sin(angle_rad), std::cos(angle_rad)};
+#endif
+}
+
 // Wraps an angle to (-pi, pi]. Angles within one turn of the range (sums of atan2 results,
 // the common case) take two compares instead of a remainder() call.
 inline double wrap_pi(double angle_rad) {
@@ -86,8 +102,9 @@ inline Mat3 rotation_from_rotvec(const Vec3& rotvec) {
     b = 0.5 * (1.0 - t2 * (1.0 / 12.0) * (1.0 - t2 * (1.0 / 30.0) * (1.0 - t2 * (1.0 / 56.0) * (1.0 - t2 * (1.0 / 90.0)))));
   } else {
     const double t = std::sqrt(t2);
-    a = std::sin(t) / t;
-    b = (1.0 - std::cos(t)) / t2;
+    const SinCos sc = sin_cos(t);
+    a = sc.sin / t;
+    b = (1.0 - sc.cos) / t2;
   }
   const double x = rotvec.x(), y = rotvec.y(), z = rotvec.z();
   Mat3 R;
@@ -107,8 +124,9 @@ inline Eigen::Quaterniond quaternion_from_rotvec(const Vec3& v) {
     s = 0.5 * (1.0 - t2 * (1.0 / 24.0) * (1.0 - t2 * (1.0 / 80.0) * (1.0 - t2 * (1.0 / 168.0))));
   } else {
     const double t = std::sqrt(t2);
-    c = std::cos(0.5 * t);
-    s = std::sin(0.5 * t) / t;
+    const SinCos sc = sin_cos(0.5 * t);
+    c = sc.cos;
+    s = sc.sin / t;
   }
   return Eigen::Quaterniond(c, s * v.x(), s * v.y(), s * v.z());
 }
@@ -120,9 +138,8 @@ inline Vec3 rotvec_from_rotation(const Mat3& R) {
 }
 
 inline Mat3 C_nav_body_from_euler(const EulerZYX& e) {
-  const double cy = std::cos(e.yaw_rad), sy = std::sin(e.yaw_rad);
-  const double cp = std::cos(e.pitch_rad), sp = std::sin(e.pitch_rad);
-  const double cr = std::cos(e.roll_rad), sr = std::sin(e.roll_rad);
+  const SinCos y = sin_cos(e.yaw_rad), p = sin_cos(e.pitch_rad), r = sin_cos(e.roll_rad);
+  const double cy = y.cos, sy = y.sin, cp = p.cos, sp = p.sin, cr = r.cos, sr = r.sin;
   Mat3 C;
   C << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
        sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
@@ -141,9 +158,9 @@ inline EulerZYX euler_from_C_nav_body(const Mat3& C) {
 // Field vector in nav (NED) from magnitude, inclination (dip, positive down) and declination
 // (positive east of true north).
 inline Vec3 field_nav_from_angles(double magnitude_uT, double inclination_rad, double declination_rad) {
-  const double h = magnitude_uT * std::cos(inclination_rad);
-  return Vec3(h * std::cos(declination_rad), h * std::sin(declination_rad),
-              magnitude_uT * std::sin(inclination_rad));
+  const SinCos i = sin_cos(inclination_rad), d = sin_cos(declination_rad);
+  const double h = magnitude_uT * i.cos;
+  return Vec3(h * d.cos, h * d.sin, magnitude_uT * i.sin);
 }
 
 // Rotation angle about the nav down axis contained in C_err (its "twist" about z_nav in a

@@ -47,9 +47,10 @@ class Rng {
     while (u1 <= 0.0) u1 = uniform();
     const double u2 = uniform();
     const double r = std::sqrt(-2.0 * std::log(u1));
-    spare_ = r * std::sin(2.0 * kPi * u2);
+    const SinCos sc = sin_cos(2.0 * kPi * u2);
+    spare_ = r * sc.sin;
     has_spare_ = true;
-    return r * std::cos(2.0 * kPi * u2);
+    return r * sc.cos;
   }
 
   // x, y, z drawn in that order (one statement each: the order of evaluation of function
