@@ -265,6 +265,17 @@ struct ScenarioArgs {
 
 double steps_of(const Scenario& s) { return std::floor(s.duration_s * s.gyro.rate_hz + 1e-9) + 1.0; }
 
+// The run's steps, in a function of their own: under Emscripten's exceptions (JS-based) every
+// call made where a destructor would have to run on a throw goes through a JS trampoline, two
+// per step in the command's body; here nothing needs unwinding and the calls are direct.
+[[gnu::noinline]] void run_steps(Simulation& sim, std::ofstream& csv, long every, Progress& progress) {
+  while (sim.step()) {
+    if (csv.is_open() && (sim.snapshot().index % static_cast<std::size_t>(every) == 0 || sim.done()))
+      io::write_csv_row(csv, sim.snapshot(), sim.observability());
+    progress.update(static_cast<double>(sim.samples()));
+  }
+}
+
 std::function<int()> add_run(CLI::App& app) {
   auto* c = app.add_subcommand("run", "Runs a scenario to its end; prints a short report");
   struct A {
@@ -297,11 +308,7 @@ std::function<int()> add_run(CLI::App& app) {
     Simulation sim(scenario);
     Progress progress("run", total, !a->quiet);
     const auto t0 = std::chrono::steady_clock::now();
-    while (sim.step()) {
-      if (csv.is_open() && (sim.snapshot().index % static_cast<std::size_t>(every) == 0 || sim.done()))
-        io::write_csv_row(csv, sim.snapshot(), sim.observability());
-      progress.update(static_cast<double>(sim.samples()));
-    }
+    run_steps(sim, csv, every, progress);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (csv.is_open()) {
       csv.flush();
