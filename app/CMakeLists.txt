@@ -24,6 +24,14 @@ if(MAGCONE_BUILD_CLI)
   if(EMSCRIPTEN)
     # Under node, with the host's file system (NODERAWFS): the same command line as native.
     target_link_options(magcone-cli PRIVATE -sNODERAWFS=1 -sALLOW_MEMORY_GROWTH=1 -sEXIT_RUNTIME=1)
+    # Binaryen inlines every function that has one caller, whatever its size: the step's
+    # callees (both channels' predictions and updates, the sensors, the metrics) made three
+    # functions of 18 KB each, and V8 compiles hot code again with TurboFan in node's compile
+    # threads (CPU time the run pays), in a time that grows faster than a function's size.
+    # With one-caller inlining up to 50 nodes, node's --trace-wasm-compilation-times sums
+    # 0.20 s instead of 0.37 s over the tumble's 1.2 M steps; the step's speed and every
+    # output (bit for bit) stay.
+    target_link_options(magcone-cli PRIVATE -sBINARYEN_EXTRA_PASSES=--one-caller-inline-max-function-size=50)
   endif()
 endif()
 
