@@ -29,10 +29,7 @@ BOUND_UT = 1.0
 
 
 def board_csv(path, seconds, seed, soft):
-    samples = simulate.tumble(seconds, hard_iron_body_uT=simulate.LIVE_HARD_IRON_BODY_UT,
-                              soft_iron_body=simulate.LIVE_SOFT_IRON_BODY if soft else None, seed=seed,
-                              rest_s=simulate.LIVE_REST_S, gyro_bias_deg_s=(0.4, -0.3, 0.25), gyro_noise_deg_s=0.05,
-                              accel_noise_m_s2=0.02, mag_noise_uT=0.15)
+    samples = simulate.live_board(seconds, seed=seed, soft_iron=soft)
     with open(path, "w") as f:
         f.write("t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,mag_x_uT,mag_y_uT,mag_z_uT\n")
         for t, g, a, m in samples:

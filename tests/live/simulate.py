@@ -152,8 +152,9 @@ LIVE_DEVICE_PROFILE = {
 }
 
 
-def live_board(seconds, seed=7):
-    return tumble(seconds, hard_iron_body_uT=LIVE_HARD_IRON_BODY_UT, soft_iron_body=LIVE_SOFT_IRON_BODY, seed=seed,
+def live_board(seconds, seed=7, soft_iron=True):
+    return tumble(seconds, hard_iron_body_uT=LIVE_HARD_IRON_BODY_UT,
+                  soft_iron_body=LIVE_SOFT_IRON_BODY if soft_iron else None, seed=seed,
                   rest_s=LIVE_REST_S, gyro_bias_deg_s=(0.4, -0.3, 0.25), gyro_noise_deg_s=0.05, accel_noise_m_s2=0.02,
                   mag_noise_uT=0.15)
 

@@ -133,7 +133,7 @@ double SampleClock::stamp(double arrival_t_s, bool& after_gap) {
   const double nominal = 1.0 / s_.nominal_rate_hz;
   // The silence since the last line: from its stamp or its arrival, whichever was earlier
   // (the floor of a quarter period lets the stamps of a long burst pass their arrival).
-  if (started_ && arrival_t_s - (std::min(t_s_, last_arrival_s_) + period_s_) > s_.max_gap_s) after_gap = true;
+  if (silence_s(arrival_t_s) > s_.max_gap_s) after_gap = true;
   samples_ += 1.0;
   if (!started_ || after_gap) {
     // The ended segment's centred sums join the pooled slope: the device's rate is the same
