@@ -36,11 +36,13 @@ Estimator::Estimator(const MagFilterSettings& filter, const GravityFilterSetting
   reset();
 }
 
-// eps: the soft iron left unmodelled and the place's own field, as a fraction of B.
+// eps: the soft iron left unmodelled and the place's own field, as a fraction of B. A learnt
+// soft iron is in the model (its covariance carried with [T; dT]): none of it is left.
 double Estimator::mag_model_error() const {
   const MagFilterSettings& f = mag_.settings();
   const double B = std::max(setup_.field_aid_magnitude_uT, 1e-9);
-  return std::sqrt(f.soft_iron_sigma * f.soft_iron_sigma + std::pow(f.field_variation_uT / B, 2));
+  const double s = mag_.estimates_soft_iron() ? 0.0 : f.soft_iron_sigma;
+  return std::sqrt(s * s + std::pow(f.field_variation_uT / B, 2));
 }
 
 void Estimator::reset() {
@@ -253,8 +255,9 @@ void Estimator::step(const SensorSample& s, bool evaluate_now) {
 
 void Estimator::compute_attitude() const {
   attitude_stale_ = false;
-  attitude_ = attitude_from_vectors(gravity_.gravity_body_m_s2(), gravity_.P(), mag_.earth_field_body_uT(),
-                                    field_covariance_shown(), last_mag_body_uT_, setup_.declination_rad,
+  // A learnt soft iron bends the field the filter carries (T_m = W T): the heading is T's.
+  attitude_ = attitude_from_vectors(gravity_.gravity_body_m_s2(), gravity_.P(), mag_.field_without_soft_iron_uT(),
+                                    mag_.without_soft_iron(field_covariance_shown()), last_mag_body_uT_, setup_.declination_rad,
                                     rad(mag_.settings().heading_fallback_sigma_deg),
                                     rad(mag_.settings().declination_sigma_deg));
   // The raw reading is not the better heading when it differs from the filter's by more than

@@ -62,6 +62,13 @@ void update_cross(CrossMat& C, const GainMat& K, const Vec3& T, double s2) {
   for (int i = 0; i < 3; ++i) C.middleCols<3>(3 * i) -= (s2 * K.col(i)) * T.transpose();
 }
 
+// E_3 (x) v^T: S v = kron_row(v) vec(S), vec row by row.
+Eigen::Matrix<double, 3, 9> kron_row(const Vec3& v) {
+  Eigen::Matrix<double, 3, 9> H = Eigen::Matrix<double, 3, 9>::Zero();
+  for (int i = 0; i < 3; ++i) H.block<1, 3>(i, 3 * i) = v.transpose();
+  return H;
+}
+
 }  // namespace
 
 Mat3 body_vector_transition(const Vec3& gyro_body_rad_s, double dt_s, Propagation form) {
@@ -77,16 +84,54 @@ MagFilter::MagFilter(const MagFilterSettings& settings, double field_aid_magnitu
 
 void MagFilter::set_settings(const MagFilterSettings& settings, double field_aid_magnitude_uT) {
   const double sigma_before = settings_.soft_iron_sigma;
+  const bool considered = considers_soft_iron(), estimated = estimates_soft_iron();
   settings_ = settings;
   aid_B_uT_ = field_aid_magnitude_uT;
-  // C belongs to P_ss = sigma^2 E: a soft iron considered again, or with another sigma,
-  // starts uncorrelated (a C of the old sigma could leave the joint covariance indefinite).
-  if (!considers_soft_iron() || settings_.soft_iron_sigma != sigma_before) C_.setZero();
+  // C belongs to P_ss: a soft iron considered or learnt again, or with another sigma, starts
+  // uncorrelated (a C of the old P_ss could leave the joint covariance indefinite).
+  if (considers_soft_iron() != considered || estimates_soft_iron() != estimated ||
+      settings_.soft_iron_sigma != sigma_before)
+    reset_soft_iron();
+}
+
+void MagFilter::reset_soft_iron() {
+  C_.setZero();
+  s_.setZero();
+  // A soft iron is symmetric (an induced field, as the ellipsoid fit takes it): S_ij and S_ji
+  // are one entry, each of 1-sigma s. An antisymmetric part would be a turn of the
+  // magnetometer's axes against the gyro's, which the gyro barely shows and which would turn
+  // the heading by as much.
+  P_ss_.setZero();
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      P_ss_(3 * i + j, 3 * i + j) = 1.0;
+      P_ss_(3 * i + j, 3 * j + i) = 1.0;
+    }
+  P_ss_ *= settings_.soft_iron_sigma * settings_.soft_iron_sigma;
+  soft_iron_learning_ = false;
+}
+
+Mat3 MagFilter::soft_iron_W() const {
+  if (!estimates_soft_iron()) return Mat3::Identity();
+  Mat3 W;
+  W << s_(0), s_(1), s_(2), s_(3), s_(4), s_(5), s_(6), s_(7), s_(8);
+  return W + Mat3::Identity();
+}
+
+Vec3 MagFilter::field_without_soft_iron_uT() const {
+  const Vec3 T = x_.segment<3>(kEarthField);
+  return estimates_soft_iron() ? Vec3(soft_iron_W().inverse() * T) : T;
+}
+
+Mat3 MagFilter::without_soft_iron(const Mat3& P_TT) const {
+  if (!estimates_soft_iron()) return P_TT;
+  const Mat3 Wi = soft_iron_W().inverse();
+  return Wi * P_TT * Wi.transpose();
 }
 
 void MagFilter::reset() {
   x_.setZero();
-  C_.setZero();
+  reset_soft_iron();
   P_ = StateMat::Identity() * (settings_.p0_range_uT * settings_.p0_range_uT);
   if (settings_.bounded_prior)
     P_.block<3, 3>(kEarthField, kEarthField) =
@@ -124,6 +169,8 @@ void MagFilter::forget_field() {
   P_.block<3, 3>(kEarthField, kHardIron).setZero();
   P_.block<3, 3>(kHardIron, kEarthField).setZero();
   C_.topRows<3>().setZero();
+  // Learning S again waits for T to be known again (a linearisation at the prior's T).
+  soft_iron_learning_ = false;
 }
 
 void MagFilter::set_split_floors(const std::vector<std::pair<StateVec, double>>& floors) { split_floors_ = floors; }
@@ -140,22 +187,55 @@ void MagFilter::set_unresolved_directions(const std::vector<StateVec>& direction
   }
 }
 
+Mat3 MagFilter::process_noise(const Vec3& T, const Mat3& P_TT, const Vec3& gyro_body_rad_s, double dt_s) {
+  if (settings_.process_model == ProcessModel::kConstant) return settings_.q_uT2 * Mat3::Identity();
+  // The rate error acts on the T the step starts from (process_noise.hpp).
+  const GyroErrorRates rates = gyro_error_rates(settings_.gyro_model, gyro_body_rad_s, elapsed_s_);
+  const double dt_meas = update_interval_s_ > 0.0 ? update_interval_s_ : dt_s;
+  tau_s_ = magcone::correlation_horizon_s(T, rates.correlated_rad2_s2, std::sqrt(measurement_variance_uT2()), dt_meas,
+                                          dt_s, kMaxCorrelationHorizon_s, tau_root_);
+  return vector_process_noise(T, P_TT, rotation_error_variance(rates, dt_s, tau_s_));
+}
+
+void MagFilter::predict_learning_soft_iron(const Mat3& A, const Vec3& gyro_body_rad_s, double dt_s) {
+  const Mat3 W = soft_iron_W(), Wi = W.inverse();
+  const Mat3 A_m = W * A * Wi;
+  const Vec3 T_m = x_.segment<3>(kEarthField);
+  const Vec3 u = Wi * T_m;
+  const Mat3 P_TT = P_.block<3, 3>(kEarthField, kEarthField);
+  // The gyro's errors turn the field itself, u; the magnetometer sees W times that.
+  Q_T_ = W * process_noise(u, Wi * P_TT * Wi.transpose(), gyro_body_rad_s, dt_s) * W.transpose();
+  const Eigen::Matrix<double, 3, 9> F_s = kron_row(A * u) - A_m * kron_row(u);
+  const Eigen::Matrix<double, 3, 9> C_T = C_.topRows<3>(), C_d = C_.bottomRows<3>();
+  const Mat3 cross = A_m * C_T * F_s.transpose();
+  const Mat3 P_TT_new = A_m * P_TT * A_m.transpose() + cross + cross.transpose() + F_s * P_ss_ * F_s.transpose();
+  const Mat3 P_Td = A_m * P_.block<3, 3>(kEarthField, kHardIron) + F_s * C_d.transpose();
+  P_.block<3, 3>(kEarthField, kEarthField) = symmetrised_plus(P_TT_new, Q_T_);
+  P_.block<3, 3>(kEarthField, kHardIron) = P_Td;
+  P_.block<3, 3>(kHardIron, kEarthField) = P_Td.transpose();
+  C_.topRows<3>() = A_m * C_T + F_s * P_ss_;
+  x_.segment<3>(kEarthField) = A_m * T_m;
+}
+
 void MagFilter::predict(const Mat3& A, const Vec3& gyro_body_rad_s, double dt_s) {
   A_ = A;
   elapsed_s_ += dt_s;
   since_update_s_ += dt_s;
+  if (estimates_soft_iron()) {
+    predict_learning_soft_iron(A, gyro_body_rad_s, dt_s);
+  } else {
+    predict_field(A, gyro_body_rad_s, dt_s);
+  }
+  const double field_walk = settings_.field_walk_uT_sqrt_s;
+  if (field_walk > 0.0) P_.diagonal().segment<3>(kEarthField).array() += field_walk * field_walk * dt_s;
+  const double walk = settings_.hard_iron_walk_uT_sqrt_s;
+  if (walk > 0.0) P_.diagonal().segment<3>(kHardIron).array() += walk * walk * dt_s;
+}
+
+void MagFilter::predict_field(const Mat3& A, const Vec3& gyro_body_rad_s, double dt_s) {
   auto T = x_.segment<3>(kEarthField);
   const Mat3 P_TT_prior = P_.block<3, 3>(kEarthField, kEarthField);
-  if (settings_.process_model == ProcessModel::kConstant) {
-    Q_T_ = settings_.q_uT2 * Mat3::Identity();
-  } else {
-    // The rate error acts on the T the step starts from (process_noise.hpp).
-    const GyroErrorRates rates = gyro_error_rates(settings_.gyro_model, gyro_body_rad_s, elapsed_s_);
-    const double dt_meas = update_interval_s_ > 0.0 ? update_interval_s_ : dt_s;
-    tau_s_ = magcone::correlation_horizon_s(Vec3(T), rates.correlated_rad2_s2, std::sqrt(measurement_variance_uT2()),
-                                            dt_meas, dt_s, kMaxCorrelationHorizon_s, tau_root_);
-    Q_T_ = vector_process_noise(Vec3(T), P_TT_prior, rotation_error_variance(rates, dt_s, tau_s_));
-  }
+  Q_T_ = process_noise(Vec3(T), P_TT_prior, gyro_body_rad_s, dt_s);
   T = mul3(A, Vec3(T));
   // P = Phi P Phi^T + Q with Phi = diag(A, E):
   //   P_TT <- A P_TT A^T + Q_T,  P_Td <- A P_Td,  P_dT <- P_Td^T,  P_dd <- P_dd + q_d dt E.
@@ -164,10 +244,6 @@ void MagFilter::predict(const Mat3& A, const Vec3& gyro_body_rad_s, double dt_s)
   P_.block<3, 3>(kEarthField, kEarthField) = symmetrised_plus(P_TT, Q_T_);
   P_.block<3, 3>(kEarthField, kHardIron) = P_Td;
   P_.block<3, 3>(kHardIron, kEarthField) = P_Td.transpose();
-  const double field_walk = settings_.field_walk_uT_sqrt_s;
-  if (field_walk > 0.0) P_.diagonal().segment<3>(kEarthField).array() += field_walk * field_walk * dt_s;
-  const double walk = settings_.hard_iron_walk_uT_sqrt_s;
-  if (walk > 0.0) P_.diagonal().segment<3>(kHardIron).array() += walk * walk * dt_s;
   if (considers_soft_iron()) C_.topRows<3>() = A * C_.topRows<3>();
 }
 
@@ -176,6 +252,10 @@ void MagFilter::update(const Vec3& mag_body_uT) {
   if (since_update_s_ > 0.0)
     update_interval_s_ = update_interval_s_ > 0.0 ? 0.9 * update_interval_s_ + 0.1 * since_update_s_ : since_update_s_;
   since_update_s_ = 0.0;
+  if (estimates_soft_iron() && first_update_done_ && !soft_iron_learning_) {
+    const double bound = settings_.soft_iron_learn_after_uT / 3.0;
+    soft_iron_learning_ = P_.diagonal().maxCoeff() <= bound * bound;
+  }
   // With H = [E E]:  M = P H^T = P_left + P_right (6x3),  H P H^T = M_top + M_bottom.
   GainMat M;
   Mat3 S_inv;
@@ -234,6 +314,7 @@ void MagFilter::update(const Vec3& mag_body_uT) {
   if (!projected_last_) {
     x_ += K_ * innovation_uT_;
     if (consider) update_cross(C_, K_, T_lin, s2);
+    if (estimates_soft_iron()) update_soft_iron(M);
     // P -= K M^T (= M S^-1 M^T): one triangle computed and mirrored, so P stays symmetric.
     for (int c = 0; c < state::kSize; ++c) {
       for (int r = c; r < state::kSize; ++r) {
@@ -282,6 +363,7 @@ void MagFilter::update(const Vec3& mag_body_uT) {
   }
   x_ += K_ * innovation_uT_;
   if (consider) update_cross(C_, K_, T_lin, s2);
+  if (estimates_soft_iron()) update_soft_iron(M);
   // (2) No information kept about the split n_j = [v; -u] / sqrt 2 beyond what its own
   // sum s_j = [v; u] / sqrt 2 says: c = P_nn - P_ns^2 / P_ss does not fall below its value
   // before this update (refining the sum leaves c alone).
@@ -299,7 +381,21 @@ void MagFilter::update(const Vec3& mag_body_uT) {
   P_ = 0.5 * (P + P.transpose());
 }
 
+void MagFilter::update_soft_iron(const GainMat& M) {
+  // The reading does not see sigma directly (H_s = 0): its covariance with it is H C.
+  const Eigen::Matrix<double, 3, 9> HC = C_.topRows<3>() + C_.bottomRows<3>();
+  C_ -= K_ * HC;
+  if (!soft_iron_learning_) return;
+  const Eigen::Matrix<double, 9, 3> K_s = HC.transpose() * symmetric_inverse3(S_);
+  s_ += K_s * innovation_uT_;
+  // The joint Joseph form's cross block: C - K (H C) - M K_s^T + K S K_s^T.
+  C_ += (K_ * S_ - M) * K_s.transpose();
+  const Eigen::Matrix<double, 9, 9> P_ss = P_ss_ - K_s * HC;
+  P_ss_ = 0.5 * (P_ss + P_ss.transpose());
+}
+
 double MagFilter::measurement_variance_uT2() const {
+  if (estimates_soft_iron()) return settings_.r_uT * settings_.r_uT;
   const double soft = settings_.soft_iron_sigma * aid_B_uT_;
   return settings_.r_uT * settings_.r_uT + soft * soft;
 }
@@ -345,6 +441,7 @@ bool MagFilter::align_with_field_map(const Vec3& down_body, double inclination_r
 
 bool MagFilter::update_field_magnitude() {
   if (!settings_.field_aid.enabled) return false;
+  if (estimates_soft_iron()) return update_field_magnitude_learning_soft_iron();
   const Vec3 T = x_.segment<3>(kEarthField);
   const double norm = T.norm();
   if (norm <= 0.0) return false;
@@ -361,6 +458,35 @@ bool MagFilter::update_field_magnitude() {
   // Joseph form for a scalar measurement: P - k m^T - m k^T + s k k^T.
   StateMat P = P_ - k * m.transpose() - m * k.transpose() + s * (k * k.transpose());
   P_ = 0.5 * (P + P.transpose());
+  return true;
+}
+
+bool MagFilter::update_field_magnitude_learning_soft_iron() {
+  // h = |u|, u = W^-1 T_m: dh/dT_m = t^T W^-1, dh/dsigma = -t^T W^-1 (E_3 (x) u^T).
+  const Mat3 Wi = soft_iron_W().inverse();
+  const Vec3 u = Wi * x_.segment<3>(kEarthField);
+  const double norm = u.norm();
+  if (norm <= 0.0) return false;
+  const Vec3 t = u / norm;
+  const Vec3 h_T = Wi.transpose() * t;
+  const Eigen::Matrix<double, 9, 1> h_s = -(kron_row(u).transpose() * h_T);
+  // m = cov([T_m; dT], h) and m_s = cov(sigma, h) over the joint [T_m; dT; sigma].
+  const StateVec m = P_.leftCols<3>() * h_T + C_ * h_s;
+  const Eigen::Matrix<double, 9, 1> m_s = C_.topRows<3>().transpose() * h_T + P_ss_ * h_s;
+  const double r2 = settings_.field_aid.sigma_uT * settings_.field_aid.sigma_uT;
+  const double s = h_T.dot(m.segment<3>(kEarthField)) + h_s.dot(m_s) + r2;
+  const StateVec k = m / s;
+  const Eigen::Matrix<double, 9, 1> k_s =
+      soft_iron_learning_ ? Eigen::Matrix<double, 9, 1>(m_s / s) : Eigen::Matrix<double, 9, 1>::Zero();
+  aid_innovation_uT_ = aid_B_uT_ - norm;
+  x_ += k * aid_innovation_uT_;
+  s_ += k_s * aid_innovation_uT_;
+  // Joseph form for a scalar measurement, block by block: P - k m^T - m k^T + s k k^T.
+  const StateMat P = P_ - k * m.transpose() - m * k.transpose() + s * (k * k.transpose());
+  P_ = 0.5 * (P + P.transpose());
+  C_ += -k * m_s.transpose() - m * k_s.transpose() + s * (k * k_s.transpose());
+  const Eigen::Matrix<double, 9, 9> P_ss = P_ss_ - k_s * m_s.transpose() - m_s * k_s.transpose() + s * (k_s * k_s.transpose());
+  P_ss_ = 0.5 * (P_ss + P_ss.transpose());
   return true;
 }
 

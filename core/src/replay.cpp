@@ -26,6 +26,7 @@ void apply_device_profile(const DeviceProfile& d, ReplaySettings& s) {
   s.gyro_bias.unremoved_sigma_deg_s = d.gyro.turn_on_bias_deg_s;
   s.filter.r_uT = d.magnetometer.noise_uT;
   s.filter.soft_iron_sigma = d.magnetometer.soft_iron;
+  s.filter.soft_iron_estimate = !d.magnetometer.soft_iron_calibrated;
   s.filter.hard_iron_prior_uT = d.calibration.hard_iron_calibrated ? d.calibration.hard_iron_residual_uT : 0.0;
 }
 
@@ -752,7 +753,7 @@ ReplaySummary Replay::summary() const {
   r.heading_filter_share_all = events_ ? static_cast<double>(filter_steps_) / events_ : kNaN;
   r.hard_iron_est_uT = estimator_.mag().hard_iron_body_uT();
   r.hard_iron_3sigma_uT = estimator_.mag().hard_iron_3sigma_uT();
-  const Vec3 T = estimator_.mag().earth_field_body_uT();
+  const Vec3 T = estimator_.mag().field_without_soft_iron_uT();
   const Vec3 G = estimator_.gravity().gravity_body_m_s2();
   r.field_magnitude_est_uT = T.norm();
   r.field_inclination_est_deg = T.norm() > 0.0 && G.norm() > 0.0 ? 90.0 - deg(angle_between(T, G)) : kNaN;

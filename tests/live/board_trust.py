@@ -4,15 +4,16 @@
 The board of tests/live/simulate.py (a rest, then a tumble, a known hard iron and a 3 % soft
 iron, the readings quantised as MotionCal's counts), written as a generic CSV at its ideal
 sample times, with the device profile that states its numbers, replayed by magcone-cli with
-the soft iron taken as white noise (filter.soft_iron_consider=false, the default) and as a
-constant the filter considers (true); and the same board without its soft iron. Prints, for
+the soft iron taken as white noise (filter.soft_iron_estimate=false), as a constant the filter
+considers (soft_iron_consider=true) and learnt (soft_iron_estimate=true: what the profile's
+soft_iron_calibrated=false chooses); and the same board without its soft iron. Prints, for
 each, the hard iron's error and 3-sigma when the calibration verdict first holds (rank 6 and
 every axis's 3-sigma within 1 uT, as `replay --calibration` and the live run decide) and at
 the end, with the largest error on an axis in units of that axis's sigma.
 
 usage: tests/live/board_trust.py MAGCONE_CLI [SECONDS] [SEEDS] [--check]
   --check: exit 1 unless the white-noise filter ends over-confident on the soft-iron board
-  (an axis beyond 5 sigma) and the considered one ends within 3 sigma on every board.
+  (an axis beyond 5 sigma) and the considered and learnt ones end within 3 sigma on every board.
 """
 import csv
 import json
@@ -36,9 +37,14 @@ def board_csv(path, seconds, seed, soft):
             f.write(",".join(repr(v) for v in (t, *g, *a, *(round(c * 10) / 10 for c in m))) + "\n")
 
 
-def replay(cli, csv_path, profile, consider, out):
-    subprocess.run([cli, "replay", csv_path, "--format", "generic", "--device", profile, "--quiet", "--csv", out,
-                    "--set", f"filter.soft_iron_consider={'true' if consider else 'false'}"], check=True)
+MODES = {"white": ["--set", "filter.soft_iron_estimate=false"],
+         "constant": ["--set", "filter.soft_iron_estimate=false", "--set", "filter.soft_iron_consider=true"],
+         "learnt": ["--set", "filter.soft_iron_estimate=true"]}
+
+
+def replay(cli, csv_path, profile, mode, out):
+    subprocess.run([cli, "replay", csv_path, "--format", "generic", "--device", profile, "--quiet", "--csv", out] +
+                   MODES[mode], check=True)
     rows = list(csv.DictReader(open(out)))
     truth = simulate.LIVE_HARD_IRON_BODY_UT
 
@@ -71,15 +77,15 @@ def main():
             for seed in seeds:
                 path = os.path.join(d, f"board-{seed}.csv")
                 board_csv(path, seconds, seed, soft)
-                for consider in (False, True):
-                    first, end = replay(cli, path, profile, consider, os.path.join(d, "out.csv"))
+                for mode in MODES:
+                    first, end = replay(cli, path, profile, mode, os.path.join(d, "out.csv"))
                     f = (f"{first[0]:19.2f} {first[1]:6.2f} {first[2]:5.2f} {first[3]:5.1f}" if first
                          else f"{'never':>19} {'':6} {'':5} {'':5}")
-                    print(f"{'3 % soft' if soft else 'no soft':<12} {'constant' if consider else 'white':<9} {seed:>4} | "
+                    print(f"{'3 % soft' if soft else 'no soft':<12} {mode:<9} {seed:>4} | "
                           f"{f} | {end[1]:11.2f} {end[2]:5.2f} {end[3]:5.1f}")
-                    if consider and end[3] > 3.0:
-                        failures.append(f"seed {seed}: the considered soft iron ends {end[3]:.1f} sigma off")
-                    if soft and not consider and end[3] < 5.0:
+                    if mode != "white" and end[3] > 3.0:
+                        failures.append(f"seed {seed}: the soft iron {mode} ends {end[3]:.1f} sigma off")
+                    if soft and mode == "white" and end[3] < 5.0:
                         failures.append(f"seed {seed}: the white-noise model ends within {end[3]:.1f} sigma "
                                         "(docs/soft-iron.md says it is over-confident)")
     if check:

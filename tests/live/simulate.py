@@ -41,6 +41,10 @@ def tumble(seconds, rate_hz=100.0, hard_iron_body_uT=(25.0, -15.0, 35.0), soft_i
     q = (1.0, 0.0, 0.0, 0.0)
     dt = 1.0 / rate_hz
     bias = tuple(math.radians(b) for b in gyro_bias_deg_s)
+    # A gyro sample is the rate over the interval that ends at its time, (t_{k-1}, t_k], as a
+    # real gyro's averaged output is and as the replay takes it: the turn from the previous
+    # sample's attitude to this one's.
+    w_before = (0.0, 0.0, 0.0)
     out = []
     for k in range(int(seconds * rate_hz)):
         t = k * dt
@@ -52,8 +56,9 @@ def tumble(seconds, rate_hz=100.0, hard_iron_body_uT=(25.0, -15.0, 35.0), soft_i
         if soft_iron_body is not None:
             m = solve3(soft_iron_body, m)
         mag = tuple(m[i] + hard_iron_body_uT[i] + (rng.gauss(0.0, mag_noise_uT) if mag_noise_uT else 0.0) for i in range(3))
-        gyro = tuple(w[i] + bias[i] + (rng.gauss(0.0, math.radians(gyro_noise_deg_s)) if gyro_noise_deg_s else 0.0)
+        gyro = tuple(w_before[i] + bias[i] + (rng.gauss(0.0, math.radians(gyro_noise_deg_s)) if gyro_noise_deg_s else 0.0)
                      for i in range(3))
+        w_before = w
         out.append((t, gyro, accel, mag))
         # q <- q * exp(w dt / 2)
         n = math.sqrt(sum(c * c for c in w)) * dt
@@ -139,7 +144,7 @@ LIVE_SOFT_IRON_BODY = ((1.03, 0.02, -0.01), (0.02, 0.97, 0.015), (-0.01, 0.015, 
 LIVE_REST_S = 3.0
 # What a device profile honestly states about this board (the simulation's own numbers):
 # the gyro's white noise and turn-on bias, the magnetometer's noise and its soft iron (the
-# largest deviation of W from E, 3 %), no hard-iron calibration.
+# largest deviation of W from E, 3 %, never calibrated: raw counts), no hard-iron calibration.
 LIVE_DEVICE_PROFILE = {
     "name": "simulated-board",
     "summary": "tests/live/simulate.py's board: a MotionCal sketch's Raw: counts of a simulated tumble",
@@ -147,7 +152,7 @@ LIVE_DEVICE_PROFILE = {
               "0.15 uT with 0.1 uT counts, soft iron within 3 % of E, hard iron not calibrated",
     "gyro": {"noise_deg_s": 0.05, "turn_on_bias_deg_s": 0.5, "bias_stability_deg_s": 0.005,
              "bias_walk_deg_s_sqrt_s": 0.0, "scale_factor": 0.0, "misalignment_rad": 0.0},
-    "magnetometer": {"noise_uT": 0.15, "soft_iron": 0.03},
+    "magnetometer": {"noise_uT": 0.15, "soft_iron": 0.03, "soft_iron_calibrated": False},
     "calibration": {"hard_iron_calibrated": False, "hard_iron_residual_uT": 0.0},
 }
 

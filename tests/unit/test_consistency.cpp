@@ -88,15 +88,21 @@ struct SoftIronRuns {
   double err_rms_uT = 0.0;
 };
 
-SoftIronRuns soft_iron_runs(bool consider, int runs) {
+enum class SoftIronModel { kWhite, kConsidered, kLearnt };
+
+// symmetric: S_ji = S_ij (an induced field's matrix; the general draw's antisymmetric part
+// is a turn of the magnetometer's axes against the gyro's).
+SoftIronRuns soft_iron_runs(SoftIronModel model, int runs, bool symmetric = false) {
   Scenario s = load_preset("tumble");
   s.filter.soft_iron_sigma = 0.03;
-  s.filter.soft_iron_consider = consider;
+  s.filter.soft_iron_consider = model == SoftIronModel::kConsidered;
+  s.filter.soft_iron_estimate = model == SoftIronModel::kLearnt;
   SoftIronRuns out;
   for (int k = 0; k < runs; ++k) {
     Rng draw(100 + k);
     Mat3 S;
     for (int i = 0; i < 9; ++i) S(i / 3, i % 3) = 0.03 * draw.normal();
+    if (symmetric) S.triangularView<Eigen::StrictlyLower>() = S.transpose().triangularView<Eigen::StrictlyLower>();
     s.magnetometer.soft_iron = Mat3::Identity() + S;
     s.seed = 1 + k;
     const Summary r = run_to_end(s);
@@ -112,7 +118,8 @@ SoftIronRuns soft_iron_runs(bool consider, int runs) {
 }
 
 TEST(Consistency, AnUnknownSoftIronIsOwnedUpToWhenConsidered) {
-  const SoftIronRuns white = soft_iron_runs(false, 12), considered = soft_iron_runs(true, 12);
+  const SoftIronRuns white = soft_iron_runs(SoftIronModel::kWhite, 12),
+                     considered = soft_iron_runs(SoftIronModel::kConsidered, 12);
   std::printf("soft iron 3 %%, 12 runs: white z2 %.2f outside %.2f err %.3f uT; considered z2 %.2f outside %.2f err %.3f uT\n",
               white.z2_mean, white.outside_share, white.err_rms_uT, considered.z2_mean, considered.outside_share,
               considered.err_rms_uT);
@@ -121,6 +128,21 @@ TEST(Consistency, AnUnknownSoftIronIsOwnedUpToWhenConsidered) {
   EXPECT_LT(considered.z2_mean, 2.0);
   EXPECT_LE(considered.outside_share, 0.1);
   EXPECT_LT(considered.err_rms_uT, 1.5 * white.err_rms_uT);
+}
+
+// Learnt (soft_iron_estimate), twelve symmetric soft irons: the 3-sigma still holds, and the
+// hard iron is found as if there were none (measured: z2 0.83, none outside, 0.009 uT RMS;
+// white 1.73 uT). The filter learns S
+// symmetric: a turn of the magnetometer's axes against the gyro's is not learnt (the general
+// draws above: z2 62, docs/soft-iron.md).
+TEST(Consistency, AnUnknownSoftIronIsLearnt) {
+  const SoftIronRuns white = soft_iron_runs(SoftIronModel::kWhite, 12, true),
+                     learnt = soft_iron_runs(SoftIronModel::kLearnt, 12, true);
+  std::printf("soft iron 3 %%, 12 runs: learnt z2 %.2f outside %.2f err %.3f uT (white %.3f uT)\n", learnt.z2_mean,
+              learnt.outside_share, learnt.err_rms_uT, white.err_rms_uT);
+  EXPECT_LT(learnt.z2_mean, 2.0);
+  EXPECT_LE(learnt.outside_share, 0.1);
+  EXPECT_LT(learnt.err_rms_uT, 0.5 * white.err_rms_uT);
 }
 
 TEST(Consistency, RestNeitherWandersNorLearnsTheSplit) {

@@ -194,6 +194,105 @@ TEST(MagFilter, ConsideredSoftIronEqualsDenseSchmidtReference) {
   EXPECT_LT((filter.hard_iron_body_uT() - hard_iron_uT).norm(), 3.0);
 }
 
+// The soft iron learnt (soft_iron_estimate): a dense EKF over z = [T_m; dT; vec S] with
+// T_m' = W A W^-1 T_m (W = E + S), its transition Jacobian taken by central differences, and
+// the reading y = T_m + dT (H = [E E 0]); S's gain rows zero until every 3-sigma of T and dT is
+// within soft_iron_learn_after_uT. It checks the block filter's x, P, C = P_zs, P_ss and S,
+// and that the learnt S is the device's (off the diagonal: the diagonal's common part trades
+// with |T|, which no reading pins without the aid).
+TEST(MagFilter, LearntSoftIronEqualsDenseEkfReference) {
+  using Vec15 = Eigen::Matrix<double, 15, 1>;
+  using Mat15 = Eigen::Matrix<double, 15, 15>;
+  MagFilterSettings s = paper_settings();
+  s.q_uT2 = 2e-4;
+  s.r_uT = 0.3;
+  s.p0_range_uT = 60.0;
+  s.soft_iron_sigma = 0.03;
+  s.soft_iron_estimate = true;
+  s.soft_iron_learn_after_uT = 6.0;
+  MagFilter filter(s, 50.0);
+  Vec15 z = Vec15::Zero();
+  Mat15 P = Mat15::Zero();
+  P.topLeftCorner<6, 6>() = StateMat::Identity() * (s.p0_range_uT * s.p0_range_uT);
+  // A symmetric S: S_ij and S_ji one entry of variance s^2.
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      P(6 + 3 * i + j, 6 + 3 * i + j) = s.soft_iron_sigma * s.soft_iron_sigma;
+      P(6 + 3 * i + j, 6 + 3 * j + i) = s.soft_iron_sigma * s.soft_iron_sigma;
+    }
+  Mat3 W_true;
+  W_true << 1.03, 0.02, -0.01, 0.02, 0.97, 0.015, -0.01, 0.015, 1.01;
+  auto W_of = [](const Vec15& v) {
+    Mat3 W;
+    W << v(6), v(7), v(8), v(9), v(10), v(11), v(12), v(13), v(14);
+    return Mat3(W + Mat3::Identity());
+  };
+  auto f = [&](const Vec15& v, const Mat3& A) {
+    Vec15 out = v;
+    const Mat3 W = W_of(v);
+    out.head<3>() = W * A * W.inverse() * v.head<3>();
+    return out;
+  };
+  Rng rng(411);
+  Vec3 T_true_uT = Vec3(20.0, -5.0, 45.0);
+  const Vec3 hard_iron_uT = Vec3(15.0, -10.0, 25.0);
+  double worst_x = 0.0, worst_P = 0.0, worst_C = 0.0, worst_ss = 0.0, worst_s = 0.0;
+  bool learning = false, learnt_at_some_point = false;
+  for (int i = 0; i < 3000; ++i) {
+    const Vec3 gyro_body_rad_s = rng.normal3(1.5);
+    const Mat3 A = body_vector_transition(gyro_body_rad_s, 0.01, Propagation::kExact);
+    T_true_uT = rotation_from_rotvec(-gyro_body_rad_s * 0.01) * T_true_uT;
+    filter.predict(A, gyro_body_rad_s, 0.01);
+    Mat15 F;
+    for (int j = 0; j < 15; ++j) {
+      const double h = 1e-6 * std::max(1.0, std::abs(z(j)));
+      Vec15 a = z, b = z;
+      a(j) += h;
+      b(j) -= h;
+      F.col(j) = (f(a, A) - f(b, A)) / (2.0 * h);
+    }
+    z = f(z, A);
+    P = F * P * F.transpose();
+    const Mat3 W = W_of(z);
+    P.topLeftCorner<3, 3>() += W * (s.q_uT2 * Mat3::Identity()) * W.transpose();
+    if (rng.uniform() < 0.75) {
+      const Vec3 y = W_true * T_true_uT + hard_iron_uT + rng.normal3(0.3);
+      const bool first = !filter.first_update_done();
+      filter.update(y);
+      if (!first && !learning) learning = P.topLeftCorner<6, 6>().diagonal().maxCoeff() <= 4.0;  // (6 / 3)^2
+      Eigen::Matrix<double, 3, 15> H = Eigen::Matrix<double, 3, 15>::Zero();
+      H.leftCols<3>().setIdentity();
+      H.middleCols<3>(3).setIdentity();
+      const Mat3 R = Mat3::Identity() * (s.r_uT * s.r_uT);
+      const Mat3 S = H * P * H.transpose() + R;
+      Eigen::Matrix<double, 15, 3> K = P * H.transpose() * S.inverse();
+      if (!learning) K.bottomRows<9>().setZero();
+      z += K * (y - H * z);
+      const Mat15 IKH = Mat15::Identity() - K * H;
+      P = IKH * P * IKH.transpose() + K * R * K.transpose();
+      EXPECT_EQ(filter.learns_soft_iron(), learning) << i;
+      learnt_at_some_point |= learning;
+    }
+    worst_x = std::max(worst_x, rel(filter.x(), z.head<6>()));
+    worst_P = std::max(worst_P, rel(filter.P(), P.topLeftCorner<6, 6>()));
+    const Eigen::MatrixXd C = P.topRightCorner<6, 9>();
+    if (C.norm() > 0.0) worst_C = std::max(worst_C, rel(filter.soft_iron_cross_cov(), C));
+    worst_ss = std::max(worst_ss, rel(filter.soft_iron_cov(), P.bottomRightCorner<9, 9>()));
+    worst_s = std::max(worst_s, (filter.soft_iron_W() - W_of(z)).cwiseAbs().maxCoeff());
+  }
+  EXPECT_TRUE(learnt_at_some_point);
+  EXPECT_LT(worst_x, 1e-7);
+  EXPECT_LT(worst_P, 1e-6);
+  EXPECT_LT(worst_C, 1e-6);
+  EXPECT_LT(worst_ss, 1e-6);
+  EXPECT_LT(worst_s, 1e-8);
+  EXPECT_LT((filter.hard_iron_body_uT() - hard_iron_uT).norm(), 0.3);
+  const Mat3 W = filter.soft_iron_W();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      if (r != c) EXPECT_NEAR(W(r, c), W_true(r, c), 0.005) << r << c;
+}
+
 TEST(MagFilter, BlockFilterEqualsLongDoubleReferenceWithDefaultPrior) {
   // With the default P0 = (800 uT)^2 the first rotation collapses P from ~6e5 to ~1e4 and
   // any double implementation loses digits to cancellation there: a double dense Joseph
@@ -388,7 +487,10 @@ struct HealthReport {
   bool aid_started = false;
 };
 
-HealthReport long_run(bool field_aid, bool consider_soft_iron = false) {
+enum class SoftIron { kNone, kConsidered, kLearnt };
+
+HealthReport long_run(bool field_aid, SoftIron soft = SoftIron::kNone) {
+  const bool consider_soft_iron = soft != SoftIron::kNone;
   const int cycles = 20;
   const double segment_s = 25.0;  // 20 cycles x 4 segments x 25 s = 2000 s = 200000 steps
   const MotionProfile motion(rest_spin_tumble_cycle(cycles, segment_s));
@@ -402,7 +504,8 @@ HealthReport long_run(bool field_aid, bool consider_soft_iron = false) {
     fs = MagFilterSettings{};
     fs.field_aid.enabled = field_aid;
     fs.soft_iron_sigma = 0.03;
-    fs.soft_iron_consider = true;
+    fs.soft_iron_consider = soft == SoftIron::kConsidered;
+    fs.soft_iron_estimate = soft == SoftIron::kLearnt;
     mag.soft_iron << 1.03, 0.02, -0.01, 0.02, 0.97, 0.015, -0.01, 0.015, 1.01;
   }
   SensorSimulator sensors(gyro, AccelerometerSettings{}, mag, T_nav);
@@ -430,7 +533,8 @@ HealthReport long_run(bool field_aid, bool consider_soft_iron = false) {
       // The joint covariance of [T; dT] and the considered vec S, relative to its largest.
       Eigen::Matrix<double, 15, 15> J;
       J << P, est.mag().soft_iron_cross_cov(), est.mag().soft_iron_cross_cov().transpose(),
-          Eigen::Matrix<double, 9, 9>::Identity() * (fs.soft_iron_sigma * fs.soft_iron_sigma);
+          soft == SoftIron::kLearnt ? est.mag().soft_iron_cov()
+                                    : Eigen::Matrix<double, 9, 9>::Identity() * (fs.soft_iron_sigma * fs.soft_iron_sigma);
       const auto ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 15, 15>>(J, Eigen::EigenvaluesOnly).eigenvalues();
       h.min_joint_eigenvalue = std::min(h.min_joint_eigenvalue, ev[0] / ev[14]);
     }
@@ -452,12 +556,25 @@ TEST(MagFilter, CovarianceStaysSymmetricPositiveDefiniteOverLongMixedRun) {
 
 TEST(MagFilter, JointCovarianceWithAConsideredSoftIronStaysPositive) {
   for (bool aid : {false, true}) {
-    const HealthReport h = long_run(aid, true);
+    const HealthReport h = long_run(aid, SoftIron::kConsidered);
     EXPECT_EQ(h.llt_failures, 0) << aid;
     EXPECT_GT(h.min_eigenvalue, 0.0) << aid;
     EXPECT_GT(h.min_joint_eigenvalue, -1e-12) << aid;
     EXPECT_LE(h.worst_asymmetry, 1e-12) << aid;
     EXPECT_LT(h.final_hard_iron_error_uT, 3.0) << aid;
+  }
+}
+
+// The same 2000 s with the soft iron learnt (its joint covariance with [T; dT] carried
+// through every rest, gap-free spin and tumble, with and without the |T| = B aid).
+TEST(MagFilter, JointCovarianceWithALearntSoftIronStaysPositive) {
+  for (bool aid : {false, true}) {
+    const HealthReport h = long_run(aid, SoftIron::kLearnt);
+    EXPECT_EQ(h.llt_failures, 0) << aid;
+    EXPECT_GT(h.min_eigenvalue, 0.0) << aid;
+    EXPECT_GT(h.min_joint_eigenvalue, -1e-12) << aid;
+    EXPECT_LE(h.worst_asymmetry, 1e-12) << aid;
+    EXPECT_LT(h.final_hard_iron_error_uT, 0.5) << aid;  // learnt: the considered run's 3 uT is its soft iron's
   }
 }
 

@@ -142,7 +142,7 @@ TEST(SettingsTable, ReadmeReplayTableMatchesReplaySettingsMarkdown) {
 
 TEST(SettingsTable, TheDeviceProfileSchemaInDocsMatchesTheCode) {
   expect_readme_table("device-profile-table", "devices --markdown", device_profile_markdown(), "docs/device-profiles.md");
-  EXPECT_EQ(device_profile_rows().size(), 13u);
+  EXPECT_EQ(device_profile_rows().size(), 14u);
 }
 
 }  // namespace

@@ -234,6 +234,10 @@ bool filter_model_section(UiState& ui, MagFilterSettings& f, bool live, double r
                       tr("the soft iron is one matrix, the same in every reading: the filter carries its correlation with T "
                          "and dT (a consider filter), so it does not average out and the 3-sigma owns up to it (off: white "
                          "noise on each reading)"));
+  changed |= checkbox(ui, "learn the soft iron", f.soft_iron_estimate, now,
+                      tr("estimate the soft iron with T and dT (a raw sensor's own distortion, which a calibration would "
+                         "remove): learnt once T and dT are within a few uT, so the hard iron comes out as if there were "
+                         "none; off for a calibrated magnetometer indoors, where it would learn the room's field"));
   changed |= slider(ui, "decl. sigma", f.declination_sigma_deg, 0.0, 20.0, "%.1f deg", now, false,
                     tr("how well the field's direction at the site is known (local anomaly, indoors): added to the heading "
                     "sigma, not to the fallback test"));

@@ -92,10 +92,10 @@ void calibration_section(lab::Lab& lab, UiState& ui, const lab::LiveRun& live) {
     ImGui::SetTooltip("%s", tr("MotionCal's calibration packet (68 bytes, CRC-16) in the board's axes: a MotionCal sketch "
                                "stores it and echoes it in Cal1:/Cal2: lines"));
   const MagFilterSettings& fs = m.settings();
-  if (fs.soft_iron_sigma > 0.0 && !fs.soft_iron_consider)
+  if (fs.soft_iron_sigma > 0.0 && !fs.soft_iron_consider && !fs.soft_iron_estimate)
     ImGui::TextWrapped(tr("The device's soft iron (%.1f %% per entry, its profile) is taken as white noise: the 3-sigma "
                           "leaves out that it repeats in every reading and can be several times too small "
-                          "(docs/soft-iron.md). Controls, \"soft iron as a constant\", owns up to it."),
+                          "(docs/soft-iron.md). Controls, \"learn the soft iron\", finds it."),
                        100.0 * fs.soft_iron_sigma);
   if (const auto& sent = live.sent_calibration()) {
     if (sent->confirmed)

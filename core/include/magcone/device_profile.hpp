@@ -11,7 +11,9 @@
 //                  .bias_walk_deg_s_sqrt_s, .scale_factor, .misalignment_rad as stated;
 //   magnetometer:  filter.r_uT = magnetometer.noise_uT (a rest period measures it when
 //                  noise_from_rest), filter.soft_iron_sigma = magnetometer.soft_iron (the
-//                  gain and cross-axis error left unmodelled: R grows by (s B)^2);
+//                  gain and cross-axis error left unmodelled: R grows by (s B)^2), and
+//                  filter.soft_iron_estimate = !magnetometer.soft_iron_calibrated (raw
+//                  readings: that soft iron is the sensor's own, learnt);
 //   calibration:   hard_iron_calibrated: the CLAIM that the hard iron left is at most
 //                  hard_iron_residual_uT (1 sigma per axis): P0_dd = residual^2 E, which
 //                  the replay tests against the readings and releases when they contradict
@@ -47,12 +49,17 @@ void describe(V& v, GyroSpec& s) {
 struct MagnetometerSpec {
   double noise_uT = 0.5;    // white noise, 1 sigma per axis per sample
   double soft_iron = 0.03;  // gain and cross-axis error left, 1 sigma per matrix entry
+  // The readings were corrected for the soft iron (a factory or ellipsoid calibration): what
+  // soft_iron states is what that left. false: raw readings, soft_iron is the sensor's own
+  // distortion, one constant matrix, which the filter then learns (filter.soft_iron_estimate).
+  bool soft_iron_calibrated = true;
 };
 
 template <class V>
 void describe(V& v, MagnetometerSpec& s) {
   v.field("noise_uT", s.noise_uT, Meta{"uT", 1e-4, 1000.0, "white noise, 1 sigma per axis per sample"});
   v.field("soft_iron", s.soft_iron, Meta{"1", 0.0, 1.0, "gain and cross-axis error left (soft iron, sensitivity), 1 sigma per matrix entry"});
+  v.field("soft_iron_calibrated", s.soft_iron_calibrated, Meta{"", 0, 0, "the readings were corrected for the soft iron (false: raw readings, whose soft iron the filter learns)"});
 }
 
 struct CalibrationSpec {

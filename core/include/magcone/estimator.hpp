@@ -2,7 +2,8 @@
 //   A = body_vector_transition(gyro_body_rad_s, dt_s, propagation),
 // which predicts both channels (the field filter [T; dT] and the gravity vector G) and
 // moves the observability monitor (ObservabilityMonitor, evaluated every eval_interval_s;
-// its eps = sqrt(soft_iron_sigma^2 + (field_variation_uT / B)^2)); a new accelerometer
+// its eps = sqrt(soft_iron_sigma^2 + (field_variation_uT / B)^2), without the soft iron when
+// the filter learns it); a new accelerometer
 // sample corrects G; a new magnetometer sample joins the monitor and, with
 // observable_update, the unresolved directions are handed to the field filter before it is
 // corrected (and then the |T| = B aid when enabled: once its gate opens, T is first aligned

@@ -19,6 +19,19 @@
 //             (= P - K M^T at K = M S^-1), C <- C - K (H C + s^2 H_s); the |T| = B aid
 //             C <- C - k t^T C_T; a gap C_T = 0. Without C, readings that share the same
 //             S_soft T would average it out, and P would shrink below the error it leaves;
+//   soft iron learnt (soft_iron_estimate, s > 0): T is the field as the magnetometer sees
+//             it, T_m = W T with W = E + S_soft (so y = H x + v stays linear), carried by
+//             A_m = W A W^-1; sigma = vec(S_soft) estimated from 0, P_ss = s^2 E_9 at the
+//             start, R = r^2 E: predict u = W^-1 T_m, T_m <- A_m T_m,
+//             F_s = dT_m'/dsigma = (E_3 (x) (A u)^T) - A_m (E_3 (x) u^T),
+//             P_TT <- A_m P_TT A_m^T + A_m C_T F_s^T + F_s C_T^T A_m^T + F_s P_ss F_s^T + W Q W^T,
+//             P_Td <- A_m P_Td + F_s C_d^T, C_T <- A_m C_T + F_s P_ss (Q from u);
+//             update (H C = C_T + C_d): C <- C - K H C, and once learning,
+//             K_s = (H C)^T S^-1, sigma += K_s nu, C += (K S - M) K_s^T (0 at the optimal K),
+//             P_ss -= K_s H C; the aid takes |u| = B (its Jacobian in T_m and sigma). Until
+//             every 3-sigma of T and dT is within soft_iron_learn_after_uT (and again after a
+//             gap) K_s = 0: sigma is only considered, as a linearisation at a T still far off
+//             would learn a soft iron the readings do not show;
 //             NIS = nu^T S^-1 nu with nu = y - H x (chi-square, 3 dof, when consistent);
 //   observable_update: after the first reading, nothing is learnt along the directions
 //             n_j = [v_j; -u_j] / sqrt 2 the motion has not excited (the observability
@@ -120,7 +133,20 @@ class MagFilter {
   const StateMat& P() const { return P_; }
   // cov([T; dT], vec(S_soft)) of the considered soft iron (zero unless it is considered).
   const Eigen::Matrix<double, state::kSize, 9>& soft_iron_cross_cov() const { return C_; }
-  bool considers_soft_iron() const { return settings_.soft_iron_consider && settings_.soft_iron_sigma > 0.0; }
+  bool considers_soft_iron() const {
+    return settings_.soft_iron_consider && !settings_.soft_iron_estimate && settings_.soft_iron_sigma > 0.0;
+  }
+  bool estimates_soft_iron() const { return settings_.soft_iron_estimate && settings_.soft_iron_sigma > 0.0; }
+  // Learning S now (estimates_soft_iron() and T, dT known well enough; see the model above).
+  bool learns_soft_iron() const { return soft_iron_learning_; }
+  // W = E + S_soft as estimated (E unless estimates_soft_iron()): T = W^-1 T_m is the Earth's
+  // field in body axes without the device's soft iron.
+  Mat3 soft_iron_W() const;
+  const Eigen::Matrix<double, 9, 1>& soft_iron_vec() const { return s_; }
+  const Eigen::Matrix<double, 9, 9>& soft_iron_cov() const { return P_ss_; }
+  // W^-1 T_m and W^-1 P_TT W^-T (T and P_TT themselves unless S is estimated).
+  Vec3 field_without_soft_iron_uT() const;
+  Mat3 without_soft_iron(const Mat3& P_TT) const;
   Vec3 earth_field_body_uT() const { return x_.segment<3>(state::kEarthField); }
   Vec3 hard_iron_body_uT() const { return x_.segment<3>(state::kHardIron); }
   // 3-sigma bounds from the diagonal of P.
@@ -159,6 +185,16 @@ class MagFilter {
   StateVec x_;
   StateMat P_;
   Eigen::Matrix<double, state::kSize, 9> C_;
+  Eigen::Matrix<double, 9, 1> s_ = Eigen::Matrix<double, 9, 1>::Zero();  // vec S_soft, row by row
+  Eigen::Matrix<double, 9, 9> P_ss_ = Eigen::Matrix<double, 9, 9>::Zero();
+  bool soft_iron_learning_ = false;
+  void reset_soft_iron();
+  Mat3 process_noise(const Vec3& T, const Mat3& P_TT, const Vec3& gyro_body_rad_s, double dt_s);
+  void predict_learning_soft_iron(const Mat3& A, const Vec3& gyro_body_rad_s, double dt_s);
+  void predict_field(const Mat3& A, const Vec3& gyro_body_rad_s, double dt_s);
+  // The learnt soft iron's share of an update with the gain K_ (M = P H^T, S_ before it).
+  void update_soft_iron(const GainMat& M);
+  bool update_field_magnitude_learning_soft_iron();
   Mat3 A_ = Mat3::Identity();
   GainMat K_ = GainMat::Zero();
   Vec3 innovation_uT_ = Vec3::Zero();

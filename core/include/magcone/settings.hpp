@@ -360,6 +360,13 @@ struct MagFilterSettings {
   // Consistency.AnUnknownSoftIronIsOwnedUpToWhenConsidered). Off by default while it costs
   // accuracy on real recordings (docs/soft-iron.md: BROAD's heading 1.88 -> 2.44 deg).
   bool soft_iron_consider = false;
+  // Learn S (mag_filter.hpp, "soft iron learnt"): the reading is y = T_m + dT with T_m = W T,
+  // W = E + S, carried by the gyro as W A W^-1; S starts at 0 with P_ss = sigma^2 E_9 and
+  // R is r^2 alone. Until every axis of T and dT is known within soft_iron_learn_after_uT
+  // (3 sigma), S is only considered: a T still tens of uT off would linearise S's effect
+  // wrongly and teach the filter a soft iron it has not seen. Overrides soft_iron_consider.
+  bool soft_iron_estimate = false;
+  double soft_iron_learn_after_uT = 5.0;
   // The field differs between the places the device moves through (indoors: steel, wiring),
   // 1 sigma. With the soft iron it is the magnetometer's model error, a fraction eps =
   // sqrt(soft_iron_sigma^2 + (field_variation / B)^2) of the field, which bends the reading
@@ -410,6 +417,8 @@ void describe(V& v, MagFilterSettings& s) {
   v.field("r_uT", s.r_uT, Meta{"uT", 1e-4, 1e3, "R = r^2 E: magnetometer noise sigma (tune-r)"});
   v.field("soft_iron_sigma", s.soft_iron_sigma, Meta{"1", 0.0, 1.0, "1-sigma of the unmodelled soft iron per matrix entry: R grows by (sigma B)^2, B the site's field"});
   v.field("soft_iron_consider", s.soft_iron_consider, Meta{"", 0, 0, "the unmodelled soft iron is one constant matrix: carry the correlation of [T; dT] with its entries (Schmidt consider filter), so it does not average out (false: white noise on each reading)"});
+  v.field("soft_iron_estimate", s.soft_iron_estimate, Meta{"", 0, 0, "learn the soft iron S with T and dT (W = E + S carries the field: T_m = W T), from S = 0 with 1-sigma soft_iron_sigma per entry; overrides soft_iron_consider"});
+  v.field("soft_iron_learn_after_uT", s.soft_iron_learn_after_uT, Meta{"uT", 0.0, 1e4, "S is learnt once every axis of T and dT is within this 3-sigma (before, only considered)"});
   v.field("field_variation_uT", s.field_variation_uT, Meta{"uT", 0.0, 1e3, "1-sigma of the field's variation over the places the device moves through (indoors): with the soft iron, the magnetometer's model error that the observability floor counts as a turn it could fake"});
   v.field("p0_range_uT", s.p0_range_uT, Meta{"uT", 1e-3, 1e5, "P0 = range^2 E (x0 = 0): we know almost nothing (dT always, T without bounded_prior)"});
   v.field("hard_iron_prior_uT", s.hard_iron_prior_uT, Meta{"uT", 0.0, 1e5, "1-sigma of dT at the start for a calibrated magnetometer (0: p0_range_uT)"});
