@@ -753,6 +753,8 @@ ReplaySummary Replay::summary() const {
   r.heading_filter_share_all = events_ ? static_cast<double>(filter_steps_) / events_ : kNaN;
   r.hard_iron_est_uT = estimator_.mag().hard_iron_body_uT();
   r.hard_iron_3sigma_uT = estimator_.mag().hard_iron_3sigma_uT();
+  r.soft_iron_learnt = estimator_.mag().learns_soft_iron();
+  r.soft_iron_W = estimator_.mag().soft_iron_W();
   const Vec3 T = estimator_.mag().field_without_soft_iron_uT();
   const Vec3 G = estimator_.gravity().gravity_body_m_s2();
   r.field_magnitude_est_uT = T.norm();

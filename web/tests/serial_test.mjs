@@ -211,6 +211,48 @@ async function until(page, pred, what, ms = 30000) {
   }
 }
 
+// The app's widgets by label (it reports their rectangles in canvas pixels), as
+// web/tests/browser_test.mjs clicks them: scrolled into the controls panel, then pressed and
+// released a frame apart (ImGui 1.86 reads the mouse once per frame).
+const appState = (page) => page.evaluate(() => Module.magconeState());
+async function frames(page, n = 2) {
+  const f0 = (await appState(page)).frames;
+  const t0 = Date.now();
+  while ((await appState(page)).frames < f0 + n) {
+    if (Date.now() - t0 > 10000) throw new Failure(`${n} frames did not pass`);
+    await sleep(20);
+  }
+}
+async function cssRect(page, name) {
+  const r = (await appState(page)).items[name];
+  if (!r) throw new Failure(`the app reports no widget "${name}"`);
+  const k = await page.evaluate(() => document.getElementById("canvas").width / document.getElementById("canvas").clientWidth);
+  return { y0: r[1] / k, y1: r[3] / k, cx: (r[0] + r[2]) / 2 / k, cy: (r[1] + r[3]) / 2 / k };
+}
+async function clickWidget(page, name) {
+  const vh = page.viewportSize().height;
+  for (let i = 0; i < 60; ++i) {
+    const r = await cssRect(page, name);
+    const items = (await appState(page)).items;
+    const p = items["settings panel"] ? await cssRect(page, "settings panel") : null;
+    const lo = Math.max(40, p ? p.y0 - 1 : 0), hi = Math.min(vh - 30, p ? p.y1 + 1 : vh);
+    if (r.y0 > lo && r.y1 < hi) {
+      await page.mouse.move(r.cx, r.cy);
+      await frames(page);
+      await page.mouse.down();
+      await frames(page);
+      await page.mouse.up();
+      await frames(page);
+      return;
+    }
+    await page.mouse.move(120, vh / 2);
+    const way = r.y1 >= hi ? r.y1 - hi : lo - r.y0;
+    await page.mouse.wheel(0, (r.y1 >= hi ? 1 : -1) * Math.min(1200, Math.max(120, way)));
+    await frames(page);
+  }
+  throw new Failure(`could not scroll "${name}" into view`);
+}
+
 async function runStandIn(browser, url, { touch }) {
   const viewport = touch ? { width: 390, height: 844 } : { width: 1280, height: 720 };
   const { page, errors } = await open(browser, url, { init: standIn, arg: { bytes: Array.from(boardBytes()) }, viewport, touch });
@@ -296,6 +338,12 @@ async function runLive(browser, url) {
     }
   }
   let s = await waitFor((x) => x.live && x.live.live.phase === "running", "the live run to start after the rest");
+  // A MotionCal sketch prints raw counts, whose soft iron no calibration has removed: the user
+  // ticks Controls' "learn the soft iron", as the live panel's note under Send says (the page
+  // starts with the unknown device's profile, which cannot know that).
+  await clickWidget(page, "learn the soft iron");
+  s = await waitFor((x) => x.live.summary.soft_iron_learnt, "the soft iron to be learnt");
+  check(true, `the filter learns the soft iron from ${s.live.summary.samples} samples on`);
   check(s.replaying, "the lab shows the live run in its panels");
   check(s.live.summary.gyro_bias.rest_period_found, `the gyro bias from the rest (${s.live.summary.gyro_bias.rest_from_s.toFixed(2)}-${s.live.summary.gyro_bias.rest_to_s.toFixed(2)} s)`);
   s = await waitFor((x) => x.live.live.calibration_verdict.resolved, "the split to be resolved");

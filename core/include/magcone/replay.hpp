@@ -309,6 +309,10 @@ struct ReplaySummary {
   double heading_filter_share_all = 0.0;
   Vec3 hard_iron_est_uT = Vec3::Zero();
   Vec3 hard_iron_3sigma_uT = Vec3::Zero();
+  // The soft iron learnt (filter.soft_iron_estimate): whether S was being learnt at the end,
+  // and W = E + S in body axes (the reading's field T_m = W T; E when not estimated).
+  bool soft_iron_learnt = false;
+  Mat3 soft_iron_W = Mat3::Identity();
   double field_magnitude_est_uT = 0.0;     // |T| at the end
   double field_inclination_est_deg = 0.0;  // dip of T below the estimated horizontal at the end
   double r_uT_used = 0.0;
