@@ -65,18 +65,15 @@ if(EMSCRIPTEN)
     set_tests_properties(web.serial_${t} PROPERTIES LABELS web TIMEOUT 180 RESOURCE_LOCK chromium
                          ENVIRONMENT "NODE_PATH=${MAGCONE_NPM_DIR}")
   endforeach()
-  # Known to fail (issue 21, open). The page's live run now converges as the native one does
-  # (rank 6, changing_axis through the tumble, no hard-iron change, resolved near 11 s; it
-  # fell back to no rotation with a 3-sigma near 8 uT while the stand-in sent lines of after
-  # its pause before it and the clock squeezed the backlog read after the pause). What still
-  # fails is the estimate's accuracy against the filter's own 3-sigma: the packet sent when
-  # the split is first resolved (3-sigma 0.88-0.92 uT) is 0.80-1.11 uT off in four runs
-  # (bound 0.5), and the end's estimate 0.55 uT off with a 3-sigma of 0.14 uT in one; the
-  # same bytes at their ideal times give 0.89 uT at the first resolution, 4-6 sigma on an
-  # axis (the filter is over-confident there, with or without the board's soft iron; its
-  # error growing late in a run is the soft iron taken as white noise). The soft iron taken
-  # as a constant (filter.soft_iron_consider) owns up to it, but its 3-sigma then stays near
-  # 2 uT, so the split is never resolved (docs/soft-iron.md, tests/live/board_trust.py).
+  # Known to fail (issue 21, open). With the soft iron learnt (the test ticks the live panel's
+  # "learn the soft iron" while the board rests) the page's run ends 0.02 uT from the truth
+  # and its packet, sent when the verdict first holds, was 0.11-0.93 uT off in four runs,
+  # but three of them beyond the 3-sigma the filter stated then on an axis (0.67 uT under
+  # 0.38, 0.46 under 0.50 and 0.43 under 0.30, 0.37 under 0.34: 2.8-5.3 sigma). The same
+  # board at its ideal times with the same pause (tests/live/board_trust.py ... 21 7,1,2
+  # --pause) is 0.28-0.90 uT off there, within 2.3 sigma: what the page adds is its stamps
+  # (the clock of lines read in chunks), whose errors the filter's gyro model does not hold
+  # (the likely cause, not measured yet).
   # Disabled until it passes; by hand:
   # node web/tests/serial_test.mjs build/wasm/web build/wasm/artifacts live
   set_tests_properties(web.serial_live PROPERTIES DISABLED TRUE)

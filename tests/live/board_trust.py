@@ -11,7 +11,9 @@ each, the hard iron's error and 3-sigma when the calibration verdict first holds
 every axis's 3-sigma within 1 uT, as `replay --calibration` and the live run decide) and at
 the end, with the largest error on an axis in units of that axis's sigma.
 
-usage: tests/live/board_trust.py MAGCONE_CLI [SECONDS] [SEEDS] [--check]
+usage: tests/live/board_trust.py MAGCONE_CLI [SECONDS] [SEEDS] [--check] [--pause]
+  --pause: the board stops sending for 1 s at 5.5 s, as the live tests' messy stream does
+  (simulate.live_stream), its samples left out (the replay sees a gap)
   --check: exit 1 unless the white-noise filter ends over-confident on the soft-iron board
   (an axis beyond 5 sigma) and the considered and learnt ones end within 3 sigma on every board.
 """
@@ -29,8 +31,10 @@ import simulate  # noqa: E402
 BOUND_UT = 1.0
 
 
-def board_csv(path, seconds, seed, soft):
+def board_csv(path, seconds, seed, soft, pause=False):
     samples = simulate.live_board(seconds, seed=seed, soft_iron=soft)
+    if pause:
+        samples = [s for s in samples if not 5.5 <= s[0] < 6.5]
     with open(path, "w") as f:
         f.write("t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,mag_x_uT,mag_y_uT,mag_z_uT\n")
         for t, g, a, m in samples:
@@ -60,8 +64,8 @@ def replay(cli, csv_path, profile, mode, out):
 
 
 def main():
-    args = [a for a in sys.argv[1:] if a != "--check"]
-    check = len(args) < len(sys.argv) - 1
+    args = [a for a in sys.argv[1:] if a not in ("--check", "--pause")]
+    check, pause = "--check" in sys.argv, "--pause" in sys.argv
     if not args:
         sys.exit(__doc__)
     cli = args[0]
@@ -76,7 +80,7 @@ def main():
         for soft in (True, False):
             for seed in seeds:
                 path = os.path.join(d, f"board-{seed}.csv")
-                board_csv(path, seconds, seed, soft)
+                board_csv(path, seconds, seed, soft, pause)
                 for mode in MODES:
                     first, end = replay(cli, path, profile, mode, os.path.join(d, "out.csv"))
                     f = (f"{first[0]:19.2f} {first[1]:6.2f} {first[2]:5.2f} {first[3]:5.1f}" if first

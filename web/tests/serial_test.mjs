@@ -337,16 +337,17 @@ async function runLive(browser, url) {
       await sleep(200);
     }
   }
-  let s = await waitFor((x) => x.live && x.live.live.phase === "running", "the live run to start after the rest");
-  // A MotionCal sketch prints raw counts, whose soft iron no calibration has removed: the user
-  // ticks Controls' "learn the soft iron", as the live panel's note under Send says (the page
-  // starts with the unknown device's profile, which cannot know that).
+  // A MotionCal sketch prints raw counts, whose soft iron no calibration has removed: while
+  // the board rests, the user ticks the live panel's "learn the soft iron" (the page starts
+  // with the unknown device's profile, which cannot know that).
+  let s = await waitFor((x) => x.live && x.live.live.phase === "waiting", "the live run to wait for the rest");
   await clickWidget(page, "learn the soft iron");
-  s = await waitFor((x) => x.live.summary.soft_iron_learnt, "the soft iron to be learnt");
-  check(true, `the filter learns the soft iron from ${s.live.summary.samples} samples on`);
+  s = await waitFor((x) => x.live && x.live.live.phase === "running", "the live run to start after the rest");
+  check(s.live.summary.soft_iron_learnt === false, "the soft iron is not learnt while T and dT are unknown");
   check(s.replaying, "the lab shows the live run in its panels");
   check(s.live.summary.gyro_bias.rest_period_found, `the gyro bias from the rest (${s.live.summary.gyro_bias.rest_from_s.toFixed(2)}-${s.live.summary.gyro_bias.rest_to_s.toFixed(2)} s)`);
   s = await waitFor((x) => x.live.live.calibration_verdict.resolved, "the split to be resolved");
+  check(s.live.summary.soft_iron_learnt, `the filter learns the soft iron (W's diagonal ${s.live.summary.soft_iron_W.map((r, i) => r[i].toFixed(3))})`);
   check(s.live.summary.observability.rank === 6, `rank ${s.live.summary.observability.rank} when resolved: ${s.live.live.calibration_verdict.text}`);
   await page.screenshot({ path: path.join(artifactDir, "serial-live-resolved.png") });
   const rect = s.items["Send to the device"];
@@ -369,7 +370,13 @@ async function runLive(browser, url) {
   check(sent && [0, 1, 2].every((i) => Math.abs(sent.hard_iron_sensor_uT[i] - got.hard[i]) < 1e-4),
         `it carries the run's hard iron in the board's axes [${got.hard.map((v) => v.toFixed(2))}]`);
   const dist = (a, b) => Math.hypot(...a.map((v, i) => v - b[i]));
-  check(dist(got.hard, spec.hard_iron_sensor_uT) < 0.5, `within 0.5 uT of the board's true hard iron [${spec.hard_iron_sensor_uT}] (${dist(got.hard, spec.hard_iron_sensor_uT).toFixed(3)} uT)`);
+  // Sent as soon as the verdict holds (every axis's 3-sigma within 1 uT): each axis of the
+  // packet is within the 3-sigma the filter stated for it then (the trust signal holds); the
+  // end's estimate is held to 0.5 uT below.
+  const sent3 = sent.calibration.hard_iron_3sigma_body_uT;
+  const axisErr = got.hard.map((v, i) => Math.abs(v - spec.hard_iron_sensor_uT[i]));
+  check(axisErr.every((e, i) => e <= sent3[i]),
+        `each axis within its 3-sigma when sent: error [${axisErr.map((e) => e.toFixed(2))}] uT, 3-sigma [${sent3.map((e) => e.toFixed(2))}] uT (${dist(got.hard, spec.hard_iron_sensor_uT).toFixed(3)} uT in all)`);
   s = await waitFor((x) => x.live.live.phase === "ended", "the unplug");
   const live = s.live.live, sum = s.live.summary;
   check(live.ended_by_device && /unplugged/.test(live.ended), `the run ends with the device: "${live.ended}"`);

@@ -95,7 +95,7 @@ void calibration_section(lab::Lab& lab, UiState& ui, const lab::LiveRun& live) {
   if (fs.soft_iron_sigma > 0.0 && !fs.soft_iron_consider && !fs.soft_iron_estimate)
     ImGui::TextWrapped(tr("The device's soft iron (%.1f %% per entry, its profile) is taken as white noise: the 3-sigma "
                           "leaves out that it repeats in every reading and can be several times too small "
-                          "(docs/soft-iron.md). Controls, \"learn the soft iron\", finds it."),
+                          "(docs/soft-iron.md). \"Learn the soft iron\" (set before the run starts) finds it."),
                        100.0 * fs.soft_iron_sigma);
   if (const auto& sent = live.sent_calibration()) {
     if (sent->confirmed)
@@ -193,6 +193,18 @@ void live_run_section(lab::Lab& lab, UiState& ui) {
                        run->settings().filter.gyro_model.noise_deg_s, 1e3 * run->magnetometer_delay().delay_s);
     ImGui::PopStyleColor();
   }
+  // Raw readings (a MotionCal sketch's counts) carry the sensor's own soft iron; the choice
+  // is the run's, made before it starts so that its recording replays the same.
+  bool learn = live.started() ? live.effective_settings().filter.soft_iron_estimate
+                              : live.base_settings().filter.soft_iron_estimate;
+  ImGui::BeginDisabled(live.started());
+  if (checkbox(ui, "learn the soft iron", learn, Apply::kAtReset,
+               tr("raw readings (a MotionCal sketch's counts, a breakout never calibrated) carry the sensor's own soft "
+                  "iron: the filter learns it with T and dT, and the hard iron's 3-sigma holds (off: white noise on each "
+                  "reading, over-confident on such a device). Chosen before the run starts; the device profile's "
+                  "soft_iron_calibrated decides otherwise.")))
+    lab.set_live_soft_iron_learnt(learn);
+  ImGui::EndDisabled();
   lines_table(live.line_stats());
   if (!live.record_path().empty())
     ImGui::TextWrapped(tr("recorded to %s (%zu rows), its settings in %s"), live.record_path().c_str(), live.recorded_rows(),

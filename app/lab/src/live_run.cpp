@@ -92,6 +92,12 @@ void LiveRun::write_sidecar() {
   if (!out) record_error_ = path + ": cannot write";
 }
 
+bool LiveRun::set_soft_iron_learnt(bool learn) {
+  if (run_) return false;
+  base_.filter.soft_iron_estimate = learn;
+  return true;
+}
+
 bool LiveRun::take_started() {
   const bool s = just_started_;
   just_started_ = false;

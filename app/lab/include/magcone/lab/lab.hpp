@@ -157,6 +157,8 @@ class Lab {
   void close_live();  // closes the port; back to what was shown before
   bool live() const { return live_ != nullptr; }
   const LiveRun* live_run() const { return live_.get(); }
+  // LiveRun::set_soft_iron_learnt on the live run (false without one, or once it started).
+  bool set_live_soft_iron_learnt(bool learn) { return live_ && live_->set_soft_iron_learnt(learn); }
   // Takes what the source has now without stepping (the page calls it as bytes arrive, so
   // each chunk is stamped when it came; advance() does it too).
   void poll_live();

@@ -100,6 +100,10 @@ class LiveRun {
   double data_span_s() const;
   const LiveRunSettings& settings() const { return settings_; }
   const ReplaySettings& base_settings() const { return base_; }
+  // Until the run starts (it waits for a rest): whether the filter learns the soft iron
+  // (filter.soft_iron_estimate; the device profile's choice otherwise). False once started:
+  // the run's settings are fixed then, so that its recording replays to the same result.
+  bool set_soft_iron_learnt(bool learn);
   // How the run started: the rest period used, or why none (English; "" before the start).
   const std::string& start_note() const { return start_note_; }
   // The settings the run steps with (valid once started): the sidecar's content.
