@@ -254,8 +254,17 @@ for name in ("clean", "messy"):
     want_sensor = simulate.z_up(est)
     check(distance(hard, want_sensor) < 1e-4, f"{name}: it carries the run's hard iron in the board's axes {[round(v, 3) for v in hard]}")
     check(distance(hard, truth_sensor) < 0.5, f"{name}: within 0.5 uT of the board's true hard iron {truth_sensor}")
-    check(abs(field - j["field_magnitude_est_uT"]) < 1e-3 and soft == [1, 0, 0, 0, 1, 0, 0, 0, 1] and offsets == [0.0] * 6,
-          f"{name}: the field {field:.2f} uT, no soft iron, zero offsets")
+    # The filter learnt the soft iron (raw readings): the packet's is W^-1 of its model
+    # m = W T + dT, the board's own W (simulate.LIVE_SOFT_IRON_BODY, in its axes) up to the
+    # common scale that no reading fixes without the |T| = B aid.
+    board_w = [[c * r * simulate.LIVE_SOFT_IRON_BODY[i][k] for k, c in enumerate((1, -1, -1))]
+               for i, r in enumerate((1, -1, -1))]
+    scale = sum(soft[4 * i] for i in range(3)) / sum(board_w[i][i] for i in range(3))
+    worst = max(abs(soft[3 * i + k] - scale * board_w[i][k]) for i in range(3) for k in range(3))
+    check(j["soft_iron_learnt"] and worst < 0.005 and abs(scale - 1.0) < 0.1,
+          f"{name}: the packet's soft iron is the board's up to a scale of {scale:.3f} (worst entry off by {worst:.4f})")
+    check(abs(field - j["field_magnitude_est_uT"]) < 1e-3 and offsets == [0.0] * 6,
+          f"{name}: the field {field:.2f} uT, zero offsets")
     sent = live["calibration_sent"]
     check(sent is not None and sent["confirmed"], f"{name}: the sketch's echo confirmed it ({sent and sent['confirmed']})")
 

@@ -226,7 +226,7 @@ io::MagCalibration LiveRun::calibration(bool soft_iron) {
   if (soft_iron) run_->refit_baselines();
   io::MagCalibration c = io::calibration_from_summary(run_->summary(), sensor_axes(), soft_iron);
   c.source = "magcone live run (" + source_name_ + ", device " + run_->settings().device + ")" +
-             (soft_iron ? ", soft iron of the ellipsoid fit" : "");
+             (soft_iron ? ", soft iron of the ellipsoid fit" : run_->summary().soft_iron_learnt ? ", soft iron learnt by the filter" : "");
   return c;
 }
 

@@ -167,6 +167,12 @@ MagCalibration calibration_from_summary(const ReplaySummary& s, SensorAxes axes,
     c.soft_iron_body = 0.5 * (e->soft_iron + e->soft_iron.transpose());
     c.field_uT = e->radius_uT;
     c.source += ", soft iron of the ellipsoid fit";
+  } else if (s.soft_iron_learnt) {
+    // The filter's model of the reading, m = W T + dT: m_corrected = W^-1 (m - dT) is T, of
+    // magnitude field_magnitude_est_uT (W symmetric, so is W^-1).
+    const Mat3 Wi = s.soft_iron_W.inverse();
+    c.soft_iron_body = 0.5 * (Wi + Wi.transpose());
+    c.source += ", soft iron learnt by the filter";
   }
   return c;
 }
