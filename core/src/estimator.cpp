@@ -50,6 +50,7 @@ void Estimator::reset() {
   attitude_ = AttitudeEstimate{};
   attitude_stale_ = false;
   observability_ = ObservabilityResult{};
+  verdict_ = PendingVerdict{};
   observability_updated_ = false;
   last_mag_body_uT_.setZero();
   fallback_F_uT_.setZero();
@@ -122,8 +123,8 @@ void Estimator::hand_unresolved_directions() {
 // the trust in it; the filter's own P is left as it is.
 Mat3 Estimator::field_covariance_shown() const {
   const Mat3 P_TT = mag_.P().block<3, 3>(state::kEarthField, state::kEarthField);
-  const ObservabilityResult& r = observability_;
-  if (!r.valid || aid_started_ || !(r.systematic_uT > 0.0)) return P_TT;
+  if (!observability_.valid || aid_started_ || !(observability_.systematic_uT > 0.0)) return P_TT;
+  const ObservabilityResult& r = observability();  // the weak directions: the verdict's
   Mat3 shown = P_TT;
   for (std::size_t j = 0; j < 3; ++j) {
     const StateVec& n = r.weak_directions[j];
@@ -140,6 +141,7 @@ void Estimator::release_claim(double t_s, std::string reason) {
   mag_.release_hard_iron_claim();
   monitor_.reset();
   observability_ = ObservabilityResult{};
+  verdict_ = PendingVerdict{};
   hand_unresolved_directions();
   claim_.state = ClaimState::kReleased;
   claim_.at_s = t_s;
@@ -195,7 +197,7 @@ void Estimator::step(const SensorSample& s, bool evaluate_now) {
   if (s.has_mag) monitor_.push_measurement();
   observability_updated_ = false;
   if (monitor_.due(s.t_s) || evaluate_now) {
-    observability_ = monitor_.evaluate(s.t_s, mag_.earth_field_body_uT());
+    observability_ = monitor_.evaluate(s.t_s, mag_.earth_field_body_uT(), verdict_);  // the verdict when read
     observability_updated_ = true;
     hand_unresolved_directions();
   }

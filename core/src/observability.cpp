@@ -171,6 +171,41 @@ WeakDirections weak_directions_of(const Mat3& Sbar) {
 }  // namespace
 
 ObservabilityResult ObservabilityMonitor::evaluate(double t_s, const Vec3& field_body_estimate_uT) {
+  PendingVerdict verdict;
+  ObservabilityResult r = evaluate(t_s, field_body_estimate_uT, verdict);
+  complete(r, verdict);
+  return r;
+}
+
+void ObservabilityMonitor::complete(ObservabilityResult& r, PendingVerdict& verdict) {
+  if (!verdict.pending) return;
+  verdict.pending = false;
+  const WeakDirections all = weak_directions_of(verdict.Sbar);
+  r.rank = 3;
+  for (std::size_t j = 0; j < 3; ++j) {
+    const double s = all.s[j];
+    r.singular_values[2 - j] = std::sqrt(1.0 + all.c[j]);
+    r.singular_values[3 + j] = s;
+    r.spread_deg[j] = deg(std::acos(all.c[j]));
+    r.resolution_uT[j] = s > 0.0 ? verdict.mag_noise_uT / (verdict.sqrt_w * s) : std::numeric_limits<double>::infinity();
+    r.weak_directions[j] = all.d[j];
+    r.weak_sv[j] = s;
+    if (s > verdict.s_threshold)
+      ++r.rank;
+    else
+      r.unobservable_directions.push_back(all.d[j]);
+  }
+  r.observability_case = case_from_rank(r.rank);
+  if (verdict.aided_is_verdict) {
+    r.rank_aided = r.rank;
+    r.singular_values_aided = r.singular_values;
+    r.unobservable_directions_aided = r.unobservable_directions;
+  }
+}
+
+ObservabilityResult ObservabilityMonitor::evaluate(double t_s, const Vec3& field_body_estimate_uT,
+                                                   PendingVerdict& verdict) {
+  verdict = PendingVerdict{};
   next_eval_s_ = t_s + settings_.eval_interval_s;
   ObservabilityResult r;
   r.window_samples = static_cast<int>(std::lround(total_.weight));
@@ -190,25 +225,13 @@ ObservabilityResult ObservabilityMonitor::evaluate(double t_s, const Vec3& field
   r.systematic_uT = systematic_uT_;
   r.s_spread = std::sqrt(1.0 - std::cos(std::min(kPi, rad(r.floor.total_deg))));
 
-  // The verdict: every attitude since the hard iron last changed (memory_s).
-  const Mat3 Sbar = total_.M / total_.weight;
-  const WeakDirections all = weak_directions_of(Sbar);
-  const double sqrt_w = std::sqrt(total_.weight);
-  r.rank = 3;
-  for (std::size_t j = 0; j < 3; ++j) {
-    const double s = all.s[j];
-    r.singular_values[2 - j] = std::sqrt(1.0 + all.c[j]);
-    r.singular_values[3 + j] = s;
-    r.spread_deg[j] = deg(std::acos(all.c[j]));
-    r.resolution_uT[j] = s > 0.0 ? mag_noise_uT_ / (sqrt_w * s) : std::numeric_limits<double>::infinity();
-    r.weak_directions[j] = all.d[j];
-    r.weak_sv[j] = s;
-    if (s > s_threshold)
-      ++r.rank;
-    else
-      r.unobservable_directions.push_back(all.d[j]);
-  }
-  r.observability_case = case_from_rank(r.rank);
+  // The verdict: every attitude since the hard iron last changed (memory_s); its
+  // decomposition is left to complete().
+  verdict.Sbar = total_.M / total_.weight;
+  verdict.sqrt_w = std::sqrt(total_.weight);
+  verdict.s_threshold = s_threshold;
+  verdict.mag_noise_uT = mag_noise_uT_;
+  verdict.pending = true;
 
   // What the filter may learn from: the recent attitudes (window_s), as far as their spread
   // beats what the model's errors fake, and the model's errors that do not average out
@@ -233,9 +256,7 @@ ObservabilityResult ObservabilityMonitor::evaluate(double t_s, const Vec3& field
   // (w = 0) that is the Gramian above: no need to decompose it again.
   const double field_norm = field_body_estimate_uT.norm();
   if (!(aid_weight_ > 0.0 && field_norm > 0.0)) {
-    r.rank_aided = r.rank;
-    r.singular_values_aided = r.singular_values;
-    r.unobservable_directions_aided = r.unobservable_directions;
+    verdict.aided_is_verdict = true;  // complete() copies rank, singular values, directions
     r.unexcited_directions_aided = r.unexcited_directions;
     return r;
   }

@@ -99,7 +99,12 @@ class Estimator {
   bool field_aid_applied() const { return aid_applied_; }
   bool field_aid_started() const { return aid_started_; }
   double declination_rad() const { return setup_.declination_rad; }
-  const ObservabilityResult& observability() const { return observability_; }
+  // The last evaluation; its verdict's decomposition (PendingVerdict) is completed when first
+  // read, as the attitude is.
+  const ObservabilityResult& observability() const {
+    if (verdict_.pending) ObservabilityMonitor::complete(observability_, verdict_);
+    return observability_;
+  }
   const ObservabilityMonitor& monitor() const { return monitor_; }
   bool observability_updated() const { return observability_updated_; }
 
@@ -117,7 +122,8 @@ class Estimator {
   EstimatorSetup setup_;
   mutable AttitudeEstimate attitude_;
   mutable bool attitude_stale_ = false;
-  ObservabilityResult observability_;
+  mutable ObservabilityResult observability_;
+  mutable PendingVerdict verdict_;
   bool observability_updated_ = false;
   Vec3 last_mag_body_uT_ = Vec3::Zero();
   Vec3 fallback_F_uT_ = Vec3::Zero();

@@ -109,6 +109,18 @@ struct ObservabilityResult {
   std::vector<StateVec> unexcited_directions_aided;
 };
 
+// What evaluate(t, field, verdict) leaves out of its result, to be filled in by
+// ObservabilityMonitor::complete() when it is read: the verdict's decomposition (rank,
+// observability_case, singular_values, spread_deg, resolution_uT, weak_directions, weak_sv,
+// unobservable_directions, and without the aid the *_aided copies of them), from Sbar as it
+// was at the evaluation.
+struct PendingVerdict {
+  bool pending = false;
+  bool aided_is_verdict = false;  // no aid: rank_aided, singular_values_aided, unobservable_directions_aided copy the verdict's
+  Mat3 Sbar = Mat3::Zero();
+  double sqrt_w = 0.0, s_threshold = 0.0, mag_noise_uT = 0.0;
+};
+
 class ObservabilityMonitor {
  public:
   // gyro_dt_s: gyro step (for the noise term); mag_rate_hz: the measurement rate (unused by
@@ -141,6 +153,11 @@ class ObservabilityMonitor {
   // True when eval_interval_s has passed since the last evaluate().
   bool due(double t_s) const { return t_s + 1e-9 >= next_eval_s_; }
   ObservabilityResult evaluate(double t_s, const Vec3& field_body_estimate_uT);
+  // The same without the verdict's decomposition (PendingVerdict), which nothing in a step
+  // needs: complete(result, verdict) fills it in, bit for bit as evaluate() would have, when
+  // the result is read. A result whose verdict is pending has every other field set.
+  ObservabilityResult evaluate(double t_s, const Vec3& field_body_estimate_uT, PendingVerdict& verdict);
+  static void complete(ObservabilityResult& result, PendingVerdict& verdict);
 
   // The floor for the instants as they are now (their weighted age, turn and the elapsed time).
   double spread_floor_deg() const { return spread_floor().total_deg; }
