@@ -87,12 +87,13 @@ void Estimator::set_filter_settings(const MagFilterSettings& filter, double fiel
 // first turns, to what they can show.
 void Estimator::hand_unresolved_directions() {
   if (observability_.valid && aid_started_) {
-    mag_.set_unresolved_directions(observability_.unexcited_directions_aided);
+    mag_.set_unresolved_directions(observability().unexcited_directions_aided);  // without an aid's row, the verdict's copy
     return;
   }
   if (observability_.valid) {
     const ObservabilityResult& r = observability_;
-    std::vector<StateVec> unresolved;
+    std::vector<StateVec>& unresolved = directions_;
+    unresolved.clear();
     for (std::size_t j = 0; j < 3; ++j) {
       const double s = r.recent_weak_sv[j];
       const StateVec& d = r.recent_weak_directions[j];
@@ -106,7 +107,8 @@ void Estimator::hand_unresolved_directions() {
     mag_.set_unresolved_directions(unresolved);
     return;
   }
-  std::vector<StateVec> rest;
+  std::vector<StateVec>& rest = directions_;
+  rest.clear();
   for (int k = 0; k < 3; ++k) {
     StateVec d = StateVec::Zero();
     d[state::kEarthField + k] = 1.0 / std::sqrt(2.0);

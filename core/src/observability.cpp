@@ -180,6 +180,13 @@ ObservabilityResult ObservabilityMonitor::evaluate(double t_s, const Vec3& field
 void ObservabilityMonitor::complete(ObservabilityResult& r, PendingVerdict& verdict) {
   if (!verdict.pending) return;
   verdict.pending = false;
+  // threshold_sv(W) with the floor of the evaluation; its spread term is s_spread.
+  r.s_spread = std::sqrt(1.0 - std::cos(std::min(kPi, rad(verdict.floor_deg))));
+  const double s_threshold =
+      std::max(verdict.mag_noise_uT / (std::sqrt(std::max(verdict.weight, 1e-12)) * verdict.resolution_uT), r.s_spread);
+  r.threshold_sv = s_threshold;
+  r.threshold_deg = deg(std::acos(std::max(-1.0, 1.0 - s_threshold * s_threshold)));
+  const double sqrt_w = std::sqrt(verdict.weight);
   const WeakDirections all = weak_directions_of(verdict.Sbar);
   r.rank = 3;
   for (std::size_t j = 0; j < 3; ++j) {
@@ -187,10 +194,10 @@ void ObservabilityMonitor::complete(ObservabilityResult& r, PendingVerdict& verd
     r.singular_values[2 - j] = std::sqrt(1.0 + all.c[j]);
     r.singular_values[3 + j] = s;
     r.spread_deg[j] = deg(std::acos(all.c[j]));
-    r.resolution_uT[j] = s > 0.0 ? verdict.mag_noise_uT / (verdict.sqrt_w * s) : std::numeric_limits<double>::infinity();
+    r.resolution_uT[j] = s > 0.0 ? verdict.mag_noise_uT / (sqrt_w * s) : std::numeric_limits<double>::infinity();
     r.weak_directions[j] = all.d[j];
     r.weak_sv[j] = s;
-    if (s > verdict.s_threshold)
+    if (s > s_threshold)
       ++r.rank;
     else
       r.unobservable_directions.push_back(all.d[j]);
@@ -200,6 +207,7 @@ void ObservabilityMonitor::complete(ObservabilityResult& r, PendingVerdict& verd
     r.rank_aided = r.rank;
     r.singular_values_aided = r.singular_values;
     r.unobservable_directions_aided = r.unobservable_directions;
+    r.unexcited_directions_aided = r.unexcited_directions;
   }
 }
 
@@ -216,21 +224,18 @@ ObservabilityResult ObservabilityMonitor::evaluate(double t_s, const Vec3& field
     r.singular_values_aided = r.singular_values;
     return r;
   }
-  const double s_threshold = threshold_sv(total_.weight);
-  r.threshold_sv = s_threshold;
   r.floor = floor_of(total_);
   r.spread_floor_deg = r.floor.total_deg;
   r.turned_deg = deg(total_.mean_turn_rad);
-  r.threshold_deg = deg(std::acos(std::max(-1.0, 1.0 - s_threshold * s_threshold)));
   r.systematic_uT = systematic_uT_;
-  r.s_spread = std::sqrt(1.0 - std::cos(std::min(kPi, rad(r.floor.total_deg))));
 
-  // The verdict: every attitude since the hard iron last changed (memory_s); its
-  // decomposition is left to complete().
+  // The verdict: every attitude since the hard iron last changed (memory_s); its threshold
+  // and decomposition are left to complete().
   verdict.Sbar = total_.M / total_.weight;
-  verdict.sqrt_w = std::sqrt(total_.weight);
-  verdict.s_threshold = s_threshold;
+  verdict.weight = total_.weight;
+  verdict.floor_deg = r.floor.total_deg;
   verdict.mag_noise_uT = mag_noise_uT_;
+  verdict.resolution_uT = settings_.resolution_uT;
   verdict.pending = true;
 
   // What the filter may learn from: the recent attitudes (window_s), as far as their spread
@@ -257,7 +262,6 @@ ObservabilityResult ObservabilityMonitor::evaluate(double t_s, const Vec3& field
   const double field_norm = field_body_estimate_uT.norm();
   if (!(aid_weight_ > 0.0 && field_norm > 0.0)) {
     verdict.aided_is_verdict = true;  // complete() copies rank, singular values, directions
-    r.unexcited_directions_aided = r.unexcited_directions;
     return r;
   }
   const Vec3 t = field_body_estimate_uT / field_norm;

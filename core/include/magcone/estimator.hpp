@@ -124,6 +124,7 @@ class Estimator {
   mutable bool attitude_stale_ = false;
   mutable ObservabilityResult observability_;
   mutable PendingVerdict verdict_;
+  std::vector<StateVec> directions_;  // what hand_unresolved_directions hands over (its storage kept)
   bool observability_updated_ = false;
   Vec3 last_mag_body_uT_ = Vec3::Zero();
   Vec3 fallback_F_uT_ = Vec3::Zero();

@@ -110,15 +110,16 @@ struct ObservabilityResult {
 };
 
 // What evaluate(t, field, verdict) leaves out of its result, to be filled in by
-// ObservabilityMonitor::complete() when it is read: the verdict's decomposition (rank,
-// observability_case, singular_values, spread_deg, resolution_uT, weak_directions, weak_sv,
-// unobservable_directions, and without the aid the *_aided copies of them), from Sbar as it
-// was at the evaluation.
+// ObservabilityMonitor::complete() when it is read: the verdict's threshold (threshold_sv,
+// threshold_deg, s_spread) and decomposition (rank, observability_case, singular_values,
+// spread_deg, resolution_uT, weak_directions, weak_sv, unobservable_directions, and without
+// the aid the *_aided copies of them and of unexcited_directions), from Sbar, W and the floor
+// as they were at the evaluation.
 struct PendingVerdict {
   bool pending = false;
-  bool aided_is_verdict = false;  // no aid: rank_aided, singular_values_aided, unobservable_directions_aided copy the verdict's
+  bool aided_is_verdict = false;  // no aid: the *_aided fields copy the unaided ones
   Mat3 Sbar = Mat3::Zero();
-  double sqrt_w = 0.0, s_threshold = 0.0, mag_noise_uT = 0.0;
+  double weight = 0.0, floor_deg = 0.0, mag_noise_uT = 0.0, resolution_uT = 0.0;
 };
 
 class ObservabilityMonitor {
