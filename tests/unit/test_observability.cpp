@@ -302,6 +302,98 @@ TEST(Observability, ASlowlyPrecessingSpinReadsChangingAxisOnceItsAxisHasMoved) {
   EXPECT_EQ(later.observability_case, ObservabilityCase::kChangingAxis);
 }
 
+// Every field of two results, bit for bit (an invalid result leaves the direction arrays
+// unset).
+void expect_same(const ObservabilityResult& a, const ObservabilityResult& b) {
+  EXPECT_EQ(a.valid, b.valid);
+  if (a.valid && b.valid) {
+    EXPECT_EQ(a.weak_directions, b.weak_directions);
+    EXPECT_EQ(a.recent_weak_directions, b.recent_weak_directions);
+  }
+  EXPECT_EQ(a.window_samples, b.window_samples);
+  EXPECT_EQ(a.threshold_sv, b.threshold_sv);
+  EXPECT_EQ(a.threshold_deg, b.threshold_deg);
+  EXPECT_EQ(a.spread_floor_deg, b.spread_floor_deg);
+  EXPECT_EQ(a.turned_deg, b.turned_deg);
+  EXPECT_EQ(a.floor.total_deg, b.floor.total_deg);
+  EXPECT_EQ(a.rank, b.rank);
+  EXPECT_EQ(a.observability_case, b.observability_case);
+  EXPECT_EQ(a.singular_values, b.singular_values);
+  EXPECT_EQ(a.spread_deg, b.spread_deg);
+  EXPECT_EQ(a.resolution_uT, b.resolution_uT);
+  EXPECT_EQ(a.unobservable_directions, b.unobservable_directions);
+  EXPECT_EQ(a.unexcited_directions, b.unexcited_directions);
+  EXPECT_EQ(a.weak_sv, b.weak_sv);
+  EXPECT_EQ(a.weight, b.weight);
+  EXPECT_EQ(a.s_spread, b.s_spread);
+  EXPECT_EQ(a.systematic_uT, b.systematic_uT);
+  EXPECT_EQ(a.recent_weak_sv, b.recent_weak_sv);
+  EXPECT_EQ(a.recent_s_spread, b.recent_s_spread);
+  EXPECT_EQ(a.recent_rank, b.recent_rank);
+  EXPECT_EQ(a.recent_turned, b.recent_turned);
+  EXPECT_EQ(a.rank_aided, b.rank_aided);
+  EXPECT_EQ(a.singular_values_aided, b.singular_values_aided);
+  EXPECT_EQ(a.unobservable_directions_aided, b.unobservable_directions_aided);
+  EXPECT_EQ(a.unexcited_directions_aided, b.unexcited_directions_aided);
+}
+
+TEST(Observability, AVerdictCompletedLaterIsTheOneOfItsEvaluation) {
+  // evaluate(t, field, verdict) leaves the verdict for complete(): completed after more
+  // steps and a change of the noise levels, it is what evaluate(t, field) gave at t.
+  for (const double aid_weight : {0.0, 0.5}) {
+    const ObservabilitySettings settings;
+    ObservabilityMonitor monitor(settings, 0.01, 100.0, kMagNoise_uT, gyro_model(rad(0.05)), aid_weight, 0.02);
+    const MotionProfile profile(one_segment(SegmentType::kTumble));
+    Rng rng(5);
+    Mat3 C_prev = profile.at(0.0).C_nav_body;
+    monitor.push_measurement();
+    auto step = [&](int k) {
+      const Mat3 C = profile.at(k * 0.01).C_nav_body;
+      monitor.push_gyro(mean_body_rate(C_prev, C, 0.01) + rng.normal3(rad(0.05)), 0.01);
+      monitor.push_measurement();
+      C_prev = C;
+    };
+    for (int k = 1; k <= 300; ++k) step(k);
+    ObservabilityMonitor copy = monitor;
+    const ObservabilityResult at_once = copy.evaluate(3.0, kField);
+    PendingVerdict verdict;
+    ObservabilityResult later = monitor.evaluate(3.0, kField, verdict);
+    EXPECT_TRUE(verdict.pending);
+    EXPECT_EQ(later.recent_weak_directions, at_once.recent_weak_directions);  // what a step needs: there now
+    EXPECT_EQ(later.unexcited_directions, at_once.unexcited_directions);
+    for (int k = 301; k <= 400; ++k) step(k);
+    monitor.set_noise(2.0 * kMagNoise_uT, gyro_model(rad(0.2), 1.0), aid_weight, 0.1, 50.0);
+    ObservabilityMonitor::complete(later, verdict);
+    EXPECT_FALSE(verdict.pending);
+    expect_same(later, at_once);
+    EXPECT_EQ(later.rank, 6);
+    ObservabilityMonitor::complete(later, verdict);  // once only
+    expect_same(later, at_once);
+  }
+}
+
+TEST(Observability, TheEstimatorsResultIsTheSameReadAtOnceOrLater) {
+  // Estimator::observability() completes the verdict when read: a run that reads it at
+  // every evaluation and one that reads it now and then see the same results and attitudes.
+  Scenario s = test::load_preset("tumble");
+  s.filter.field_variation_uT = 1.0;  // eps B > 0: the attitude's heading sigma reads the verdict
+  Simulation every(s), seldom(s);
+  int evaluations = 0;
+  for (std::size_t k = 0; every.step() && seldom.step(); ++k) {
+    if (every.estimator().observability_updated()) {
+      ++evaluations;
+      const ObservabilityResult first = every.observability();
+      if (k % 7 == 0) expect_same(seldom.observability(), first);
+    }
+    if (k % 5 == 0) {
+      EXPECT_EQ(seldom.estimator().attitude().heading_sigma_rad, every.estimator().attitude().heading_sigma_rad);
+      EXPECT_EQ(seldom.estimator().attitude().euler.yaw_rad, every.estimator().attitude().euler.yaw_rad);
+    }
+  }
+  EXPECT_GT(evaluations, 100);
+  expect_same(seldom.observability(), every.observability());
+}
+
 TEST(Observability, CaseNamesAndDescriptions) {
   EXPECT_STREQ(case_name(case_from_rank(3)), "no_rotation");
   EXPECT_STREQ(case_name(case_from_rank(5)), "single_axis");
