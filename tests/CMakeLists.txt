@@ -65,18 +65,12 @@ if(EMSCRIPTEN)
     set_tests_properties(web.serial_${t} PROPERTIES LABELS web TIMEOUT 180 RESOURCE_LOCK chromium
                          ENVIRONMENT "NODE_PATH=${MAGCONE_NPM_DIR}")
   endforeach()
-  # Known to fail (issue 21, open). With the soft iron learnt (the test ticks the live panel's
-  # "learn the soft iron" while the board rests) the page's run ends 0.02 uT from the truth
-  # and its packet, sent when the verdict first holds, was 0.11-0.93 uT off in four runs,
-  # but three of them beyond the 3-sigma the filter stated then on an axis (0.67 uT under
-  # 0.38, 0.46 under 0.50 and 0.43 under 0.30, 0.37 under 0.34: 2.8-5.3 sigma). The same
-  # board at its ideal times with the same pause (tests/live/board_trust.py ... 21 7,1,2
-  # --pause) is 0.28-0.90 uT off there, within 2.3 sigma: what the page adds is its stamps
-  # (the clock of lines read in chunks), whose errors the filter's gyro model does not hold
-  # (the likely cause, not measured yet).
-  # Disabled until it passes; by hand:
-  # node web/tests/serial_test.mjs build/wasm/web build/wasm/artifacts live
-  set_tests_properties(web.serial_live PROPERTIES DISABLED TRUE)
+  # web.serial_live ticks the live panel's "learn the soft iron" while the board rests (its
+  # raw counts carry a 3 % soft iron) and checks each axis of the packet sent at the first
+  # verdict against the 3-sigma stated then. Read in the page's bursts (about 100 ms apart)
+  # the clock's stamps ride its step band for seconds, a gyro scale-factor error that the
+  # live run's gyro model now holds (SampleClock::step_error_rms(), live_run.hpp); without
+  # it 3 of 4 runs were 2.8-5.3 sigma off at that moment.
   # The page as scripts/site and scripts/serve make it (web/tools/site.py, with the recordings
   # of ../shared/data or MAGCONE_DATA when there): a BROAD step fetches its trial and runs by
   # touch there, and a first visit through scripts/serve's server (gzip) transfers at most

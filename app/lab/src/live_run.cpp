@@ -2,6 +2,7 @@
 #include "magcone/lab/live_run.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -188,6 +189,12 @@ void LiveRun::try_start(bool at_end) {
       break;
     case GyroBiasMode::kValue: start_note_ = "gyro bias: the given value"; break;
     case GyroBiasMode::kNone: start_note_ = "no gyro bias removed"; break;
+  }
+  // Lines without time are stamped by the clock, whose step errors act on the gyro as a
+  // scale-factor error (SampleClock::step_error_rms): the filter's gyro model holds it.
+  if (protocol_ == io::LineProtocol::kRaw || protocol_ == io::LineProtocol::kUni) {
+    double& sf = s.filter.gyro_model.scale_factor;
+    sf = std::hypot(sf, io::SampleClock::step_error_rms());
   }
   // What a replay would take from the whole recording, fixed now (see the header).
   s.magnetometer_delay.estimate = false;

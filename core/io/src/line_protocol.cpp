@@ -177,7 +177,6 @@ double SampleClock::stamp(double arrival_t_s, bool& after_gap) {
   // the backlog's spacing and return to the arrivals by kCreepBack of a period a step, a
   // tenth of kCreep (a constant lead costs the gyro nothing, a shortened step costs it
   // that step's share of the turn).
-  constexpr double kCreep = 0.02, kCreepBack = 0.1 * kCreep;
   const double predicted = t_s_ + period_s_;
   if (segment_rate_measured_)
     t_s_ = predicted + std::clamp(arrival_t_s - predicted, -kCreepBack * period_s_, kCreep * period_s_);

@@ -15,7 +15,10 @@
 //   R, gyro noise  from that rest (noise_from_rest), written as values (noise_from_rest off);
 //   the lag    magnetometer_delay as a value (no rotation to estimate it from yet: value_s,
 //              0 by default);
-//   intervals  nominal_gyro_dt_s, nominal_mag_dt_s: the medians of the first seconds.
+//   intervals  nominal_gyro_dt_s, nominal_mag_dt_s: the medians of the first seconds;
+//   stamps     lines without time (Raw:, Uni:): the clock's step error joins the gyro's
+//              scale factor, filter.gyro_model.scale_factor = hypot(profile's,
+//              SampleClock::step_error_rms()).
 // The device ends (unplugged, hang-up, a read error): the run ends with the source's message,
 // keeping what was recorded. stop() ends it by the user's wish; the port stays open (the
 // calibration can still be sent, the sketch's Cal1:/Cal2: echo read) until the LiveRun goes.

@@ -26,6 +26,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -154,6 +155,16 @@ class SampleClock {
   // in its rate fit (its arrival says when the host read, not when the device sent).
   double continue_backlog(double arrival_t_s);
   double period_s() const { return period_s_; }
+  // The rule's band for a step, as a fraction of the period: [-kCreepBack, kCreep] (above).
+  static constexpr double kCreep = 0.02, kCreepBack = 0.1 * kCreep;
+  // The stamps are the gyro's integration times, so a step's error is a gyro scale-factor
+  // error: its RMS for steps spread evenly over the rule's band, sqrt(m^2 + w^2 / 12) with m
+  // the band's middle and w its width (1.1 %). Read in bursts (a page's reads, 100 ms
+  // apart), the stamps do ride that band for seconds after a silence.
+  static double step_error_rms() {
+    const double m = 0.5 * (kCreep - kCreepBack), w = kCreep + kCreepBack;
+    return std::sqrt(m * m + w * w / 12.0);
+  }
 
  private:
   SampleClockSettings s_;
